@@ -1,0 +1,7 @@
+//! `rotorsid info`: what this build contains.
+
+/// Print the version of the workspace.
+pub fn run() -> anyhow::Result<()> {
+    println!("rotorsid {}", env!("CARGO_PKG_VERSION"));
+    Ok(())
+}

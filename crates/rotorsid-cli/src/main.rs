@@ -1,0 +1,40 @@
+//! The `rotorsid` command: a thin front end over the library crates.
+//!
+//! Each sub-command lives in its own module and returns `anyhow::Result`;
+//! `main` prints any error as one line (`error: ...`) and exits with code 1,
+//! never with a panic message.
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod cmd_info;
+
+/// Aero-elastic stability analysis of wind-turbine rotors by system identification.
+#[derive(Debug, Parser)]
+#[command(name = "rotorsid", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Print the crates and their versions.
+    Info,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Info => cmd_info::run(),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            // One line: the chain of causes joined by ": ".
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
