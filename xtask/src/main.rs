@@ -2,10 +2,12 @@
 //!
 //! * `cargo xtask tidy` runs the tidy checks (they also run as ordinary
 //!   tests under `cargo test`, so CI enforces them);
-//! * `cargo xtask validate [--quick]` (the reference study end to end) comes
-//!   with its issue.
+//! * `cargo xtask validate [--quick]` runs the validation checks, writes
+//!   `target/validation/report.json` and regenerates `docs/validation.md`;
+//!   it exits non-zero if any check fails.
 
 mod tidy;
+mod validate;
 
 use anyhow::{Result, bail};
 
@@ -25,7 +27,33 @@ fn main() -> Result<()> {
                 bail!("{} tidy problem(s)", problems.len())
             }
         }
-        Some(other) => bail!("unknown xtask `{other}`; available: tidy"),
-        None => bail!("usage: cargo xtask <tidy>"),
+        Some("validate") => {
+            let quick = args.iter().any(|a| a == "--quick");
+            let report = validate::run_checks(validate::Options { quick });
+            validate::write_outputs(&tidy::workspace_root(), &report)?;
+            let failed: Vec<_> = report.checks.iter().filter(|c| !c.pass).collect();
+            for c in &report.checks {
+                println!(
+                    "{} {}: {} (measured {}, tolerance {})",
+                    if c.pass { "pass" } else { "FAIL" },
+                    c.id,
+                    c.claim,
+                    c.measured,
+                    c.tolerance
+                );
+            }
+            if failed.is_empty() {
+                println!("validate: {} checks pass", report.checks.len());
+                Ok(())
+            } else {
+                bail!(
+                    "{} of {} validation checks failed",
+                    failed.len(),
+                    report.checks.len()
+                )
+            }
+        }
+        Some(other) => bail!("unknown xtask `{other}`; available: tidy, validate [--quick]"),
+        None => bail!("usage: cargo xtask <tidy | validate [--quick]>"),
     }
 }

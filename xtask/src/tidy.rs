@@ -107,7 +107,9 @@ pub fn manifest_problems(root: &Path) -> Result<Vec<String>> {
     let mut problems = Vec::new();
     for path in manifests(root)? {
         let text = fs::read_to_string(&path).with_context(|| path.display().to_string())?;
-        let doc: toml::Value = text.parse().with_context(|| path.display().to_string())?;
+        let doc: toml::Value = toml::Value::Table(
+            toml::from_str::<toml::Table>(&text).with_context(|| path.display().to_string())?,
+        );
         let name = doc
             .get("package")
             .and_then(|p| p.get("name"))
