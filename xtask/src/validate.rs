@@ -73,8 +73,7 @@ pub struct Options {
 
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
-    let mut checks = Vec::new();
-    checks.push(rk4_order());
+    let checks = vec![rk4_order()];
     Report {
         quick: opts.quick,
         checks,
