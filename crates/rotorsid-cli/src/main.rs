@@ -11,6 +11,8 @@ use clap::{Parser, Subcommand};
 mod cmd_info;
 #[allow(dead_code)] // used by `analyze` (its issue); tested here.
 mod plots;
+#[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
+mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]

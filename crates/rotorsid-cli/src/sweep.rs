@@ -1,0 +1,401 @@
+//! Sweeps beyond one machine: a case list (blades × wind speeds × options)
+//! expanded in a fixed order, split into N deterministic shards, one result
+//! file per case, and a merge that checks completeness.
+//!
+//! `CASES.toml`:
+//!
+//! ```toml
+//! [[study]]
+//! blade = ["nm80"]                 # built-in name or blade file
+//! winds = [7.0, 10.0, 13.0]        # wind speeds [m/s]
+//! wake = ["frozen", "dynamic"]
+//! induction = ["uniform", "annular"]
+//! amplitude_scale = [1.0]
+//! duration_s = 40.0
+//! ```
+//!
+//! Every `[[study]]` expands to the Cartesian product of its lists, in the
+//! order blade, wake, induction, amplitude scale, wind; studies follow each
+//! other. Shard K of N (1-based K) takes the cases whose index i satisfies
+//! `i % N == K − 1`, so the shards are disjoint, cover every case and balance
+//! wind speeds across tasks. A SLURM job array runs one shard per task
+//! (`docs/sweep.slurm`).
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+
+/// One expanded case: everything that identifies a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Case {
+    /// Position in the expanded list (0-based).
+    pub index: usize,
+    /// Built-in blade name or blade file.
+    pub blade: String,
+    /// Wind speed [m/s].
+    pub wind_speed_m_s: f64,
+    /// Wake model: `frozen`, `dynamic` or `quasi-steady`.
+    pub wake: String,
+    /// Induction model: `uniform` or `annular`.
+    pub induction: String,
+    /// Scale on the free-decay perturbation amplitudes [-].
+    pub amplitude_scale: f64,
+    /// Simulated duration [s].
+    pub duration_s: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Study {
+    blade: Vec<String>,
+    winds: Vec<f64>,
+    #[serde(default = "default_wake")]
+    wake: Vec<String>,
+    #[serde(default = "default_induction")]
+    induction: Vec<String>,
+    #[serde(default = "default_scale")]
+    amplitude_scale: Vec<f64>,
+    #[serde(default = "default_duration")]
+    duration_s: f64,
+}
+
+// The defaults of a study are the reference study's experiment (`analyze`'s defaults).
+fn default_wake() -> Vec<String> {
+    vec!["dynamic".into()]
+}
+fn default_induction() -> Vec<String> {
+    vec!["uniform".into()]
+}
+fn default_scale() -> Vec<f64> {
+    vec![1.0]
+}
+fn default_duration() -> f64 {
+    40.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CaseFile {
+    study: Vec<Study>,
+}
+
+/// Parse and expand a case list. `file` names it in errors (which carry the
+/// TOML line and column).
+pub fn parse_cases(text: &str, file: &str) -> Result<Vec<Case>> {
+    let parsed: CaseFile = toml::from_str(text).map_err(|e| {
+        let (line, col) = e
+            .span()
+            .map(|s| {
+                let before = &text[..s.start.min(text.len())];
+                (
+                    before.matches('\n').count() + 1,
+                    before.rsplit('\n').next().map_or(0, str::len) + 1,
+                )
+            })
+            .unwrap_or((1, 1));
+        anyhow::anyhow!("{file}:{line}:{col}: {}", e.message())
+    })?;
+    let mut cases = Vec::new();
+    for (si, s) in parsed.study.iter().enumerate() {
+        let ctx = |field: &str, rule: &str| {
+            anyhow::anyhow!("{file}: study {}: field `{field}`: {rule}", si + 1)
+        };
+        if s.blade.is_empty() || s.winds.is_empty() || s.wake.is_empty() || s.induction.is_empty() {
+            return Err(ctx("blade/winds/wake/induction", "lists must not be empty"));
+        }
+        if let Some(w) = s.winds.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
+            return Err(ctx(
+                "winds",
+                &format!("wind speed {w} must be finite and >= 0"),
+            ));
+        }
+        if let Some(w) = s
+            .wake
+            .iter()
+            .find(|w| !["frozen", "dynamic", "quasi-steady"].contains(&w.as_str()))
+        {
+            return Err(ctx(
+                "wake",
+                &format!("`{w}` is not frozen, dynamic or quasi-steady"),
+            ));
+        }
+        if let Some(w) = s
+            .induction
+            .iter()
+            .find(|w| !["uniform", "annular"].contains(&w.as_str()))
+        {
+            return Err(ctx(
+                "induction",
+                &format!("`{w}` is not uniform or annular"),
+            ));
+        }
+        if let Some(a) = s
+            .amplitude_scale
+            .iter()
+            .find(|a| !(a.is_finite() && **a > 0.0))
+        {
+            return Err(ctx(
+                "amplitude_scale",
+                &format!("{a} must be finite and > 0"),
+            ));
+        }
+        if !(s.duration_s.is_finite() && s.duration_s > 0.0) {
+            return Err(ctx(
+                "duration_s",
+                &format!("{} must be finite and > 0", s.duration_s),
+            ));
+        }
+        for blade in &s.blade {
+            for wake in &s.wake {
+                for induction in &s.induction {
+                    for &amplitude_scale in &s.amplitude_scale {
+                        for &wind_speed_m_s in &s.winds {
+                            cases.push(Case {
+                                index: cases.len(),
+                                blade: blade.clone(),
+                                wind_speed_m_s,
+                                wake: wake.clone(),
+                                induction: induction.clone(),
+                                amplitude_scale,
+                                duration_s: s.duration_s,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(cases)
+}
+
+/// A shard `K/N` (1-based K).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, 1..=count.
+    pub k: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = anyhow::Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let (k, n) = s
+            .split_once('/')
+            .with_context(|| format!("shard `{s}` must be K/N, e.g. 3/16"))?;
+        let k: usize = k
+            .trim()
+            .parse()
+            .with_context(|| format!("shard `{s}`: K is not a whole number"))?;
+        let count: usize = n
+            .trim()
+            .parse()
+            .with_context(|| format!("shard `{s}`: N is not a whole number"))?;
+        if count == 0 || k == 0 || k > count {
+            bail!("shard `{s}`: need 1 <= K <= N");
+        }
+        Ok(Shard { k, count })
+    }
+}
+
+/// The cases of one shard, in list order.
+pub fn shard_cases(cases: &[Case], shard: Shard) -> Vec<Case> {
+    cases
+        .iter()
+        .filter(|c| c.index % shard.count == shard.k - 1)
+        .cloned()
+        .collect()
+}
+
+/// One case's result file: the case and what the runner produced.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CaseResult<T> {
+    /// Number of cases in the whole list (to check completeness on merge).
+    pub n_cases: usize,
+    /// The case.
+    pub case: Case,
+    /// The runner's result.
+    pub result: T,
+}
+
+/// The file name of a case's result.
+pub fn case_file_name(case: &Case) -> String {
+    format!("case-{:06}.json", case.index)
+}
+
+/// Run a shard: `run` for each of its cases, each result written atomically
+/// to `out/case-NNNNNN.json`. Returns the written paths.
+pub fn run_shard<T: Serialize>(
+    cases: &[Case],
+    shard: Shard,
+    out: &Path,
+    mut run: impl FnMut(&Case) -> Result<T>,
+) -> Result<Vec<PathBuf>> {
+    fs::create_dir_all(out).with_context(|| out.display().to_string())?;
+    let mut written = Vec::new();
+    for case in shard_cases(cases, shard) {
+        let result = run(&case).with_context(|| format!("case {}", case.index))?;
+        let path = out.join(case_file_name(&case));
+        let text = serde_json::to_string_pretty(&CaseResult {
+            n_cases: cases.len(),
+            case,
+            result,
+        })?;
+        let tmp = path.with_extension("json.tmp");
+        fs::write(&tmp, text).with_context(|| tmp.display().to_string())?;
+        fs::rename(&tmp, &path).with_context(|| path.display().to_string())?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+/// Read every `case-*.json` under the given directories and return them in
+/// case order, checking that together they are exactly one complete list.
+pub fn merge<T: for<'de> Deserialize<'de>>(dirs: &[PathBuf]) -> Result<Vec<CaseResult<T>>> {
+    let mut by_index: BTreeMap<usize, (PathBuf, CaseResult<T>)> = BTreeMap::new();
+    let mut n_cases = None;
+    for dir in dirs {
+        let entries = fs::read_dir(dir).with_context(|| dir.display().to_string())?;
+        let mut paths: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.file_name()
+                    .and_then(|n| n.to_str())
+                    .is_some_and(|n| n.starts_with("case-") && n.ends_with(".json"))
+            })
+            .collect();
+        paths.sort();
+        for p in paths {
+            let text = fs::read_to_string(&p).with_context(|| p.display().to_string())?;
+            let r: CaseResult<T> = serde_json::from_str(&text)
+                .map_err(|e| anyhow::anyhow!("{}:{}:{}: {e}", p.display(), e.line(), e.column()))?;
+            match n_cases {
+                None => n_cases = Some(r.n_cases),
+                Some(n) if n != r.n_cases => {
+                    bail!(
+                        "{}: from a list of {} cases, others from a list of {n}",
+                        p.display(),
+                        r.n_cases
+                    )
+                }
+                _ => {}
+            }
+            if let Some((other, _)) = by_index.get(&r.case.index) {
+                bail!(
+                    "case {} appears twice: {} and {}",
+                    r.case.index,
+                    other.display(),
+                    p.display()
+                );
+            }
+            by_index.insert(r.case.index, (p, r));
+        }
+    }
+    let n = n_cases.context("no case-*.json files found")?;
+    let missing: Vec<usize> = (0..n).filter(|i| !by_index.contains_key(i)).collect();
+    if !missing.is_empty() {
+        bail!(
+            "{} of {n} cases missing (first: {:?})",
+            missing.len(),
+            &missing[..missing.len().min(10)]
+        );
+    }
+    Ok(by_index.into_values().map(|(_, r)| r).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CASES: &str = r#"
+[[study]]
+blade = ["nm80"]
+winds = [7.0, 10.0, 13.0, 16.0, 19.0]
+wake = ["frozen", "dynamic"]
+induction = ["uniform", "annular"]
+
+[[study]]
+blade = ["nrel5mw"]
+winds = [8.0]
+duration_s = 20.0
+"#;
+
+    #[test]
+    fn expansion_order_and_defaults() {
+        let c = parse_cases(CASES, "CASES.toml").unwrap();
+        assert_eq!(c.len(), 5 * 2 * 2 + 1);
+        assert_eq!(
+            (
+                c[0].wake.as_str(),
+                c[0].induction.as_str(),
+                c[0].wind_speed_m_s
+            ),
+            ("frozen", "uniform", 7.0)
+        );
+        assert_eq!(c[4].wind_speed_m_s, 19.0);
+        assert_eq!(c[5].induction, "annular");
+        let last = c.last().unwrap();
+        assert_eq!(
+            (last.blade.as_str(), last.wake.as_str(), last.duration_s),
+            ("nrel5mw", "dynamic", 20.0)
+        );
+        assert!(c.iter().enumerate().all(|(i, c)| c.index == i));
+    }
+
+    #[test]
+    fn shards_are_disjoint_and_merge_equals_one_run() {
+        let cases = parse_cases(CASES, "CASES.toml").unwrap();
+        // A deterministic stand-in runner: the merge logic is what is tested here.
+        let run = |c: &Case| Ok(c.wind_speed_m_s * 10.0 + c.index as f64);
+        let dir = tempfile::tempdir().unwrap();
+        let one = dir.path().join("one");
+        run_shard(&cases, Shard { k: 1, count: 1 }, &one, run).unwrap();
+        let n = 4;
+        let shard_dirs: Vec<PathBuf> = (1..=n).map(|k| dir.path().join(format!("s{k}"))).collect();
+        let mut total = 0;
+        for (k, d) in shard_dirs.iter().enumerate() {
+            total += run_shard(&cases, Shard { k: k + 1, count: n }, d, run)
+                .unwrap()
+                .len();
+        }
+        assert_eq!(total, cases.len());
+        let merged: Vec<CaseResult<f64>> = merge(&shard_dirs).unwrap();
+        let single: Vec<CaseResult<f64>> = merge(&[one]).unwrap();
+        assert_eq!(merged, single);
+        // Missing and duplicated shards are refused.
+        let e = merge::<f64>(&shard_dirs[..3]).unwrap_err().to_string();
+        assert!(e.contains("missing"), "{e}");
+        let dup = vec![shard_dirs[0].clone(), shard_dirs[0].clone()];
+        let e = merge::<f64>(&dup).unwrap_err().to_string();
+        assert!(e.contains("twice"), "{e}");
+    }
+
+    #[test]
+    fn bad_case_files_and_shards_are_clear_errors() {
+        let e = parse_cases(
+            "[[study]]\nblade = [\"nm80\"]\nwinds = [7.0]\nwake = [\"fast\"]\n",
+            "c.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("c.toml") && e.contains("wake"), "{e}");
+        let e = parse_cases("[[study]]\nblade = [\"nm80\"]\nwinds = 7.0\n", "c.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("c.toml:3:"), "{e}");
+        let e = parse_cases(
+            "[[study]]\nblade = [\"nm80\"]\nwinds = [7.0]\nspeed = 3\n",
+            "c.toml",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("c.toml:4"), "{e}");
+        for bad in ["0/3", "4/3", "x/3", "3"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+        assert_eq!("2/3".parse::<Shard>().unwrap(), Shard { k: 2, count: 3 });
+    }
+}
