@@ -217,16 +217,20 @@ impl Ctx<'_> {
                 ap: 0.0,
             };
         }
-        let a = if k <= 2.0 / 3.0 {
-            k / (1.0 + k)
+        // a and 1 − a, the latter computed without cancellation (at φ → 0, k → ∞
+        // and a → 1: 1 − a from a rounded a could change sign and fake a root)
+        let (a, one_minus_a) = if k <= 2.0 / 3.0 {
+            (k / (1.0 + k), 1.0 / (1.0 + k))
         } else {
             let g1 = 2.0 * f * k - (10.0 / 9.0 - f);
             let g2 = (2.0 * f * k - f * (4.0 / 3.0 - f)).max(0.0);
             let g3 = 2.0 * f * k - (25.0 / 9.0 - 2.0 * f);
             if g3.abs() < 1e-6 {
-                1.0 - 1.0 / (2.0 * g2.sqrt())
+                let x = 1.0 / (2.0 * g2.sqrt());
+                (1.0 - x, x)
             } else {
-                (g1 - g2.sqrt()) / g3
+                // g3 − g1 = F − 15/9
+                ((g1 - g2.sqrt()) / g3, (g2.sqrt() + f - 15.0 / 9.0) / g3)
             }
         };
         if self.vx < 0.0 {
@@ -237,10 +241,10 @@ impl Ctx<'_> {
         } else {
             kp / (1.0 - kp)
         };
-        let one_minus_a = if (1.0 - a).abs() < 1e-12 {
-            1e-12
+        let one_minus_a = if one_minus_a.abs() < 1e-300 {
+            1e-300
         } else {
-            1.0 - a
+            one_minus_a
         };
         let residual = sphi / one_minus_a - self.vx / self.vy * cphi * (1.0 - kp);
         Eval { residual, a, ap }

@@ -1,0 +1,346 @@
+//! Polar readers, validation errors, interpolation, Viterna extension and blending.
+
+use std::f64::consts::PI;
+
+use rotorsid_aero::{
+    Error, Interpolation, Polar, RotorBuilder, RotorSpec, SectionAirfoil, SectionSpec,
+    ViternaParams, blend, builtin, viterna_extend,
+};
+
+const NAMES: [&str; 8] = [
+    "Cylinder1",
+    "Cylinder2",
+    "DU40_A17",
+    "DU35_A17",
+    "DU30_A17",
+    "DU25_A17",
+    "DU21_A17",
+    "NACA64_A17",
+];
+
+fn repo_file(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
+}
+
+#[test]
+fn aerodyn_dat_and_csv_readers_give_identical_nrel_tables() {
+    // two independent readers of the same numbers (the CSVs were written from the .dat files)
+    for name in NAMES {
+        let dat =
+            Polar::read_file(&repo_file(&format!("data/nrel5mw/Airfoils/{name}.dat"))).unwrap();
+        let csv = Polar::read_file(&repo_file(&format!("data/nrel5mw/polars/{name}.csv"))).unwrap();
+        assert_eq!(dat.alpha(), csv.alpha(), "{name}: alpha");
+        assert_eq!(dat.cl(), csv.cl(), "{name}: cl");
+        assert_eq!(dat.cd(), csv.cd(), "{name}: cd");
+        assert_eq!(dat.cm(), csv.cm(), "{name}: cm");
+        assert!(dat.covers_full_circle(1e-9), "{name} covers ±180°");
+    }
+    // the files really have CRLF line ends, and a table count we can check
+    let raw = std::fs::read_to_string(repo_file("data/nrel5mw/Airfoils/DU21_A17.dat")).unwrap();
+    assert!(raw.contains("\r\n"), "the original keeps CRLF");
+    let du21 = Polar::from_aerodyn_str(&raw, "DU21_A17.dat").unwrap();
+    assert_eq!(du21.alpha().len(), 142);
+    let p = builtin::nrel5mw_polars().unwrap();
+    assert_eq!(p[6].cl(), du21.cl());
+}
+
+#[test]
+fn csv_reader_accepts_crlf_comments_and_any_column_order() {
+    let text = "# a comment\r\ncm,alpha_deg,cd,cl\r\n0.0,-180,0.1,0\r\n\r\n-0.1,0,0.01,0.5\r\n0,180,0.1,0\r\n";
+    let p = Polar::from_csv_str(text, "t.csv").unwrap();
+    assert_eq!(p.alpha().len(), 3);
+    assert_eq!(p.cl()[1], 0.5);
+    assert_eq!(p.cm()[1], -0.1);
+    assert!((p.alpha()[2] - PI).abs() < 1e-15);
+}
+
+fn expect_err(r: Result<Polar, Error>) -> Error {
+    match r {
+        Ok(_) => panic!("expected an error"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn malformed_polar_files_give_every_error_kind_with_file_and_line() {
+    // not increasing: line 4 repeats 0 deg
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-10,0,0,0\n0,0,0,0\n0,1,0,0\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::NotIncreasing { line: 4, ref source_name, .. } if source_name == "f.csv"),
+        "{e}"
+    );
+    assert!(e.to_string().starts_with("f.csv:4:"), "{e}");
+    // non-finite
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n0,NaN,0,0\n1,0,0,0\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::NonFinite { line: 2, ref column, .. } if column == "cl"),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n0,0,inf,0\n1,0,0,0\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::NonFinite { line: 2, ref column, .. } if column == "cd"),
+        "{e}"
+    );
+    // missing column in the header and in a row
+    let e = expect_err(Polar::from_csv_str("alpha_deg,cl,cd\n0,0,0\n", "f.csv"));
+    assert!(
+        matches!(e, Error::MissingColumn { line: 1, ref column, .. } if column == "cm"),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n0,0,0,0\n1,0,0\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::MissingColumn { line: 3, ref column, .. } if column == "cm"),
+        "{e}"
+    );
+    // unparsable text
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n0,0,0,0\n1,x1,0,0\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::Parse { line: 3, ref text, .. } if text == "x1"),
+        "{e}"
+    );
+    // too few rows, empty file
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n0,0,0,0\n",
+        "f.csv",
+    ));
+    assert!(matches!(e, Error::TooFewRows { n_rows: 1, .. }), "{e}");
+    let e = expect_err(Polar::from_csv_str("", "f.csv"));
+    assert!(matches!(e, Error::MissingColumn { .. }), "{e}");
+    // AeroDyn: no NumAlf, bad NumAlf, truncated table, short row
+    let e = expect_err(Polar::from_aerodyn_str("! header\r\n 0.75 Re\r\n", "f.dat"));
+    assert!(
+        matches!(e, Error::MissingKey { ref key, .. } if key == "NumAlf"),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_aerodyn_str(
+        "! h\r\n  x3  NumAlf ! n\r\n",
+        "f.dat",
+    ));
+    assert!(
+        matches!(e, Error::Parse { line: 2, ref field, .. } if field == "NumAlf"),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_aerodyn_str(
+        "! h\r\n 3 NumAlf\r\n! a cl cd cm\r\n -180 0 0.5 0\r\n 0 0 0.5 0\r\n",
+        "f.dat",
+    ));
+    assert!(
+        matches!(
+            e,
+            Error::Truncated {
+                expected: 3,
+                found: 2,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_aerodyn_str(
+        "! h\r\n 2 NumAlf\r\n -180 0 0.5\r\n 180 0 0.5 0\r\n",
+        "f.dat",
+    ));
+    assert!(
+        matches!(e, Error::MissingColumn { line: 3, ref column, .. } if column == "cm"),
+        "{e}"
+    );
+    let e = expect_err(Polar::from_aerodyn_str(
+        "! h\r\n 2 NumAlf\r\n 10 0 0.5 0\r\n 5 0 0.5 0\r\n",
+        "f.dat",
+    ));
+    assert!(matches!(e, Error::NotIncreasing { line: 4, .. }), "{e}");
+    // missing file
+    let e = expect_err(Polar::read_file(std::path::Path::new("/nonexistent/x.csv")));
+    assert!(matches!(e, Error::Io { .. }), "{e}");
+    // a table that does not cover the needed range is refused by the rotor builder
+    let short = Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-10,-0.8,0.01,0\n15,1.4,0.02,-0.05\n",
+        "s.csv",
+    )
+    .unwrap();
+    let r = RotorBuilder::new(spec(), Interpolation::Linear)
+        .airfoil(short.clone())
+        .section(section(5.0, SectionAirfoil::Index(0)))
+        .build();
+    assert!(matches!(r, Err(Error::RangeNotCovered { .. })), "{r:?}");
+    // ... and Viterna cannot start beyond 90°
+    let wide = Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-10,-0.8,0.01,0\n95,0.1,1.2,-0.3\n",
+        "w.csv",
+    )
+    .unwrap();
+    let r = viterna_extend(&wide, &viterna());
+    assert!(matches!(r, Err(Error::CannotExtend { .. })), "{r:?}");
+}
+
+fn spec() -> RotorSpec {
+    RotorSpec {
+        n_blades: 3,
+        hub_radius: 1.0,
+        tip_radius: 10.0,
+        cone: 0.0,
+        tilt: 0.0,
+        air_density: 1.225,
+        hub_height: None,
+    }
+}
+
+fn section(radius: f64, airfoil: SectionAirfoil) -> SectionSpec {
+    SectionSpec {
+        radius,
+        chord: 1.0,
+        twist: 0.0,
+        airfoil,
+        aero_centre: 0.25,
+        load_point: 0.25,
+    }
+}
+
+fn viterna() -> ViternaParams {
+    ViternaParams {
+        cd_max: 1.11 + 0.018 * 10.0,
+        cl_reverse_factor: 0.7,
+        step: 2f64.to_radians(),
+        coverage_tolerance: 1e-9,
+    }
+}
+
+#[test]
+fn linear_interpolation_is_exact_at_nodes_and_midpoints() {
+    let p = builtin::nrel5mw_polars().unwrap().remove(7);
+    for k in 0..p.alpha().len() - 1 {
+        let c = p.eval(p.alpha()[k], Interpolation::Linear);
+        assert_eq!(c.cl, p.cl()[k]);
+        let mid = 0.5 * (p.alpha()[k] + p.alpha()[k + 1]);
+        let c = p.eval(mid, Interpolation::Linear);
+        assert!((c.cd - 0.5 * (p.cd()[k] + p.cd()[k + 1])).abs() < 1e-12);
+    }
+    // wrapping: α + 2π is α (up to the rounding of α + 2π − 2π)
+    let a = 0.1;
+    let (c0, c1) = (
+        p.eval(a, Interpolation::Linear),
+        p.eval(a + 2.0 * PI, Interpolation::Linear),
+    );
+    assert!((c0.cl - c1.cl).abs() < 1e-12 && (c0.cd - c1.cd).abs() < 1e-12);
+}
+
+#[test]
+fn smooth_interpolation_hits_nodes_is_c1_and_does_not_overshoot() {
+    let p = builtin::nrel5mw_polars().unwrap().remove(7);
+    let n = p.alpha().len();
+    for k in 1..n - 1 {
+        let x = p.alpha()[k];
+        let c = p.eval(x, Interpolation::Smooth);
+        assert!((c.cl - p.cl()[k]).abs() < 1e-12, "node {k}");
+        // C1: one-sided difference quotients agree to O(h) (h = 1e-7 rad)
+        let h = 1e-7;
+        let left = (c.cl - p.eval(x - h, Interpolation::Smooth).cl) / h;
+        let right = (p.eval(x + h, Interpolation::Smooth).cl - c.cl) / h;
+        assert!(
+            (left - right).abs() < 1e-4 * (1.0 + left.abs()),
+            "slope jump at node {k}: {left} vs {right}"
+        );
+        // monotone data stays within the neighbouring values (no overshoot)
+        let (y0, y1) = (p.cl()[k], p.cl()[k + 1]);
+        for j in 1..10 {
+            let xx = x + (p.alpha()[k + 1] - x) * j as f64 / 10.0;
+            let y = p.eval(xx, Interpolation::Smooth).cl;
+            assert!(
+                y >= y0.min(y1) - 1e-12 && y <= y0.max(y1) + 1e-12,
+                "overshoot in interval {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn viterna_extension_is_continuous_and_has_flat_plate_values_at_90_degrees() {
+    let short = Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-12,-0.7,0.02,0.01\n0,0.4,0.008,-0.08\n14,1.3,0.03,-0.06\n",
+        "s.csv",
+    )
+    .unwrap();
+    let p = viterna_extend(&short, &viterna()).unwrap();
+    assert!(p.covers_full_circle(1e-9));
+    let cdmax = viterna().cd_max;
+    let c90 = p.eval(90f64.to_radians(), Interpolation::Linear);
+    // cl(90°) = (cd_max/2) sin 180° + A2 cos²90°/sin 90° = 0, cd(90°) = cd_max + B2 cos 90° = cd_max
+    assert!(c90.cl.abs() < 1e-9, "cl(90) = {}", c90.cl);
+    assert!((c90.cd - cdmax).abs() < 1e-9, "cd(90) = {}", c90.cd);
+    let cm90 = p.eval(-90f64.to_radians(), Interpolation::Linear);
+    assert!((cm90.cd - cdmax).abs() < 1e-9);
+    // continuous at the stall points: the first generated row beyond 14° is close to the table end
+    let k = p
+        .alpha()
+        .iter()
+        .position(|&a| a > 14f64.to_radians() + 1e-9)
+        .unwrap();
+    assert!((p.cl()[k] - 1.3).abs() < 0.1 && (p.cd()[k] - 0.03).abs() < 0.1);
+    assert!((p.eval(PI - 1e-9, Interpolation::Linear).cl).abs() < 1e-6);
+    // the table part is unchanged
+    let c = p.eval(0.0, Interpolation::Linear);
+    assert_eq!((c.cl, c.cd, c.cm), (0.4, 0.008, -0.08));
+    // a covered table is returned as it is
+    let full = builtin::nrel5mw_polars().unwrap().remove(3);
+    assert_eq!(viterna_extend(&full, &viterna()).unwrap(), full);
+}
+
+#[test]
+fn thickness_interpolation_blends_the_bracketing_airfoils() {
+    let a = Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-180,0,0.1,0\n0,0.4,0.01,-0.1\n180,0,0.1,0\n",
+        "a",
+    )
+    .unwrap()
+    .with_thickness(0.2);
+    let b = Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm\n-180,0,0.2,0\n10,1.0,0.03,-0.05\n180,0,0.2,0\n",
+        "b",
+    )
+    .unwrap()
+    .with_thickness(0.3);
+    let model = RotorBuilder::new(spec(), Interpolation::Linear)
+        .airfoil(a.clone())
+        .airfoil(b.clone())
+        .section(section(2.0, SectionAirfoil::Thickness(0.1)))
+        .section(section(3.0, SectionAirfoil::Thickness(0.225)))
+        .section(section(4.0, SectionAirfoil::Thickness(0.4)))
+        .build()
+        .unwrap();
+    assert_eq!(model.sections()[0].polar, 0, "clamped to the thinnest");
+    assert_eq!(model.sections()[2].polar, 1, "clamped to the thickest");
+    let mid = model.section_polar(1);
+    assert!((mid.thickness().unwrap() - 0.225).abs() < 1e-12);
+    for x in [-2.0, 0.0, 0.1, 0.17, 1.0] {
+        let (ca, cb, cm) = (
+            a.eval(x, Interpolation::Linear),
+            b.eval(x, Interpolation::Linear),
+            mid.eval(x, Interpolation::Linear),
+        );
+        assert!(
+            (cm.cl - (0.75 * ca.cl + 0.25 * cb.cl)).abs() < 1e-12,
+            "alpha {x}"
+        );
+    }
+    let half = blend(&a, &b, 0.0);
+    assert_eq!(
+        half.eval(0.05, Interpolation::Linear),
+        a.eval(0.05, Interpolation::Linear)
+    );
+}
