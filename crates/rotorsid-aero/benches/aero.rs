@@ -1,2 +1,84 @@
-//! placeholder
-fn main() {}
+//! Benchmarks: steady uniform and annular BEM solves and one allocation-free
+//! section-loads evaluation, on a 20-section NREL 5-MW rotor.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use rotorsid_aero::builtin::{nrel5mw, nrel5mw_polars, nrel5mw_spec};
+use rotorsid_aero::{
+    AxialInduction, BladeInput, Data, InductionModel, Interpolation, LoadFrame, LoadParams, Model,
+    OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams, bem_solve, blade_loads,
+};
+
+/// The NREL 5-MW blade resampled to 20 sections (linear in radius between the
+/// 19 AeroDyn nodes; airfoil of the nearest node).
+fn rotor20() -> Model {
+    let base = nrel5mw(Interpolation::Linear).unwrap();
+    let s = base.sections();
+    let mut b = RotorBuilder::new(nrel5mw_spec(), Interpolation::Linear);
+    for p in nrel5mw_polars().unwrap() {
+        b = b.airfoil(p);
+    }
+    let (r0, r1) = (s[0].radius, s[s.len() - 1].radius);
+    for i in 0..20 {
+        let r = r0 + (r1 - r0) * i as f64 / 19.0;
+        let k = s.partition_point(|x| x.radius <= r).clamp(1, s.len() - 1);
+        let t = (r - s[k - 1].radius) / (s[k].radius - s[k - 1].radius);
+        let near = if t < 0.5 { k - 1 } else { k };
+        b = b.section(SectionSpec {
+            radius: r,
+            chord: s[k - 1].chord + t * (s[k].chord - s[k - 1].chord),
+            twist: s[k - 1].twist + t * (s[k].twist - s[k - 1].twist),
+            airfoil: SectionAirfoil::Index(s[near].polar),
+            aero_centre: 0.25,
+            load_point: 0.25,
+        });
+    }
+    b.build().unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let model = rotor20();
+    let mut data = Data::new(&model);
+    let op = OperatingPoint::axial(8.0, 7.55 * 8.0 / 63.0, 0.0);
+    let uniform = SolveParams::tight(InductionModel::Uniform, true, true);
+    let annular = SolveParams::tight(InductionModel::Annular, true, true);
+    c.bench_function("aero/bem_uniform/n_sections=20", |b| {
+        b.iter(|| bem_solve(&model, &mut data, black_box(&op), &uniform).unwrap())
+    });
+    c.bench_function("aero/bem_annular/n_sections=20", |b| {
+        b.iter(|| bem_solve(&model, &mut data, black_box(&op), &annular).unwrap())
+    });
+    bem_solve(&model, &mut data, &op, &annular).unwrap();
+    let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
+    let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
+    let mut input = BladeInput::new(&model, 0.3);
+    for (i, v) in input.velocity.iter_mut().enumerate() {
+        *v = [0.0, 0.01 * i as f64, 0.05];
+    }
+    let params = LoadParams {
+        tip_loss: true,
+        hub_loss: true,
+        frame: LoadFrame::Chord,
+    };
+    c.bench_function("aero/section_loads/n_sections=20", |b| {
+        b.iter(|| {
+            blade_loads(
+                &model,
+                &mut data,
+                black_box(&op),
+                &input,
+                AxialInduction::PerSection(&a),
+                &ap,
+                &params,
+            )
+        })
+    });
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench
+}
+criterion_main!(benches);

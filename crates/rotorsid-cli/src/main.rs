@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_bem;
 mod cmd_info;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
@@ -22,12 +23,15 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
+    Bem(cmd_bem::BemArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Bem(args) => cmd_bem::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

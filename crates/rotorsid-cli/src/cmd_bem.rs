@@ -1,0 +1,377 @@
+//! `rotorsid bem`: steady BEM of a rigid rotor (built-in NREL 5-MW or NM80, or a rotor TOML file).
+//!
+//! Rotor file format (TOML; polar paths relative to the file; `.dat` = AeroDyn v15,
+//! anything else = CSV `alpha_deg,cl,cd,cm`):
+//!
+//! ```toml
+//! n_blades = 3
+//! hub_radius_m = 1.5
+//! tip_radius_m = 63.0
+//! air_density_kg_m3 = 1.225
+//! cone_deg = 0.0            # optional, 0 if absent
+//! tilt_deg = 0.0            # optional, 0 if absent
+//! interpolation = "linear"  # or "smooth"
+//! [[airfoil]]
+//! file = "polars/DU40_A17.dat"
+//! thickness = 0.405         # optional t/c, needed for sections given by thickness
+//! [[section]]
+//! r_m = 11.75
+//! chord_m = 4.557
+//! twist_deg = 13.308
+//! airfoil = 1               # 1-based airfoil index, or instead: thickness = 0.40
+//! # aero_centre and load_point (chord fractions) are optional, 0.25 if absent
+//! ```
+
+use std::f64::consts::PI;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use rotorsid_aero::{
+    Data, InductionModel, Interpolation, Model, OperatingPoint, Polar, RotorBuilder, RotorSpec,
+    SectionAirfoil, SectionSpec, SolveParams, bem_solve, builtin,
+};
+use serde::{Deserialize, Serialize};
+
+/// Arguments of `rotorsid bem`.
+#[derive(Debug, clap::Args)]
+pub struct BemArgs {
+    /// `nrel5mw`, `nm80`, or a rotor TOML file (format in `rotorsid bem --help` docs).
+    #[arg(long)]
+    blade: String,
+    /// Hub-height wind speed [m/s].
+    #[arg(long)]
+    wind: f64,
+    /// Rotor speed [rpm].
+    #[arg(long)]
+    rpm: f64,
+    /// Collective pitch, positive towards feather [deg].
+    #[arg(long, allow_hyphen_values = true)]
+    pitch: f64,
+    /// Induction model.
+    #[arg(long, value_enum, default_value_t = Induction::Annular)]
+    induction: Induction,
+    /// Switch Prandtl tip and hub losses off (they are on by default).
+    #[arg(long)]
+    no_losses: bool,
+    /// Write the results as JSON to this file (written atomically).
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+/// Induction model choice on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Induction {
+    /// One axial induction for the rotor (rotor thrust balance), a′ per section.
+    Uniform,
+    /// a and a′ per annulus, Prandtl losses, Ning's guaranteed-convergence solve.
+    Annular,
+}
+
+#[derive(Debug, Serialize)]
+struct SectionOut {
+    r_m: f64,
+    alpha_deg: f64,
+    a: f64,
+    a_prime: f64,
+    cl: f64,
+    cd: f64,
+    normal_force_n_per_m: f64,
+    tangential_force_n_per_m: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct Output {
+    blade: String,
+    induction: String,
+    wind_m_s: f64,
+    rpm: f64,
+    pitch_deg: f64,
+    power_w: f64,
+    thrust_n: f64,
+    torque_nm: f64,
+    cp: f64,
+    ct: f64,
+    axial_induction: f64,
+    sections: Vec<SectionOut>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RotorFile {
+    n_blades: usize,
+    hub_radius_m: f64,
+    tip_radius_m: f64,
+    air_density_kg_m3: f64,
+    cone_deg: Option<f64>,
+    tilt_deg: Option<f64>,
+    interpolation: String,
+    airfoil: Vec<AirfoilEntry>,
+    section: Vec<SectionEntry>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AirfoilEntry {
+    file: PathBuf,
+    thickness: Option<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SectionEntry {
+    r_m: f64,
+    chord_m: f64,
+    twist_deg: f64,
+    airfoil: Option<usize>,
+    thickness: Option<f64>,
+    aero_centre: Option<f64>,
+    load_point: Option<f64>,
+}
+
+fn load_rotor_file(path: &Path) -> anyhow::Result<Model> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let f: RotorFile = toml::from_str(&text).with_context(|| format!("{}", path.display()))?;
+    let interpolation = match f.interpolation.as_str() {
+        "linear" => Interpolation::Linear,
+        "smooth" => Interpolation::Smooth,
+        other => bail!(
+            "{}: interpolation = {other:?}: expected \"linear\" or \"smooth\"",
+            path.display()
+        ),
+    };
+    let spec = RotorSpec {
+        n_blades: f.n_blades,
+        hub_radius: f.hub_radius_m,
+        tip_radius: f.tip_radius_m,
+        cone: f.cone_deg.unwrap_or(0.0).to_radians(),
+        tilt: f.tilt_deg.unwrap_or(0.0).to_radians(),
+        air_density: f.air_density_kg_m3,
+        hub_height: None,
+    };
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut b = RotorBuilder::new(spec, interpolation);
+    for af in &f.airfoil {
+        let mut p = Polar::read_file(&dir.join(&af.file))?;
+        if let Some(t) = af.thickness {
+            p = p.with_thickness(t);
+        }
+        b = b.airfoil(p);
+    }
+    for (i, s) in f.section.iter().enumerate() {
+        let airfoil = match (s.airfoil, s.thickness) {
+            (Some(k), None) if k >= 1 => SectionAirfoil::Index(k - 1),
+            (None, Some(t)) => SectionAirfoil::Thickness(t),
+            _ => bail!(
+                "{}: section {}: give exactly one of `airfoil` (1-based index) or `thickness`",
+                path.display(),
+                i + 1
+            ),
+        };
+        b = b.section(SectionSpec {
+            radius: s.r_m,
+            chord: s.chord_m,
+            twist: s.twist_deg.to_radians(),
+            airfoil,
+            aero_centre: s.aero_centre.unwrap_or(0.25),
+            load_point: s.load_point.unwrap_or(0.25),
+        });
+    }
+    b.build().with_context(|| format!("{}", path.display()))
+}
+
+fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .context("--json needs a file name")?
+        .to_string_lossy();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    {
+        let mut f = std::fs::File::create(&tmp)
+            .with_context(|| format!("{}: cannot create", tmp.display()))?;
+        f.write_all(text.as_bytes())?;
+        f.sync_all()?;
+    }
+    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// Run `rotorsid bem`.
+pub fn run(args: BemArgs) -> anyhow::Result<()> {
+    let model = match args.blade.as_str() {
+        "nrel5mw" => builtin::nrel5mw(Interpolation::Linear)?,
+        "nm80" => builtin::nm80(Interpolation::Linear)?,
+        file => load_rotor_file(Path::new(file))?,
+    };
+    for (what, v) in [
+        ("--wind", args.wind),
+        ("--rpm", args.rpm),
+        ("--pitch", args.pitch),
+    ] {
+        if !v.is_finite() {
+            bail!("{what} {v} is not a finite number");
+        }
+    }
+    let induction = match args.induction {
+        Induction::Uniform => InductionModel::Uniform,
+        Induction::Annular => InductionModel::Annular,
+    };
+    let losses = !args.no_losses;
+    let op = OperatingPoint::axial(args.wind, args.rpm * PI / 30.0, args.pitch.to_radians());
+    let mut data = Data::new(&model);
+    let s = bem_solve(
+        &model,
+        &mut data,
+        &op,
+        &SolveParams::tight(induction, losses, losses),
+    )?;
+    let out = Output {
+        blade: args.blade.clone(),
+        induction: format!("{:?}", args.induction).to_lowercase(),
+        wind_m_s: args.wind,
+        rpm: args.rpm,
+        pitch_deg: args.pitch,
+        power_w: s.power,
+        thrust_n: s.thrust,
+        torque_nm: s.torque,
+        cp: s.cp,
+        ct: s.ct,
+        axial_induction: s.axial_induction,
+        sections: model
+            .sections()
+            .iter()
+            .zip(&data.sections)
+            .map(|(sec, st)| SectionOut {
+                r_m: sec.radius,
+                alpha_deg: st.alpha.to_degrees(),
+                a: st.a,
+                a_prime: st.a_prime,
+                cl: st.cl,
+                cd: st.cd,
+                normal_force_n_per_m: st.force[2],
+                tangential_force_n_per_m: st.force[1],
+            })
+            .collect(),
+    };
+    // one write of the whole report; a closed pipe (`| head`) is not an error
+    use std::fmt::Write as _;
+    let mut text = String::new();
+    writeln!(
+        text,
+        "{} at {} m/s, {} rpm, pitch {} deg, {} induction{}",
+        out.blade,
+        args.wind,
+        args.rpm,
+        args.pitch,
+        out.induction,
+        if losses {
+            ", Prandtl tip and hub losses"
+        } else {
+            ""
+        }
+    )?;
+    writeln!(
+        text,
+        "power {:.4} MW  thrust {:.2} kN  torque {:.2} kN m  C_P {:.4}  C_T {:.4}  a {:.4}",
+        s.power / 1e6,
+        s.thrust / 1e3,
+        s.torque / 1e3,
+        s.cp,
+        s.ct,
+        s.axial_induction
+    )?;
+    writeln!(
+        text,
+        "{:>8} {:>10} {:>7} {:>8} {:>7} {:>7}",
+        "r [m]", "alpha[deg]", "a", "a'", "cl", "cd"
+    )?;
+    for x in &out.sections {
+        writeln!(
+            text,
+            "{:>8.3} {:>10.3} {:>7.4} {:>8.5} {:>7.4} {:>7.4}",
+            x.r_m, x.alpha_deg, x.a, x.a_prime, x.cl, x.cd
+        )?;
+    }
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {}
+        r => r?,
+    }
+    if let Some(path) = &args.json {
+        write_atomically(path, &serde_json::to_string_pretty(&out)?)?;
+        eprintln!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bem_writes_json_for_the_built_in_rotor_and_reads_a_rotor_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("out.json");
+        run(BemArgs {
+            blade: "nrel5mw".into(),
+            wind: 8.0,
+            rpm: 9.156,
+            pitch: 0.0,
+            induction: Induction::Annular,
+            no_losses: false,
+            json: Some(json.clone()),
+        })
+        .unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        let cp = v["cp"].as_f64().unwrap();
+        assert!(cp > 0.45 && cp < 0.51, "{cp}");
+        assert_eq!(v["sections"].as_array().unwrap().len(), 19);
+        // a small rotor file with a CSV polar
+        std::fs::write(
+            dir.path().join("p.csv"),
+            "alpha_deg,cl,cd,cm\n-180,0,0.5,0\n-10,-0.8,0.012,0\n0,0.3,0.008,-0.05\n12,1.4,0.02,-0.05\n180,0,0.5,0\n",
+        )
+        .unwrap();
+        let rotor = dir.path().join("r.toml");
+        std::fs::write(
+            &rotor,
+            "n_blades = 3\nhub_radius_m = 1.0\ntip_radius_m = 10.0\nair_density_kg_m3 = 1.225\ninterpolation = \"linear\"\n\
+             [[airfoil]]\nfile = \"p.csv\"\n\
+             [[section]]\nr_m = 2.0\nchord_m = 1.0\ntwist_deg = 10.0\nairfoil = 1\n\
+             [[section]]\nr_m = 9.0\nchord_m = 0.5\ntwist_deg = 1.0\nairfoil = 1\n",
+        )
+        .unwrap();
+        run(BemArgs {
+            blade: rotor.display().to_string(),
+            wind: 8.0,
+            rpm: 60.0,
+            pitch: 0.0,
+            induction: Induction::Uniform,
+            no_losses: true,
+            json: None,
+        })
+        .unwrap();
+        // a bad file is an error naming it, not a panic
+        std::fs::write(&rotor, "n_blades = 0\n").unwrap();
+        let e = run(BemArgs {
+            blade: rotor.display().to_string(),
+            wind: 8.0,
+            rpm: 60.0,
+            pitch: 0.0,
+            induction: Induction::Annular,
+            no_losses: false,
+            json: None,
+        })
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("r.toml"), "{e:#}");
+    }
+}
