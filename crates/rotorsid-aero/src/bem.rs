@@ -68,7 +68,7 @@ impl SolveParams {
 }
 
 /// Everything computed for one section (per unit span where it is a load).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize)]
 pub struct SectionState {
     /// Axial induction factor a used [-].
     pub a: f64,
@@ -99,8 +99,9 @@ pub struct SectionState {
     pub force: [f64; 3],
     /// Aerodynamic moment per unit span about the load point [N m/m], same frame.
     pub moment: [f64; 3],
-    /// Quasi-steady axial induction implied by this section's current thrust
-    /// (annulus momentum with Buhl and the loss factor) [-].
+    /// Quasi-steady axial induction implied by this section's current thrust,
+    /// taken as the thrust of B blades like this one (annulus momentum with
+    /// Buhl and the loss factor) [-].
     pub a_qs: f64,
     /// Quasi-steady tangential induction implied by this section's current
     /// torque [-].
@@ -124,7 +125,7 @@ impl Data {
 }
 
 /// Rotor totals of a steady solve.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RotorSummary {
     /// Rotor thrust along the shaft x_H [N].
     pub thrust: f64,

@@ -59,8 +59,8 @@
 //!
 //! # External crates
 //! - `thiserror`: the typed [`Error`] enum.
-//! - `serde` (derive): nothing is serialised here yet; kept for the rotor and
-//!   result types a blade file will need.
+//! - `serde` (derive): [`RotorSummary`] and [`SectionState`] serialise, so
+//!   front ends can write results (the CLI's JSON).
 
 pub mod bem;
 pub mod builtin;

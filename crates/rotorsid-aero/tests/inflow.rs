@@ -256,3 +256,43 @@ fn coupled_pitch_step_decays_with_the_linearised_time_constant() {
         "first-order: no overshoot"
     );
 }
+
+#[test]
+fn every_model_and_layout_is_at_rest_at_its_steady_state() {
+    let model = builtin::nm80(Interpolation::Linear).unwrap();
+    let n = model.n_sections();
+    let a_qs: Vec<f64> = (0..n).map(|i| 0.1 + 0.3 * i as f64 / n as f64).collect();
+    for inflow in [
+        DynamicInflowModel::PittPeters,
+        DynamicInflowModel::PittPetersLinearized,
+        DynamicInflowModel::Oye,
+        DynamicInflowModel::OyeTwoTimeConstant {
+            k: 0.6,
+            uniform_radius_fraction: 0.7,
+        },
+    ] {
+        for (layout, q) in [
+            (InflowLayout::Uniform, &a_qs[..1]),
+            (InflowLayout::Annular, &a_qs[..]),
+        ] {
+            let dim = state_dim(&model, &inflow, layout);
+            let mut x = vec![0.0; dim];
+            steady_state(&inflow, q, &mut x);
+            let mut dx = vec![1.0; dim];
+            dynamic_inflow::derivative(&model, &inflow, layout, 9.0, q, &x, &mut dx);
+            assert!(
+                dx.iter().all(|d| d.abs() < 1e-15),
+                "{inflow:?} {layout:?}: {dx:?}"
+            );
+            // off equilibrium the state moves towards a_qs
+            x[0] += 0.01;
+            dynamic_inflow::derivative(&model, &inflow, layout, 9.0, q, &x, &mut dx);
+            assert!(dx[0] < 0.0);
+        }
+    }
+    let bad = DynamicInflowModel::OyeTwoTimeConstant {
+        k: 1.5,
+        uniform_radius_fraction: 0.7,
+    };
+    assert!(dynamic_inflow::validate(&bad).is_err());
+}
