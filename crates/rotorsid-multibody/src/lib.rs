@@ -1,4 +1,13 @@
-//! `rotorsid-multibody`: Automatic equations of motion of hinged rigid-body chains on a prescribed rotating hub.
+//! `rotorsid-multibody`: automatic equations of motion of hinged rigid-body
+//! chains on a prescribed rotating hub.
 //!
-//! Not built yet: see the project's issues. This crate's place in the layers
-//! is fixed in `docs/architecture.md`.
+//! DOCS-PLACEHOLDER
+
+mod data;
+mod dynamics;
+mod model;
+pub mod spatial;
+
+pub use data::{Data, LoadFrame};
+pub use dynamics::*;
+pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};

@@ -1,0 +1,547 @@
+//! The recursive algorithms: kinematics, composite-rigid-body mass matrix,
+//! Hamilton's canonical equations, forward and inverse dynamics, loads,
+//! point Jacobians and energies.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::data::{Data, LoadFrame, Stage};
+use crate::model::Model;
+use crate::spatial::{Force, Inertia, Motion};
+
+fn assert_len(what: &str, got: usize, want: usize) {
+    assert_eq!(got, want, "multibody: {what} has length {got}, expected {want}");
+}
+
+/// Stage 1a: position-level kinematics at `(t, q)`.
+///
+/// Fills body and point positions and orientations, joint axes, world-frame
+/// inertias, composite inertias, the mass matrix `M(q)` (composite-rigid-body
+/// algorithm) and its Cholesky factor, and the hub-induced momentum `b(q, t)`.
+/// Clears the external loads and extra generalized forces.
+pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
+    let n = model.n_dof();
+    assert_len("q", q.len(), n);
+    assert_len("Data (made for another model)", data.n, n);
+    let hub = &model.hub;
+    data.t = t;
+    data.hub_rot = hub.hub_rotation(t);
+    data.root_rot = data.hub_rot * hub.root_in_hub();
+    data.hub_twist = Motion {
+        w: hub.angular_velocity(t),
+        v: Vector3::zeros(),
+    };
+    data.hub_acc = Motion {
+        w: hub.angular_acceleration(t),
+        v: Vector3::zeros(),
+    };
+    data.q.copy_from_slice(q);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let (r_par, p_par) = match body.parent {
+            Some(j) => (data.rot[j], data.pos[j]),
+            None => (data.root_rot, Vector3::zeros()),
+        };
+        let j = &body.joint;
+        let a_w = r_par * j.axis;
+        let p = p_par + r_par * j.position;
+        let r = r_par * axis_rotation(&j.axis, q[i]);
+        let c = p + r * body.com;
+        let ic = r * body.inertia * r.transpose();
+        data.rot[i] = r;
+        data.pos[i] = p;
+        data.axis[i] = Motion {
+            w: a_w,
+            v: p.cross(&a_w),
+        };
+        data.com[i] = c;
+        data.inertia[i] = Inertia::from_body(body.mass, &c, &ic);
+        data.ext[i] = Force::zero();
+        data.gen_force[i] = 0.0;
+    }
+    for (k, pt) in model.points.iter().enumerate() {
+        data.point_pos[k] = match pt.body {
+            Some(i) => data.pos[i] + data.rot[i] * pt.position,
+            None => data.root_rot * pt.position,
+        };
+    }
+    // Composite inertias (children have larger indices than parents).
+    data.composite.copy_from_slice(&data.inertia);
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let ci = data.composite[i];
+            data.composite[p] += ci;
+        }
+    }
+    // Mass matrix (CRBA) and hub momentum b_k = S_k · (I^c_k V_0).
+    for k in 0..n {
+        let f = data.composite[k].mul_motion(&data.axis[k]);
+        data.mass[k * n + k] = data.axis[k].dot(&f);
+        let mut j = model.bodies[k].parent;
+        while let Some(jj) = j {
+            let v = data.axis[jj].dot(&f);
+            data.mass[jj * n + k] = v;
+            data.mass[k * n + jj] = v;
+            j = model.bodies[jj].parent;
+        }
+        let h0 = data.composite[k].mul_motion(&data.hub_twist);
+        data.b[k] = data.axis[k].dot(&h0);
+    }
+    // Entries of bodies on different branches of a tree stay zero (never written).
+    data.chol_ok = cholesky(&data.mass, &mut data.chol, n);
+    data.stage = Stage::Configuration;
+}
+
+/// Rotation by `angle` about the unit `axis` (Rodrigues).
+#[inline]
+fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (x, y, z) = (axis.x, axis.y, axis.z);
+    let t = 1.0 - c;
+    Matrix3::new(
+        t * x * x + c,
+        t * x * y - s * z,
+        t * x * z + s * y,
+        t * x * y + s * z,
+        t * y * y + c,
+        t * y * z - s * x,
+        t * x * z - s * y,
+        t * y * z + s * x,
+        t * z * z + c,
+    )
+}
+
+/// In-place Cholesky `M = L Lᵀ` (lower triangle of `l`, row-major).
+fn cholesky(m: &[f64], l: &mut [f64], n: usize) -> Option<(usize, f64)> {
+    for i in 0..n {
+        for j in 0..=i {
+            let mut s = m[i * n + j];
+            let (ri, rj) = (i * n, j * n);
+            for k in 0..j {
+                s -= l[ri + k] * l[rj + k];
+            }
+            if i == j {
+                if !(s > 0.0) {
+                    return Some((i, s));
+                }
+                l[ri + i] = s.sqrt();
+            } else {
+                l[ri + j] = s / l[rj + j];
+            }
+        }
+    }
+    None
+}
+
+/// Solve `L Lᵀ x = b` in place.
+fn cholesky_solve(l: &[f64], x: &mut [f64], n: usize) {
+    for i in 0..n {
+        let mut s = x[i];
+        for k in 0..i {
+            s -= l[i * n + k] * x[k];
+        }
+        x[i] = s / l[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut s = x[i];
+        for k in i + 1..n {
+            s -= l[k * n + i] * x[k];
+        }
+        x[i] = s / l[i * n + i];
+    }
+}
+
+/// Solve `M x = rhs` with the factor of the last configuration; NaN if it failed.
+fn solve_mass(data: &mut Data, x: &mut [f64]) {
+    if data.chol_ok.is_some() {
+        x.iter_mut().for_each(|v| *v = f64::NAN);
+        return;
+    }
+    cholesky_solve(&data.chol, x, data.n);
+}
+
+/// Stage 1b: velocity-level kinematics from generalized velocities `qdot` [rad/s].
+pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
+    let n = model.n_dof();
+    assert_len("qdot", qdot.len(), n);
+    data.assert_stage(Stage::Configuration);
+    data.qdot.copy_from_slice(qdot);
+    velocities_from_qdot(model, data);
+    // p = M q̇ + b
+    for k in 0..n {
+        let row = &data.mass[k * n..(k + 1) * n];
+        let mut s = data.b[k];
+        for j in 0..n {
+            s += row[j] * qdot[j];
+        }
+        data.p[k] = s;
+    }
+}
+
+/// Stage 1b (Hamiltonian): velocities from generalized momenta `p`
+/// [kg m²/s]: `q̇ = M⁻¹ (p − b)`.
+pub fn update_velocities_from_momenta(model: &Model, data: &mut Data, p: &[f64]) {
+    let n = model.n_dof();
+    assert_len("p", p.len(), n);
+    data.assert_stage(Stage::Configuration);
+    data.p.copy_from_slice(p);
+    let mut qd = std::mem::take(&mut data.qdot);
+    for k in 0..n {
+        qd[k] = p[k] - data.b[k];
+    }
+    solve_mass(data, &mut qd);
+    data.qdot = qd;
+    velocities_from_qdot(model, data);
+}
+
+fn velocities_from_qdot(model: &Model, data: &mut Data) {
+    for (i, body) in model.bodies.iter().enumerate() {
+        let vp = match body.parent {
+            Some(j) => data.vel[j],
+            None => data.hub_twist,
+        };
+        let v = vp.add_scaled(&data.axis[i], data.qdot[i]);
+        data.vel[i] = v;
+        data.mom[i] = data.inertia[i].mul_motion(&v);
+    }
+    for (k, pt) in model.points.iter().enumerate() {
+        let v = match pt.body {
+            Some(i) => data.vel[i],
+            None => data.hub_twist,
+        };
+        data.point_vel[k] = v.point_velocity(&data.point_pos[k]);
+    }
+    data.stage = Stage::Velocity;
+}
+
+/// Stage 1 of the Hamiltonian form: all kinematics at `(t, x)`, `x = [q, p]`.
+pub fn kinematics_hamiltonian(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
+    let n = model.n_dof();
+    assert_len("x = [q, p]", x.len(), 2 * n);
+    update_configuration(model, data, t, &x[..n]);
+    update_velocities_from_momenta(model, data, &x[n..]);
+}
+
+/// Stage 1 of the second-order form: all kinematics at `(t, x)`, `x = [q, q̇]`.
+pub fn kinematics_second_order(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
+    let n = model.n_dof();
+    assert_len("x = [q, q̇]", x.len(), 2 * n);
+    update_configuration(model, data, t, &x[..n]);
+    update_velocities(model, data, &x[n..]);
+}
+
+/// Stage 1 for a configuration and velocity given separately.
+pub fn kinematics(model: &Model, data: &mut Data, t: f64, q: &[f64], qdot: &[f64]) {
+    update_configuration(model, data, t, q);
+    update_velocities(model, data, qdot);
+}
+
+/// Stage 2: add a force [N] and a moment [N m] acting at point `point`,
+/// with components in `frame`. Accumulated as a wrench on the carrying
+/// body; mapped to generalized forces `Q = Jᵀ F` in stage 3. Loads on points
+/// of the hub's root frame do no work on the chain and are ignored.
+pub fn add_point_load(
+    model: &Model,
+    data: &mut Data,
+    point: usize,
+    force: &Vector3<f64>,
+    moment: &Vector3<f64>,
+    frame: LoadFrame,
+) {
+    data.assert_stage(Stage::Configuration);
+    let Some(i) = model.points[point].body else {
+        return;
+    };
+    let r = match frame {
+        LoadFrame::Inertial => Matrix3::identity(),
+        LoadFrame::Hub => data.hub_rot,
+        LoadFrame::Body => data.rot[i],
+    };
+    let f = r * force;
+    let m = r * moment;
+    data.ext[i] += Force::at_point(&data.point_pos[point], &f, &m);
+}
+
+/// Stage 2: add a wrench to body `i` (force [N] at the inertial point `x` [m],
+/// plus a moment [N m], inertial components).
+pub fn add_body_load(
+    data: &mut Data,
+    i: usize,
+    x: &Vector3<f64>,
+    force: &Vector3<f64>,
+    moment: &Vector3<f64>,
+) {
+    data.assert_stage(Stage::Configuration);
+    data.ext[i] += Force::at_point(x, force, moment);
+}
+
+/// Generalized forces `Q = Σ Jᵀ F` [N m] of the loads accumulated so far
+/// (stage 2), written into `out` (the extra generalized forces are not included).
+pub fn generalized_load_forces(model: &Model, data: &mut Data, out: &mut [f64]) {
+    let n = model.n_dof();
+    assert_len("out", out.len(), n);
+    data.sum_b.copy_from_slice(&data.ext);
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let w = data.sum_b[i];
+            data.sum_b[p] += w;
+        }
+        out[i] = data.axis[i].dot(&data.sum_b[i]);
+    }
+}
+
+/// Stage 3 of the Hamiltonian form: `dxdt = [q̇, ṗ]` from the kinematics of
+/// stage 1 and the loads of stage 2,
+/// `ṗ_k = (V_λ(k) × S_k)·H_k + S_k·W_k − c_k (q_k − q0_k) − d_k q̇_k + Q_k`,
+/// where `H_k` is the momentum and `W_k` the gravity plus external wrench of the
+/// subtree of body k, `V_λ(k)` the twist of its parent.
+pub fn hamiltonian_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
+    let n = model.n_dof();
+    assert_len("dxdt", dxdt.len(), 2 * n);
+    data.assert_stage(Stage::Velocity);
+    let g = model.gravity;
+    for i in 0..n {
+        data.sum_a[i] = data.mom[i];
+        let inn = &data.inertia[i];
+        data.sum_b[i] = Force {
+            n: inn.mc.cross(&g),
+            f: g * inn.m,
+        } + data.ext[i];
+    }
+    let (qd, pd) = dxdt.split_at_mut(n);
+    for i in (0..n).rev() {
+        let body = &model.bodies[i];
+        let vp = match body.parent {
+            Some(p) => {
+                let (a, b) = (data.sum_a[i], data.sum_b[i]);
+                data.sum_a[p] += a;
+                data.sum_b[p] += b;
+                data.vel[p]
+            }
+            None => data.hub_twist,
+        };
+        let s = &data.axis[i];
+        let j = &body.joint;
+        let dtdq = vp.cross_motion(s).dot(&data.sum_a[i]);
+        pd[i] = dtdq + s.dot(&data.sum_b[i])
+            - j.stiffness * (data.q[i] - j.neutral)
+            - j.damping * data.qdot[i]
+            + data.gen_force[i];
+        qd[i] = data.qdot[i];
+    }
+}
+
+/// Bias of the recursive Newton–Euler algorithm at the current kinematics
+/// with generalized accelerations `qddot` (zero if `None`): fills
+/// `data.rhs[k] = S_k · Σ_subtree (I A + V ×* I V − W_gravity − W_ext)`.
+fn rnea(model: &Model, data: &mut Data, qddot: Option<&[f64]>) {
+    let n = model.n_dof();
+    let g = model.gravity;
+    for (i, body) in model.bodies.iter().enumerate() {
+        let ap = match body.parent {
+            Some(j) => data.acc[j],
+            None => data.hub_acc,
+        };
+        let s = &data.axis[i];
+        let sdot = data.vel[i].cross_motion(s);
+        let mut a = ap.add_scaled(&sdot, data.qdot[i]);
+        if let Some(qdd) = qddot {
+            a = a.add_scaled(s, qdd[i]);
+        }
+        data.acc[i] = a;
+        let inn = &data.inertia[i];
+        let f = inn.mul_motion(&a) + data.vel[i].cross_force(&data.mom[i]);
+        let w = Force {
+            n: inn.mc.cross(&g),
+            f: g * inn.m,
+        } + data.ext[i];
+        data.sum_a[i] = f - w;
+    }
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let f = data.sum_a[i];
+            data.sum_a[p] += f;
+        }
+        data.rhs[i] = data.axis[i].dot(&data.sum_a[i]);
+    }
+}
+
+/// Stage 3 of the second-order form: `dxdt = [q̇, q̈]` by forward dynamics,
+/// `M q̈ = −K (q − q0) − D q̇ + Q − c(q, q̇, t)` with the bias `c` (hub motion,
+/// velocity products, gravity, external loads) from the recursive
+/// Newton–Euler algorithm.
+pub fn second_order_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
+    let n = model.n_dof();
+    assert_len("dxdt", dxdt.len(), 2 * n);
+    data.assert_stage(Stage::Velocity);
+    rnea(model, data, None);
+    let (qd, qdd) = dxdt.split_at_mut(n);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let j = &body.joint;
+        qdd[i] = -j.stiffness * (data.q[i] - j.neutral) - j.damping * data.qdot[i]
+            + data.gen_force[i]
+            - data.rhs[i];
+        qd[i] = data.qdot[i];
+    }
+    solve_mass(data, qdd);
+}
+
+/// The Hamiltonian state derivative at `(t, x = [q, p])` without external loads.
+pub fn hamiltonian_derivative(model: &Model, data: &mut Data, t: f64, x: &[f64], dxdt: &mut [f64]) {
+    kinematics_hamiltonian(model, data, t, x);
+    hamiltonian_rates(model, data, dxdt);
+}
+
+/// The second-order state derivative at `(t, x = [q, q̇])` without external loads.
+pub fn second_order_derivative(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    x: &[f64],
+    dxdt: &mut [f64],
+) {
+    kinematics_second_order(model, data, t, x);
+    second_order_rates(model, data, dxdt);
+}
+
+/// Inverse dynamics: the extra generalized forces `tau` [N m] that, added
+/// through [`Data::generalized_force_mut`], make the second-order form produce
+/// `qddot` at `(t, q, qdot)`:
+/// `τ = M q̈ + c(q, q̇, t) + K (q − q0) + D q̇` (recursive Newton–Euler).
+/// External loads are not included (the call recomputes the kinematics).
+pub fn inverse_dynamics(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    q: &[f64],
+    qdot: &[f64],
+    qddot: &[f64],
+    tau: &mut [f64],
+) {
+    let n = model.n_dof();
+    assert_len("qddot", qddot.len(), n);
+    assert_len("tau", tau.len(), n);
+    kinematics(model, data, t, q, qdot);
+    rnea(model, data, Some(qddot));
+    for (i, body) in model.bodies.iter().enumerate() {
+        let j = &body.joint;
+        tau[i] = data.rhs[i] + j.stiffness * (q[i] - j.neutral) + j.damping * qdot[i];
+    }
+}
+
+/// Generalized momenta `p = ∂T/∂q̇ = M q̇ + b` [kg m²/s] at `(t, q, q̇)`.
+pub fn momentum(model: &Model, data: &mut Data, t: f64, q: &[f64], qdot: &[f64], p: &mut [f64]) {
+    kinematics(model, data, t, q, qdot);
+    p.copy_from_slice(&data.p);
+}
+
+/// Rate of the generalized momenta along a motion `(q, q̇, q̈)` by the
+/// Newton–Euler route `ṗ_k = d/dt (S_k · H_k) = (V_k × S_k)·H_k + S_k·Σ ḣ_i`,
+/// `ḣ_i = I_i A_i + V_i ×* I_i V_i`: an independent check of the Hamiltonian
+/// `ṗ` (tests) and the map of second-order states to `[q, p]` rates.
+pub fn momentum_rate(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    q: &[f64],
+    qdot: &[f64],
+    qddot: &[f64],
+    pdot: &mut [f64],
+) {
+    let n = model.n_dof();
+    assert_len("qddot", qddot.len(), n);
+    assert_len("pdot", pdot.len(), n);
+    kinematics(model, data, t, q, qdot);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let ap = match body.parent {
+            Some(j) => data.acc[j],
+            None => data.hub_acc,
+        };
+        let s = &data.axis[i];
+        let sdot = data.vel[i].cross_motion(s);
+        let a = ap.add_scaled(&sdot, qdot[i]).add_scaled(s, qddot[i]);
+        data.acc[i] = a;
+        data.sum_a[i] = data.inertia[i].mul_motion(&a) + data.vel[i].cross_force(&data.mom[i]);
+        data.sum_b[i] = data.mom[i];
+    }
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let (a, b) = (data.sum_a[i], data.sum_b[i]);
+            data.sum_a[p] += a;
+            data.sum_b[p] += b;
+        }
+        let s = &data.axis[i];
+        pdot[i] = data.vel[i].cross_motion(s).dot(&data.sum_b[i]) + s.dot(&data.sum_a[i]);
+    }
+}
+
+/// Linear velocity Jacobian `∂v_point/∂q̇` (3×n row-major, inertial
+/// components [m/rad]) and angular velocity Jacobian (3×n [-]) of point
+/// `point` at the current configuration.
+pub fn point_jacobian(
+    model: &Model,
+    data: &Data,
+    point: usize,
+    linear: &mut [f64],
+    angular: &mut [f64],
+) {
+    let n = model.n_dof();
+    assert_len("linear", linear.len(), 3 * n);
+    assert_len("angular", angular.len(), 3 * n);
+    data.assert_stage(Stage::Configuration);
+    linear.iter_mut().for_each(|v| *v = 0.0);
+    angular.iter_mut().for_each(|v| *v = 0.0);
+    let x = data.point_pos[point];
+    let mut cur = model.points[point].body;
+    while let Some(k) = cur {
+        let s = &data.axis[k];
+        let dv = s.point_velocity(&x);
+        for r in 0..3 {
+            linear[r * n + k] = dv[r];
+            angular[r * n + k] = s.w[r];
+        }
+        cur = model.bodies[k].parent;
+    }
+}
+
+/// Kinetic energy `T = ½ Σ Vᵢ · Iᵢ Vᵢ` in the inertial frame [J] (after velocity kinematics).
+pub fn kinetic_energy(data: &Data) -> f64 {
+    data.assert_stage(Stage::Velocity);
+    0.5 * data
+        .vel
+        .iter()
+        .zip(&data.mom)
+        .map(|(v, h)| v.dot(h))
+        .sum::<f64>()
+}
+
+/// Potential energy of the springs, `½ Σ c (q − q0)²` [J].
+pub fn spring_energy(model: &Model, data: &Data) -> f64 {
+    model
+        .bodies
+        .iter()
+        .zip(&data.q)
+        .map(|(b, q)| 0.5 * b.joint.stiffness * (q - b.joint.neutral).powi(2))
+        .sum()
+}
+
+/// Gravitational potential energy `−Σ m g · c` [J] (zero at the hub centre).
+pub fn gravity_energy(model: &Model, data: &Data) -> f64 {
+    data.assert_stage(Stage::Configuration);
+    -data
+        .inertia
+        .iter()
+        .map(|i| i.mc.dot(&model.gravity))
+        .sum::<f64>()
+}
+
+/// Potential energy (springs + gravity) [J].
+pub fn potential_energy(model: &Model, data: &Data) -> f64 {
+    spring_energy(model, data) + gravity_energy(model, data)
+}
+
+/// The Jacobi integral (the Hamiltonian `pᵀ q̇ − T + V`) [J], conserved for a
+/// constant-speed hub without yaw rate, dampers, external loads and with
+/// gravity zero or along the shaft.
+pub fn jacobi_integral(model: &Model, data: &Data) -> f64 {
+    let pq: f64 = data.p.iter().zip(data.qdot()).map(|(p, v)| p * v).sum();
+    pq - kinetic_energy(data) + potential_energy(model, data)
+}

@@ -1,0 +1,4 @@
+//! Integration tests of rotorsid-multibody (one binary; modules by topic).
+
+mod common;
+mod forms;
