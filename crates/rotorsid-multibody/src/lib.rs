@@ -3,11 +3,17 @@
 //!
 //! DOCS-PLACEHOLDER
 
+mod analysis;
 mod data;
 mod dynamics;
 mod model;
 pub mod spatial;
+pub mod superelement;
 
+pub use analysis::{
+    EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize,
+    modes, static_equilibrium, static_residual,
+};
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;
 pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};

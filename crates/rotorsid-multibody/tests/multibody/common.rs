@@ -108,3 +108,79 @@ pub fn max_abs(v: &[f64]) -> f64 {
 pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }
+
+use rotorsid_multibody::superelement::{
+    BeamLayout, SuperelementParams, superelement_beam, uniform_stations,
+};
+use rotorsid_multibody::{LinearizeParams, StateForm, linearize, modes};
+
+/// Section inertia per unit length of the "thin" test beams [kg m]: small
+/// enough that rotary inertia changes the bending frequencies by ~1e-5
+/// (Euler–Bernoulli neglects it), non-zero so the torsion hinges have inertia.
+pub const THIN_J: f64 = 1e-6;
+
+/// A uniform beam of unit length, mass per length, EI (flap and edge) and GJ,
+/// clamped at the hub centre (zero hub radius) of a hub turning at `speed`.
+pub fn unit_beam(n_el: usize, speed: f64) -> (Model, BeamLayout) {
+    let st = uniform_stations(0.0, 1.0, 1.0, 1.0, 1.0, 1.0, THIN_J, THIN_J);
+    let params = SuperelementParams {
+        root_radius: 0.0,
+        tip_radius: 1.0,
+        boundaries: None,
+        n_elements: n_el,
+        dummy_mass_fraction: 1e-6,
+    };
+    superelement_beam(Hub::spinning(speed), Vector3::zeros(), &st, &params, &[]).unwrap()
+}
+
+/// Natural frequencies [rad/s] of the flap, lag and torsion modes of a beam
+/// model linearized at q = 0 (an equilibrium of the straight beam), sorted.
+pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let n = model.n_dof();
+    let mut data = rotorsid_multibody::Data::new(model);
+    let x = vec![0.0; 2 * n];
+    let a = linearize(
+        model,
+        &mut data,
+        0.0,
+        &x,
+        &LinearizeParams {
+            form: StateForm::SecondOrder,
+            q_step: 1e-3,
+        },
+        |_, _| {},
+    );
+    // Flap and lag decouple at the straight equilibrium of a beam without
+    // offsets (their Coriolis coupling is ∝ the equilibrium flap angle): check
+    // that block vanishes, then take the modes of each block (degenerate
+    // flap/lag pairs would mix in a joint solve). Torsion couples to flap
+    // and lag only gyroscopically (∝ Ω j_z, the section polar inertia), which
+    // moves the bending frequencies by O(j_z/m) ~ 1e-6: ignored.
+    let groups = [&layout.flap, &layout.lag, &layout.torsion];
+    let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    let idx = |g: &[usize]| -> Vec<usize> { g.iter().copied().chain(g.iter().map(|i| i + n)).collect() };
+    for (gi, g) in groups.iter().enumerate() {
+        for (hi, h) in groups.iter().enumerate() {
+            if gi == hi || gi == 2 || hi == 2 {
+                continue;
+            }
+            for &r in &idx(g) {
+                for &c in &idx(h) {
+                    assert!(a[r * 2 * n + c].abs() < 1e-9 * scale, "coupling {gi}-{hi}: {}", a[r * 2 * n + c]);
+                }
+            }
+        }
+    }
+    let freqs = |g: &[usize]| -> Vec<f64> {
+        let ix = idx(g);
+        let k = ix.len();
+        let sub: Vec<f64> = ix.iter().flat_map(|&r| ix.iter().map(move |&c| (r, c))).map(|(r, c)| a[r * 2 * n + c]).collect();
+        modes(&sub, k, k / 2)
+            .unwrap()
+            .iter()
+            .map(|m| 2.0 * std::f64::consts::PI * m.frequency_hz)
+            .collect()
+    };
+    let (f, l, t) = (freqs(&layout.flap), freqs(&layout.lag), freqs(&layout.torsion));
+    (f, l, t)
+}

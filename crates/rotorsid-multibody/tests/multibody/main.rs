@@ -1,4 +1,5 @@
 //! Integration tests of rotorsid-multibody (one binary; modules by topic).
 
 mod common;
+mod beam;
 mod forms;
