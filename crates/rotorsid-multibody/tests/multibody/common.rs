@@ -184,3 +184,65 @@ pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f6
     let (f, l, t) = (freqs(&layout.flap), freqs(&layout.lag), freqs(&layout.torsion));
     (f, l, t)
 }
+
+/// A model plus its scratch as an `integrate::System` in either state form.
+pub struct Sim<'a> {
+    pub model: &'a Model,
+    pub data: rotorsid_multibody::Data,
+    pub form: StateForm,
+}
+
+impl<'a> Sim<'a> {
+    pub fn new(model: &'a Model, form: StateForm) -> Self {
+        Self {
+            model,
+            data: rotorsid_multibody::Data::new(model),
+            form,
+        }
+    }
+    /// The Jacobi integral at state `x` (in this form) [J].
+    pub fn jacobi(&mut self, t: f64, x: &[f64]) -> f64 {
+        match self.form {
+            StateForm::Hamiltonian => rotorsid_multibody::kinematics_hamiltonian(self.model, &mut self.data, t, x),
+            StateForm::SecondOrder => rotorsid_multibody::kinematics_second_order(self.model, &mut self.data, t, x),
+        }
+        rotorsid_multibody::jacobi_integral(self.model, &self.data)
+    }
+}
+
+impl rotorsid_integrate::System for Sim<'_> {
+    fn dim(&self) -> usize {
+        2 * self.model.n_dof()
+    }
+    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        match self.form {
+            StateForm::Hamiltonian => rotorsid_multibody::hamiltonian_derivative(self.model, &mut self.data, t, x, dxdt),
+            StateForm::SecondOrder => rotorsid_multibody::second_order_derivative(self.model, &mut self.data, t, x, dxdt),
+        }
+    }
+}
+
+/// `[q, p]` from `[q, q̇]`.
+pub fn to_hamiltonian(model: &Model, t: f64, x: &[f64]) -> Vec<f64> {
+    let n = model.n_dof();
+    let mut data = rotorsid_multibody::Data::new(model);
+    let mut p = vec![0.0; n];
+    rotorsid_multibody::momentum(model, &mut data, t, &x[..n], &x[n..], &mut p);
+    let mut out = x[..n].to_vec();
+    out.extend(p);
+    out
+}
+
+/// A 15-DOF (3-element) uniform blade of NM80-like size and frequencies
+/// (lowest flap ≈ 0.75 Hz, highest hinge mode ≈ 75 Hz) on a hub at 1.7 rad/s.
+pub fn nm80_like_beam(n_el: usize) -> (Model, BeamLayout) {
+    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
+    let params = SuperelementParams {
+        root_radius: 1.2,
+        tip_radius: 40.0,
+        boundaries: None,
+        n_elements: n_el,
+        dummy_mass_fraction: 1e-6,
+    };
+    superelement_beam(Hub::spinning(1.7), Vector3::zeros(), &st, &params, &[]).unwrap()
+}

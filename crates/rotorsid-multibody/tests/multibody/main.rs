@@ -3,3 +3,4 @@
 mod common;
 mod beam;
 mod forms;
+mod time;
