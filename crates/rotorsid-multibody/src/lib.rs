@@ -6,6 +6,7 @@
 mod analysis;
 mod data;
 mod dynamics;
+mod file;
 mod model;
 pub mod spatial;
 pub mod superelement;
@@ -16,4 +17,5 @@ pub use analysis::{
 };
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;
+pub use file::{ModelFile, parse_model, read_model_file};
 pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};

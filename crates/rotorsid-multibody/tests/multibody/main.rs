@@ -2,5 +2,6 @@
 
 mod common;
 mod beam;
+mod file;
 mod forms;
 mod time;
