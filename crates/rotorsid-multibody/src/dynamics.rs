@@ -41,11 +41,25 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
             None => (data.root_rot, Vector3::zeros()),
         };
         let j = &body.joint;
-        let a_w = r_par * j.axis;
+        let kind = model.axis_kind[i];
+        let a_w = if kind < 3 {
+            r_par.column(kind as usize).into_owned()
+        } else {
+            r_par * j.axis
+        };
         let p = p_par + r_par * j.position;
-        let r = r_par * axis_rotation(&j.axis, q[i]);
+        let r = rotate_about(&r_par, kind, &j.axis, q[i]);
         let c = p + r * body.com;
-        let ic = r * body.inertia * r.transpose();
+        let ic = if model.diagonal_inertia[i] {
+            // Σ_k I_kk r_k r_kᵀ over the columns r_k of R
+            let d = &body.inertia;
+            let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+            Matrix3::from_fn(|a, b| {
+                d[(0, 0)] * c0[a] * c0[b] + d[(1, 1)] * c1[a] * c1[b] + d[(2, 2)] * c2[a] * c2[b]
+            })
+        } else {
+            r * body.inertia * r.transpose()
+        };
         data.rot[i] = r;
         data.pos[i] = p;
         data.axis[i] = Motion {
@@ -82,12 +96,35 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
             data.mass[k * n + jj] = v;
             j = model.bodies[jj].parent;
         }
-        let h0 = data.composite[k].mul_motion(&data.hub_twist);
-        data.b[k] = data.axis[k].dot(&h0);
+        // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
+        let ck = &data.composite[k];
+        let w0 = &data.hub_twist.w;
+        let s = &data.axis[k];
+        data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
     }
     // Entries of bodies on different branches of a tree stay zero (never written).
     data.chol_ok = cholesky(&data.mass, &mut data.chol, n);
     data.stage = Stage::Configuration;
+}
+
+/// `r_par · Rot(axis, angle)`, with a short path for the coordinate axes
+/// (`kind` 0, 1, 2: only two columns of `r_par` mix).
+#[inline]
+fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    let (a, b) = match kind {
+        0 => (1, 2),
+        1 => (2, 0),
+        2 => (0, 1),
+        _ => return r_par * axis_rotation(axis, angle),
+    };
+    // Rot about e_k maps e_a -> c e_a + s e_b, e_b -> −s e_a + c e_b (k, a, b cyclic).
+    let mut r = *r_par;
+    let ca = r_par.column(a).into_owned();
+    let cb = r_par.column(b).into_owned();
+    r.set_column(a, &(ca * c + cb * s));
+    r.set_column(b, &(cb * c - ca * s));
+    r
 }
 
 /// Rotation by `angle` about the unit `axis` (Rodrigues).
@@ -109,43 +146,40 @@ fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
     )
 }
 
-/// In-place Cholesky `M = L Lᵀ` (lower triangle of `l`, row-major).
+/// Cholesky `M = L Lᵀ` into the lower triangle of `l` (row-major); the
+/// diagonal of `l` holds `1/L_ii` (the solves multiply instead of divide).
 fn cholesky(m: &[f64], l: &mut [f64], n: usize) -> Option<(usize, f64)> {
     for i in 0..n {
-        for j in 0..=i {
-            let mut s = m[i * n + j];
-            let (ri, rj) = (i * n, j * n);
-            for k in 0..j {
-                s -= l[ri + k] * l[rj + k];
-            }
-            if i == j {
-                if !(s > 0.0) {
-                    return Some((i, s));
-                }
-                l[ri + i] = s.sqrt();
-            } else {
-                l[ri + j] = s / l[rj + j];
-            }
+        let (done, rest) = l.split_at_mut(i * n);
+        let row_i = &mut rest[..n];
+        for j in 0..i {
+            let row_j = &done[j * n..j * n + j];
+            let dot: f64 = row_i[..j].iter().zip(row_j).map(|(a, b)| a * b).sum();
+            row_i[j] = (m[i * n + j] - dot) * done[j * n + j];
         }
+        let dot: f64 = row_i[..i].iter().map(|a| a * a).sum();
+        let d = m[i * n + i] - dot;
+        if !(d > 0.0) {
+            return Some((i, d));
+        }
+        row_i[i] = 1.0 / d.sqrt();
     }
     None
 }
 
-/// Solve `L Lᵀ x = b` in place.
+/// Solve `L Lᵀ x = b` in place (factor from [`cholesky`]).
 fn cholesky_solve(l: &[f64], x: &mut [f64], n: usize) {
     for i in 0..n {
-        let mut s = x[i];
-        for k in 0..i {
-            s -= l[i * n + k] * x[k];
-        }
-        x[i] = s / l[i * n + i];
+        let row = &l[i * n..i * n + i];
+        let dot: f64 = row.iter().zip(&x[..i]).map(|(a, b)| a * b).sum();
+        x[i] = (x[i] - dot) * l[i * n + i];
     }
     for i in (0..n).rev() {
-        let mut s = x[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * x[k];
+        let xi = x[i] * l[i * n + i];
+        x[i] = xi;
+        for k in 0..i {
+            x[k] -= l[i * n + k] * xi;
         }
-        x[i] = s / l[i * n + i];
     }
 }
 

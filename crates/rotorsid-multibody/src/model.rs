@@ -378,6 +378,10 @@ pub struct Model {
     pub(crate) points: Vec<Point>,
     pub(crate) hub: Hub,
     pub(crate) gravity: Vector3<f64>,
+    /// Per body: which coordinate axis the hinge turns about (0, 1, 2), or 3 for a general axis.
+    pub(crate) axis_kind: Vec<u8>,
+    /// Per body: whether the inertia tensor is diagonal in the body frame.
+    pub(crate) diagonal_inertia: Vec<bool>,
 }
 
 impl Model {
@@ -584,11 +588,35 @@ impl ModelBuilder {
                 position: *pos,
             });
         }
+        let axis_kind = bodies
+            .iter()
+            .map(|b| {
+                let a = b.joint.axis;
+                if a == Vector3::x() {
+                    0
+                } else if a == Vector3::y() {
+                    1
+                } else if a == Vector3::z() {
+                    2
+                } else {
+                    3
+                }
+            })
+            .collect();
+        let diagonal_inertia = bodies
+            .iter()
+            .map(|b| {
+                let i = &b.inertia;
+                i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0
+            })
+            .collect();
         Ok(Model {
             bodies,
             points,
             hub: self.hub,
             gravity: self.gravity,
+            axis_kind,
+            diagonal_inertia,
         })
     }
 }

@@ -129,15 +129,9 @@ impl Inertia {
     /// rotational inertia `ic` about the centre of mass (all inertial frame).
     #[inline]
     pub fn from_body(m: f64, c: &Vector3<f64>, ic: &Matrix3<f64>) -> Self {
-        let cc = c.dot(c);
-        let mut io = *ic;
-        for i in 0..3 {
-            for j in 0..3 {
-                let d = if i == j { cc } else { 0.0 };
-                io[(i, j)] += m * (d - c[i] * c[j]);
-            }
-        }
-        Self { m, mc: c * m, io }
+        let mc = c * m;
+        let io = ic + Matrix3::from_diagonal_element(mc.dot(c)) - mc * c.transpose();
+        Self { m, mc, io }
     }
     /// Momentum `I V`.
     #[inline]
