@@ -1,4 +1,21 @@
-//! `rotorsid-multibody`: Automatic equations of motion of hinged rigid-body chains on a prescribed rotating hub.
+//! `rotorsid-multibody`: automatic equations of motion of hinged rigid-body
+//! chains on a prescribed rotating hub.
 //!
-//! Not built yet: see the project's issues. This crate's place in the layers
-//! is fixed in `docs/architecture.md`.
+//! DOCS-PLACEHOLDER
+
+mod analysis;
+mod data;
+mod dynamics;
+mod file;
+mod model;
+pub mod spatial;
+pub mod superelement;
+
+pub use analysis::{
+    EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize,
+    modes, static_equilibrium, static_residual,
+};
+pub use data::{Data, LoadFrame};
+pub use dynamics::*;
+pub use file::{ModelFile, parse_model, read_model_file};
+pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};
