@@ -28,8 +28,12 @@
 //! assert!((mass - 17_740.0).abs() < 2.0);
 //! ```
 
+pub mod blade;
+pub mod linear;
 pub mod nm80;
+pub mod steady;
 pub mod structure;
+pub mod system;
 
 /// Errors of blade descriptions, files and calibrations.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -66,6 +70,54 @@ pub enum Error {
         /// The rule broken.
         rule: String,
     },
+    /// The aerodynamic model rejected a description or failed.
+    #[error("aerodynamics: {0}")]
+    Aero(String),
+    /// The structural (multibody) model rejected a description or failed.
+    #[error("structure: {0}")]
+    Multibody(rotorsid_multibody::Error),
+    /// Structure and aerodynamics do not describe the same blade.
+    #[error("blade `{blade}`: {why}")]
+    Mismatch {
+        /// The blade.
+        blade: String,
+        /// What does not match.
+        why: String,
+    },
+    /// The operating point is not supported.
+    #[error("operating point: {0}")]
+    Operating(String),
+    /// The schedule could not give an operating point.
+    #[error("schedule at {wind_speed} m/s: {why}")]
+    Schedule {
+        /// Wind speed [m/s].
+        wind_speed: f64,
+        /// Why.
+        why: String,
+    },
+    /// The steady-state Newton iteration did not converge.
+    #[error(
+        "steady state at {wind_speed} m/s did not converge after {iterations} iterations \
+         (force residual {force_residual:e} N m, induction residual {induction_residual:e}): {why}"
+    )]
+    SteadyNotConverged {
+        /// Wind speed [m/s].
+        wind_speed: f64,
+        /// Iterations done.
+        iterations: usize,
+        /// Max-norm generalized-force residual [N m].
+        force_residual: f64,
+        /// Max-norm induction residual [-].
+        induction_residual: f64,
+        /// Why it stopped.
+        why: String,
+    },
+    /// The eigen-solver failed.
+    #[error("eigen-decomposition: {0}")]
+    Eigen(String),
+    /// The time simulation failed (blow-up).
+    #[error("simulation: {0}")]
+    Simulation(String),
     /// A calibration could not meet its target.
     #[error("calibration of the {what} failed: {why}")]
     Calibration {

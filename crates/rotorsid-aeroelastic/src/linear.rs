@@ -1,0 +1,221 @@
+//! Exact linearization of the coupled system at a steady state (the
+//! Jacobian of the full state derivative, the inflow state included when it
+//! is on) and its modes, labelled by the participation of the hinge groups.
+
+use rotorsid_integrate::System;
+use rotorsid_multibody::{
+    EquilibriumParams, Hub, LinearizeParams, StateForm, kinematics, linearize as mb_linearize,
+    modes as mb_modes, static_equilibrium,
+};
+
+use crate::Error;
+use crate::steady::SteadyState;
+use crate::structure::StructuralTable;
+use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, Wake, structure_model};
+
+/// One mode of the linearized system.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct ExactMode {
+    /// "1st flap", "1st lag", "2nd flap", "1st torsion", ..., or "inflow" /
+    /// "aperiodic" for a real eigenvalue.
+    pub label: String,
+    /// Eigenvalue (re, im ≥ 0) [1/s].
+    pub eigenvalue: (f64, f64),
+    /// Undamped natural frequency |λ|/2π [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio −re λ/|λ| [-].
+    pub damping_ratio: f64,
+    /// Mode shape over the hinge angles (largest entry 1 + 0i).
+    pub shape: Vec<(f64, f64)>,
+    /// Share of Σ|φ|² in the lag, flap and torsion hinges [-].
+    pub participation: [f64; 3],
+}
+
+/// A linearization.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Linearization {
+    /// State dimension.
+    pub n_state: usize,
+    /// A = ∂f/∂x, row-major.
+    pub a: Vec<f64>,
+    /// Modes sorted by frequency.
+    pub modes: Vec<ExactMode>,
+}
+
+fn ordinal(k: usize) -> String {
+    let suffix = match (k % 10, k % 100) {
+        (1, 11) | (2, 12) | (3, 13) => "th",
+        (1, _) => "st",
+        (2, _) => "nd",
+        (3, _) => "rd",
+        _ => "th",
+    };
+    format!("{k}{suffix}")
+}
+
+/// Label modes by hinge-group participation, counting within each group in
+/// order of frequency. `groups` = (lag, flap, torsion) DOF indices.
+pub fn label_modes(
+    modes: &[rotorsid_multibody::Mode],
+    groups: [&[usize]; 3],
+    real_label: &str,
+) -> Vec<ExactMode> {
+    let names = ["lag", "flap", "torsion"];
+    let mut count = [0usize; 3];
+    modes
+        .iter()
+        .map(|m| {
+            let mut share = [0.0; 3];
+            for (g, idx) in groups.iter().enumerate() {
+                share[g] = idx
+                    .iter()
+                    .map(|&i| m.shape[i].0.powi(2) + m.shape[i].1.powi(2))
+                    .sum();
+            }
+            let tot: f64 = share.iter().sum();
+            if tot > 0.0 {
+                share.iter_mut().for_each(|s| *s /= tot);
+            }
+            let label = if m.eigenvalue.1 == 0.0 {
+                real_label.to_string()
+            } else {
+                let g = (0..3)
+                    .max_by(|&a, &b| share[a].total_cmp(&share[b]))
+                    .unwrap_or(0);
+                count[g] += 1;
+                format!("{} {}", ordinal(count[g]), names[g])
+            };
+            ExactMode {
+                label,
+                eigenvalue: m.eigenvalue,
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+                shape: m.shape.clone(),
+                participation: share,
+            }
+        })
+        .collect()
+}
+
+/// The Jacobian of the coupled derivative at the steady state (central
+/// differences with Richardson extrapolation from h and h/2: truncation
+/// O(h⁴)); angles h = 1e-5 rad, momenta h = 1e-5 rad/s × the mass-matrix
+/// diagonal, inflow h = 1e-5. Then its modes.
+pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linearization, Error> {
+    let n = model.n_dof();
+    let ns = model.state_dim();
+    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let zeros = vec![0.0; n];
+    kinematics(&model.structure, &mut sys.mb, 0.0, &steady.q, &zeros);
+    let mdiag: Vec<f64> = (0..n).map(|i| sys.mb.mass_matrix()[i * n + i]).collect();
+    let x0 = &steady.x;
+    assert_eq!(
+        x0.len(),
+        ns,
+        "linearize: steady state made for another wake"
+    );
+    let mut a = vec![0.0; ns * ns];
+    let mut xp = x0.clone();
+    let mut fp = vec![0.0; ns];
+    let mut fm = vec![0.0; ns];
+    let mut d1 = vec![0.0; ns];
+    for j in 0..ns {
+        let h = 1e-5
+            * if j >= n && j < 2 * n {
+                mdiag[j - n]
+            } else {
+                1.0
+            };
+        for (pass, hh) in [h, 0.5 * h].into_iter().enumerate() {
+            xp[j] = x0[j] + hh;
+            if model.coupling.wake == Wake::QuasiSteady {
+                sys.induction.copy_from_slice(&steady.induction);
+            }
+            sys.derivative(0.0, &xp, &mut fp);
+            xp[j] = x0[j] - hh;
+            if model.coupling.wake == Wake::QuasiSteady {
+                sys.induction.copy_from_slice(&steady.induction);
+            }
+            sys.derivative(0.0, &xp, &mut fm);
+            xp[j] = x0[j];
+            let two_h = (x0[j] + hh) - (x0[j] - hh);
+            for i in 0..ns {
+                let d = (fp[i] - fm[i]) / two_h;
+                if pass == 0 {
+                    d1[i] = d;
+                } else {
+                    a[i * ns + j] = (4.0 * d - d1[i]) / 3.0;
+                }
+            }
+        }
+    }
+    let raw = mb_modes(&a, ns, n).map_err(|e| Error::Eigen(e.0))?;
+    let real = if matches!(model.coupling.wake, Wake::DynamicInflow(_)) {
+        "inflow"
+    } else {
+        "aperiodic"
+    };
+    let l = &model.layout;
+    let modes = label_modes(&raw, [&l.lag, &l.flap, &l.torsion], real);
+    Ok(Linearization {
+        n_state: ns,
+        a,
+        modes,
+    })
+}
+
+/// Modes of the structure alone (aerodynamics off) at rotor speed `rotor_speed`
+/// [rad/s], pitch `pitch` [rad] (towards feather) and cone `cone` [rad]:
+/// static equilibrium under the centrifugal loads, then the multibody
+/// linearization ([q, q̇] form) and its modes.
+pub fn structural_modes(
+    table: &StructuralTable,
+    root_radius: f64,
+    n_elements: usize,
+    rotor_speed: f64,
+    pitch: f64,
+    cone: f64,
+) -> Result<Vec<ExactMode>, Error> {
+    let mut hub = Hub::spinning(rotor_speed);
+    hub.pitch = -pitch;
+    hub.cone = cone;
+    let params = StructureParams {
+        n_elements,
+        ..StructureParams::REFERENCE
+    };
+    let (model, layout) = structure_model(table, root_radius, &params, hub, &[])?;
+    let n = model.n_dof();
+    let mut data = rotorsid_multibody::Data::new(&model);
+    let eq = static_equilibrium(
+        &model,
+        &mut data,
+        0.0,
+        &vec![0.0; n],
+        &EquilibriumParams {
+            tolerance: 1e-6,
+            max_iterations: 50,
+            fd_step: 1e-7,
+        },
+        |_, _| {},
+    )
+    .map_err(Error::Multibody)?;
+    let mut x = eq.q.clone();
+    x.extend(std::iter::repeat_n(0.0, n));
+    let a = mb_linearize(
+        &model,
+        &mut data,
+        0.0,
+        &x,
+        &LinearizeParams {
+            form: StateForm::SecondOrder,
+            q_step: 1e-5,
+        },
+        |_, _| {},
+    );
+    let raw = mb_modes(&a, 2 * n, n).map_err(|e| Error::Eigen(e.0))?;
+    Ok(label_modes(
+        &raw,
+        [&layout.lag, &layout.flap, &layout.torsion],
+        "aperiodic",
+    ))
+}

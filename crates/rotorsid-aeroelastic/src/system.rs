@@ -1,0 +1,579 @@
+//! The coupled aero-elastic system: the super-element blade on a hub turning
+//! at constant speed, BEM loads at strip-centre section points, and the
+//! induction (frozen, a dynamic-inflow state, or quasi-steady).
+//!
+//! # State layout
+//! `x = [q (n), p (n), w (n_w)]`: the n hinge angles [rad] in the beam's DOF
+//! order (per element: lag1, flap1, torsion, lag2, flap2), their generalized
+//! momenta [kg m²/s] (the multibody Hamiltonian form), and, only with
+//! [`Wake::DynamicInflow`], the dynamic-inflow state of
+//! `rotorsid_aero::dynamic_inflow` (`w[..n_el]` is the axial induction: one
+//! value with uniform induction, one per section with annular induction).
+//!
+//! # Frames
+//! Multibody hub frame (rotating): x downwind along the shaft, the blade at
+//! azimuth 0 along z, rotation about +x, so the blade moves towards −y.
+//! The aerodynamic blade frame B (x span, y direction of rotation, z
+//! downwind) is, in hub components, x_B = (sin β, 0, cos β), y_B = (0, −1, 0),
+//! z_B = (cos β, 0, −sin β) for cone β. Aerodynamic pitch θ (positive towards
+//! feather, leading edge upwind) is the multibody root pitch −θ about the
+//! blade axis, so every hinge axis turns with the blade.
+
+use nalgebra::{Matrix3, Vector3};
+use rotorsid_aero::{
+    AxialInduction, BladeInput, BladeTotals, LoadFrame as AeroFrame, LoadParams,
+    Model as AeroModel, OperatingPoint,
+    dynamic_inflow::{self, DynamicInflowModel, InflowLayout},
+};
+use rotorsid_integrate::System;
+use rotorsid_multibody::superelement::{
+    BeamLayout, BeamStation, SectionPoint, SuperelementParams, superelement_beam,
+};
+use rotorsid_multibody::{
+    Data, Hub, LoadFrame, Model, add_point_load, hamiltonian_rates, kinematics_hamiltonian,
+};
+
+use crate::Error;
+use crate::blade::{Blade, strip_centre_model};
+use crate::structure::StructuralTable;
+
+/// How the induction behaves in time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Wake {
+    /// Frozen wake: a and a′ fixed at their steady values (state [q, p]).
+    Frozen,
+    /// Dynamic inflow: a is a state relaxing to its quasi-steady value; a′ frozen.
+    DynamicInflow(DynamicInflowModel),
+    /// Quasi-steady: a solved for momentum equilibrium at every evaluation; a′ frozen.
+    QuasiSteady,
+}
+
+/// Uniform (one a for the rotor) or annular (one a per section) induction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Induction {
+    /// One a from the thrust of B identical blades (the reference study).
+    Uniform,
+    /// One a per annulus.
+    Annular,
+}
+
+/// Knobs of the coupling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CouplingParams {
+    /// Wake model.
+    pub wake: Wake,
+    /// Induction layout.
+    pub induction: Induction,
+    /// Prandtl tip loss in the induction.
+    pub tip_loss: bool,
+    /// Prandtl hub loss in the induction.
+    pub hub_loss: bool,
+    /// Aerodynamic loads on (false: the structure alone).
+    pub aerodynamics: bool,
+}
+
+impl CouplingParams {
+    /// The reference study's case: uniform induction, tip and hub loss,
+    /// aerodynamics on, with the given wake.
+    pub fn reference(wake: Wake) -> Self {
+        Self {
+            wake,
+            induction: Induction::Uniform,
+            tip_loss: true,
+            hub_loss: true,
+            aerodynamics: true,
+        }
+    }
+}
+
+/// Knobs of the structural model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StructureParams {
+    /// Number of equal super-elements (3 gives the reference study's 15 DOF).
+    pub n_elements: usize,
+    /// Dummy-body mass between lag and flap hinges, fraction of the element mass.
+    pub dummy_mass_fraction: f64,
+}
+
+impl StructureParams {
+    /// 3 elements, dummy mass fraction 1e-6.
+    pub const REFERENCE: StructureParams = StructureParams {
+        n_elements: 3,
+        dummy_mass_fraction: 1e-6,
+    };
+}
+
+/// The multibody beam stations of a structural table with its root at
+/// `root_radius` (section inertias: x flapwise, y edgewise in multibody's
+/// blade frame, so `jx` = the edge inertia, `jy` = the flap inertia).
+pub fn beam_stations(table: &StructuralTable, root_radius: f64) -> Vec<BeamStation> {
+    table
+        .stations()
+        .iter()
+        .map(|s| BeamStation {
+            radius: root_radius + s.span_m,
+            mass_per_length: s.mass_per_length_kg_m,
+            ei_flap: s.ei_flap_nm2,
+            ei_edge: s.ei_edge_nm2,
+            gj: s.gj_nm2,
+            jx: s.edge_inertia_kg_m,
+            jy: s.flap_inertia_kg_m,
+            cg_x: 0.0,
+            cg_y: 0.0,
+        })
+        .collect()
+}
+
+/// The super-element model of a table on a hub (gravity off).
+pub fn structure_model(
+    table: &StructuralTable,
+    root_radius: f64,
+    params: &StructureParams,
+    hub: Hub,
+    sections: &[SectionPoint],
+) -> Result<(Model, BeamLayout), Error> {
+    let stations = beam_stations(table, root_radius);
+    let se = SuperelementParams {
+        root_radius,
+        tip_radius: root_radius + table.length_m(),
+        boundaries: None,
+        n_elements: params.n_elements,
+        dummy_mass_fraction: params.dummy_mass_fraction,
+    };
+    superelement_beam(hub, Vector3::zeros(), &stations, &se, sections).map_err(Error::Multibody)
+}
+
+/// The immutable coupled model at one operating point.
+#[derive(Debug, Clone)]
+pub struct AeroelasticModel {
+    /// Blade name.
+    pub blade: String,
+    /// The structure (hub speed = rotor speed, root pitch = −θ, cone).
+    pub structure: Model,
+    /// Where the DOFs and hinge points are.
+    pub layout: BeamLayout,
+    /// The strip-centre aerodynamic model ([`strip_centre_model`]).
+    pub aero: AeroModel,
+    /// Wind speed, rotor speed, pitch.
+    pub op: OperatingPoint,
+    /// Coupling knobs.
+    pub coupling: CouplingParams,
+    /// Structural knobs.
+    pub structure_params: StructureParams,
+    /// Point index of each aerodynamic section.
+    pub(crate) section_points: Vec<usize>,
+    /// Body carrying each aerodynamic section (None: clamped root piece).
+    pub(crate) section_bodies: Vec<Option<usize>>,
+    /// Point indices of the hinge points and the tip, root to tip.
+    pub hinge_points: Vec<usize>,
+    /// Aerodynamic blade frame B in multibody hub components: x, y, z.
+    pub(crate) frame: [Vector3<f64>; 3],
+}
+
+impl AeroelasticModel {
+    /// Build the coupled model of `blade` at `op` (`OperatingPoint::axial`).
+    pub fn new(
+        blade: &Blade,
+        op: OperatingPoint,
+        coupling: CouplingParams,
+        structure: StructureParams,
+    ) -> Result<Self, Error> {
+        if !(op.wind_speed.is_finite()
+            && op.rotor_speed.is_finite()
+            && op.pitch.is_finite()
+            && op.wind_speed >= 0.0)
+        {
+            return Err(Error::Operating(format!(
+                "wind speed {} m/s, rotor speed {} rad/s and pitch {} rad must be finite, wind >= 0",
+                op.wind_speed, op.rotor_speed, op.pitch
+            )));
+        }
+        if op.shear_exponent != 0.0 || op.yaw != 0.0 || op.crossflow != [0.0, 0.0] {
+            return Err(Error::Operating(
+                "only uniform axial wind is supported (no shear, yaw or cross-flow)".into(),
+            ));
+        }
+        if blade.aero.spec().tilt != 0.0 {
+            return Err(Error::Operating("shaft tilt is not supported".into()));
+        }
+        let aero = strip_centre_model(&blade.aero)?;
+        let cone = aero.spec().cone;
+        let mut hub = Hub::spinning(op.rotor_speed);
+        hub.cone = cone;
+        hub.pitch = -op.pitch;
+        let points: Vec<SectionPoint> = aero
+            .sections()
+            .iter()
+            .enumerate()
+            .map(|(i, s)| SectionPoint {
+                name: format!("aero{i}"),
+                radius: s.radius,
+                offset_x: 0.0,
+                offset_y: 0.0,
+            })
+            .collect();
+        let (model, layout) = structure_model(
+            &blade.structure,
+            blade.root_radius(),
+            &structure,
+            hub,
+            &points,
+        )?;
+        let section_points: Vec<usize> = points
+            .iter()
+            .map(|p| model.point_index(&p.name).expect("section point exists"))
+            .collect();
+        let section_bodies = section_points
+            .iter()
+            .map(|&k| model.points()[k].body)
+            .collect();
+        let hinge_points = layout
+            .hinge_points
+            .iter()
+            .map(|n| model.point_index(n).expect("hinge point exists"))
+            .collect();
+        let (sb, cb) = cone.sin_cos();
+        Ok(Self {
+            blade: blade.name.clone(),
+            structure: model,
+            layout,
+            aero,
+            op,
+            coupling,
+            structure_params: structure,
+            section_points,
+            section_bodies,
+            hinge_points,
+            frame: [
+                Vector3::new(sb, 0.0, cb),
+                Vector3::new(0.0, -1.0, 0.0),
+                Vector3::new(cb, 0.0, -sb),
+            ],
+        })
+    }
+
+    /// Number of hinge DOFs n.
+    pub fn n_dof(&self) -> usize {
+        self.structure.n_dof()
+    }
+
+    /// Number of induction elements (1 uniform, sections annular).
+    pub fn n_induction(&self) -> usize {
+        match self.coupling.induction {
+            Induction::Uniform => 1,
+            Induction::Annular => self.aero.n_sections(),
+        }
+    }
+
+    /// Length of the inflow part of the state (0 unless dynamic inflow).
+    pub fn n_inflow_state(&self) -> usize {
+        match self.coupling.wake {
+            Wake::DynamicInflow(m) => {
+                dynamic_inflow::state_dim(&self.aero, &m, self.layout_inflow())
+            }
+            _ => 0,
+        }
+    }
+
+    /// State dimension 2n + n_w.
+    pub fn state_dim(&self) -> usize {
+        2 * self.n_dof() + self.n_inflow_state()
+    }
+
+    pub(crate) fn layout_inflow(&self) -> InflowLayout {
+        match self.coupling.induction {
+            Induction::Uniform => InflowLayout::Uniform,
+            Induction::Annular => InflowLayout::Annular,
+        }
+    }
+
+    /// Index of the aerodynamic section nearest to `fraction`·R.
+    pub fn section_near(&self, fraction: f64) -> usize {
+        let r = fraction * self.aero.tip_radius();
+        let mut best = 0;
+        for (i, s) in self.aero.sections().iter().enumerate() {
+            if (s.radius - r).abs() < (self.aero.sections()[best].radius - r).abs() {
+                best = i;
+            }
+        }
+        best
+    }
+}
+
+/// Where the induction of an evaluation comes from.
+#[derive(Clone, Copy)]
+enum Source<'x> {
+    Fixed,
+    State(&'x [f64]),
+    QuasiSteady,
+}
+
+/// The coupled system (implements [`System`]); every buffer preallocated.
+#[derive(Debug, Clone)]
+pub struct AeroelasticSystem<'m> {
+    model: &'m AeroelasticModel,
+    /// Multibody scratch (kinematics of the last evaluation).
+    pub mb: Data,
+    /// Aerodynamic scratch (section states of the last evaluation).
+    pub aero: rotorsid_aero::Data,
+    input: BladeInput,
+    /// Induction used when frozen, and the warm start of the quasi-steady solve.
+    pub(crate) induction: Vec<f64>,
+    /// Tangential induction per section (frozen) [-].
+    pub(crate) a_prime: Vec<f64>,
+    a_qs: Vec<f64>,
+    qs: [Vec<f64>; 4],
+    /// Totals of the last evaluation (one blade).
+    pub totals: BladeTotals,
+}
+
+impl<'m> AeroelasticSystem<'m> {
+    /// A system with the given frozen (or initial) induction: `induction` has
+    /// [`AeroelasticModel::n_induction`] entries, `a_prime` one per section.
+    pub fn new(model: &'m AeroelasticModel, induction: &[f64], a_prime: &[f64]) -> Self {
+        assert_eq!(induction.len(), model.n_induction(), "induction length");
+        assert_eq!(a_prime.len(), model.aero.n_sections(), "a_prime length");
+        let ne = model.n_induction();
+        Self {
+            model,
+            mb: Data::new(&model.structure),
+            aero: rotorsid_aero::Data::new(&model.aero),
+            input: BladeInput::new(&model.aero, 0.0),
+            induction: induction.to_vec(),
+            a_prime: a_prime.to_vec(),
+            a_qs: vec![0.0; ne],
+            qs: [vec![0.0; ne], vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]],
+            totals: BladeTotals {
+                thrust: 0.0,
+                torque: 0.0,
+                power: 0.0,
+                a_qs_uniform: 0.0,
+            },
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m AeroelasticModel {
+        self.model
+    }
+
+    /// The frozen induction (or the last quasi-steady solution).
+    pub fn induction(&self) -> &[f64] {
+        &self.induction
+    }
+
+    /// The frozen tangential induction per section.
+    pub fn a_prime(&self) -> &[f64] {
+        &self.a_prime
+    }
+
+    /// The quasi-steady induction implied by the last evaluation's loads
+    /// (one entry per induction element).
+    pub fn quasi_steady_induction(&self) -> &[f64] {
+        &self.a_qs
+    }
+
+    /// Section geometry and motion from the multibody kinematics.
+    fn fill_input(&mut self, t: f64) {
+        let m = self.model;
+        let [xb, yb, zb] = m.frame;
+        self.input.azimuth = m.structure.hub().azimuth0 + m.op.rotor_speed * t;
+        for i in 0..m.section_points.len() {
+            let k = m.section_points[i];
+            let pos = self.mb.point_position_hub(k);
+            self.input.radius[i] = pos.dot(&xb);
+            match m.section_bodies[i] {
+                Some(b) => {
+                    let v = self.mb.point_relative_velocity_hub(k);
+                    self.input.velocity[i] = [v.dot(&xb), v.dot(&yb), v.dot(&zb)];
+                    let r: Matrix3<f64> = self.mb.body_rotation_hub(b);
+                    let e = -r.column(1).into_owned();
+                    let theta = (-e.dot(&zb)).atan2(e.dot(&yb));
+                    let mut tor = theta - m.op.pitch;
+                    if tor > std::f64::consts::PI {
+                        tor -= 2.0 * std::f64::consts::PI;
+                    } else if tor < -std::f64::consts::PI {
+                        tor += 2.0 * std::f64::consts::PI;
+                    }
+                    self.input.torsion[i] = tor;
+                }
+                None => {
+                    self.input.velocity[i] = [0.0; 3];
+                    self.input.torsion[i] = 0.0;
+                }
+            }
+        }
+    }
+
+    fn loads_with(&mut self, a: &[f64]) -> BladeTotals {
+        let m = self.model;
+        let ind = match m.coupling.induction {
+            Induction::Uniform => AxialInduction::Uniform(a[0]),
+            Induction::Annular => AxialInduction::PerSection(a),
+        };
+        let params = LoadParams {
+            tip_loss: m.coupling.tip_loss,
+            hub_loss: m.coupling.hub_loss,
+            frame: AeroFrame::Blade,
+        };
+        let totals = rotorsid_aero::blade_loads(
+            &m.aero,
+            &mut self.aero,
+            &m.op,
+            &self.input,
+            ind,
+            &self.a_prime,
+            &params,
+        );
+        match m.coupling.induction {
+            Induction::Uniform => self.a_qs[0] = totals.a_qs_uniform,
+            Induction::Annular => {
+                for (q, s) in self.a_qs.iter_mut().zip(&self.aero.sections) {
+                    *q = s.a_qs;
+                }
+            }
+        }
+        totals
+    }
+
+    /// Secant iteration per element on a = a_qs(a), from the stored warm start.
+    fn solve_quasi_steady(&mut self) -> BladeTotals {
+        let ne = self.induction.len();
+        let [a0, g0, a1, g1] = std::mem::take(&mut self.qs);
+        let (mut a0, mut g0, mut a1, mut g1) = (a0, g0, a1, g1);
+        a0.copy_from_slice(&self.induction);
+        let t = self.loads_with(&a0);
+        let mut totals = t;
+        for i in 0..ne {
+            g0[i] = self.a_qs[i] - a0[i];
+            a1[i] = self.a_qs[i];
+        }
+        for _ in 0..40 {
+            totals = self.loads_with(&a1);
+            let mut worst = 0.0_f64;
+            for i in 0..ne {
+                g1[i] = self.a_qs[i] - a1[i];
+                worst = worst.max(g1[i].abs());
+            }
+            if worst < 1e-13 {
+                break;
+            }
+            for i in 0..ne {
+                let d = g1[i] - g0[i];
+                let next = if d.abs() > 1e-300 {
+                    a1[i] - g1[i] * (a1[i] - a0[i]) / d
+                } else {
+                    a1[i] + g1[i]
+                };
+                a0[i] = a1[i];
+                g0[i] = g1[i];
+                a1[i] = next;
+            }
+        }
+        self.induction.copy_from_slice(&a1);
+        self.qs = [a0, g0, a1, g1];
+        totals
+    }
+
+    /// Kinematics at `(t, [q, p])`, loads from the induction `source`,
+    /// structural rates into `dqp` (2n entries).
+    fn structure_rates(&mut self, t: f64, qp: &[f64], source: Source<'_>, dqp: &mut [f64]) {
+        let m = self.model;
+        kinematics_hamiltonian(&m.structure, &mut self.mb, t, qp);
+        if m.coupling.aerodynamics {
+            self.fill_input(t);
+            let totals = match source {
+                Source::Fixed => {
+                    let a = std::mem::take(&mut self.induction);
+                    let t = self.loads_with(&a);
+                    self.induction = a;
+                    t
+                }
+                Source::State(a) => self.loads_with(a),
+                Source::QuasiSteady => self.solve_quasi_steady(),
+            };
+            self.totals = totals;
+            let [xb, yb, zb] = m.frame;
+            for (i, sec) in m.aero.sections().iter().enumerate() {
+                let s = &self.aero.sections[i];
+                let w = sec.span_weight;
+                let f = (yb * s.force[1] + zb * s.force[2]) * w;
+                let mo = xb * (s.moment[0] * w);
+                add_point_load(
+                    &m.structure,
+                    &mut self.mb,
+                    m.section_points[i],
+                    &f,
+                    &mo,
+                    LoadFrame::Hub,
+                );
+            }
+        }
+        hamiltonian_rates(&m.structure, &mut self.mb, dqp);
+    }
+
+    /// Static residual at rest in the rotating frame (q̇ = 0) with the
+    /// induction `induction` and tangential induction `a_prime` frozen:
+    /// `force` (n) = ṗ [N m], `ind` (n_el) = a_qs − a, `ind_prime`
+    /// (sections) = a′_qs − a′. Allocation-free apart from nothing: uses the
+    /// caller's `qp` (2n) and `dqp` (2n) scratch.
+    pub(crate) fn static_residual(
+        &mut self,
+        q: &[f64],
+        qp: &mut [f64],
+        dqp: &mut [f64],
+        force: &mut [f64],
+        ind: &mut [f64],
+        ind_prime: &mut [f64],
+    ) {
+        let m = self.model;
+        let n = m.n_dof();
+        let zeros = &mut dqp[..n];
+        zeros.iter_mut().for_each(|v| *v = 0.0);
+        rotorsid_multibody::kinematics(&m.structure, &mut self.mb, 0.0, q, zeros);
+        qp[..n].copy_from_slice(q);
+        qp[n..].copy_from_slice(self.mb.p());
+        self.structure_rates(0.0, qp, Source::Fixed, dqp);
+        force.copy_from_slice(&dqp[n..]);
+        for i in 0..ind.len() {
+            ind[i] = self.a_qs[i] - self.induction[i];
+        }
+        for (i, r) in ind_prime.iter_mut().enumerate() {
+            *r = self.aero.sections[i].a_prime_qs - self.a_prime[i];
+        }
+    }
+}
+
+impl System for AeroelasticSystem<'_> {
+    fn dim(&self) -> usize {
+        self.model.state_dim()
+    }
+
+    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        let m = self.model;
+        let n2 = 2 * m.n_dof();
+        let (dqp, dw) = dxdt.split_at_mut(n2);
+        match m.coupling.wake {
+            Wake::Frozen => self.structure_rates(t, &x[..n2], Source::Fixed, dqp),
+            Wake::QuasiSteady => self.structure_rates(t, &x[..n2], Source::QuasiSteady, dqp),
+            Wake::DynamicInflow(model) => {
+                let ne = m.n_induction();
+                let w = &x[n2..];
+                self.structure_rates(t, &x[..n2], Source::State(&w[..ne]), dqp);
+                if m.coupling.aerodynamics {
+                    dynamic_inflow::derivative(
+                        &m.aero,
+                        &model,
+                        m.layout_inflow(),
+                        m.op.wind_speed,
+                        &self.a_qs,
+                        w,
+                        dw,
+                    );
+                } else {
+                    dw.iter_mut().for_each(|v| *v = 0.0);
+                }
+            }
+        }
+    }
+}
