@@ -9,6 +9,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_info;
+mod cmd_linearize;
+mod cmd_simulate;
 #[allow(dead_code)] // used by `analyze` (its issue); tested here.
 mod plots;
 #[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
@@ -26,12 +28,18 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Simulate a multibody model file with RK4 and write a capture CSV.
+    Simulate(cmd_simulate::SimulateArgs),
+    /// Static equilibrium and exact modes of a multibody model file (modal JSON).
+    Linearize(cmd_linearize::LinearizeArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Simulate(args) => cmd_simulate::run(args),
+        Command::Linearize(args) => cmd_linearize::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

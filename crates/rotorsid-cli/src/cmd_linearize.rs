@@ -1,0 +1,122 @@
+//! `rotorsid linearize`: static equilibrium of a multibody model file in the
+//! rotating frame and its exact modes, as modal JSON.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use rotorsid_multibody::{
+    Data, EquilibriumParams, LinearizeParams, StateForm, linearize, modes, static_equilibrium,
+};
+use serde::Serialize;
+
+use crate::cmd_simulate::write_atomic;
+
+/// Arguments of `rotorsid linearize`.
+#[derive(Debug, Args)]
+pub struct LinearizeArgs {
+    /// The model file (TOML).
+    #[arg(long)]
+    pub model: PathBuf,
+    /// Output JSON file.
+    #[arg(long)]
+    pub json: PathBuf,
+    /// Time of the linearization [s] (matters only with yaw or gravity off the shaft).
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f64,
+    /// Newton tolerance on the residual generalized force [N m].
+    #[arg(long, default_value_t = 1e-8)]
+    pub tolerance: f64,
+}
+
+#[derive(Debug, Serialize)]
+struct ModeJson {
+    frequency_hz: f64,
+    damping_ratio: f64,
+    eigenvalue: [f64; 2],
+    shape: Vec<[f64; 2]>,
+}
+
+#[derive(Debug, Serialize)]
+struct EquilibriumJson {
+    q: Vec<f64>,
+    residual: f64,
+    iterations: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct LinearizeJson {
+    source: String,
+    method: &'static str,
+    states: Vec<String>,
+    equilibrium: EquilibriumJson,
+    /// Row-major state matrix of `[q, q̇]`.
+    a: Vec<Vec<f64>>,
+    modes: Vec<ModeJson>,
+}
+
+/// Run `rotorsid linearize`.
+pub fn run(args: LinearizeArgs) -> Result<()> {
+    let file = rotorsid_multibody::read_model_file(&args.model)?;
+    let model = &file.model;
+    let n = model.n_dof();
+    let mut data = Data::new(model);
+    let eq = static_equilibrium(
+        model,
+        &mut data,
+        args.time,
+        &file.initial_q,
+        &EquilibriumParams {
+            tolerance: args.tolerance,
+            max_iterations: 50,
+            fd_step: 1e-6,
+        },
+        |_, _| {},
+    )?;
+    let mut x = eq.q.clone();
+    x.extend(std::iter::repeat_n(0.0, n));
+    let a = linearize(
+        model,
+        &mut data,
+        args.time,
+        &x,
+        &LinearizeParams {
+            form: StateForm::SecondOrder,
+            q_step: 1e-3,
+        },
+        |_, _| {},
+    );
+    let ms = modes(&a, 2 * n, n).context("modal analysis")?;
+    let mut states: Vec<String> = model.bodies().iter().map(|b| b.name.clone()).collect();
+    states.extend(model.bodies().iter().map(|b| format!("{}_dot", b.name)));
+    let out = LinearizeJson {
+        source: args.model.display().to_string(),
+        method: "multibody linearization (central differences, Richardson) at the static equilibrium",
+        states,
+        equilibrium: EquilibriumJson {
+            q: eq.q.clone(),
+            residual: eq.residual,
+            iterations: eq.iterations,
+        },
+        a: a.chunks(2 * n).map(<[f64]>::to_vec).collect(),
+        modes: ms
+            .iter()
+            .map(|m| ModeJson {
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+                eigenvalue: [m.eigenvalue.0, m.eigenvalue.1],
+                shape: m.shape.iter().map(|z| [z.0, z.1]).collect(),
+            })
+            .collect(),
+    };
+    let text = serde_json::to_string_pretty(&out)?;
+    write_atomic(&args.json, |w| w.write_all(text.as_bytes()))?;
+    eprintln!(
+        "equilibrium residual {:.2e} N m after {} iterations; {} modes written to {}",
+        eq.residual,
+        eq.iterations,
+        ms.len(),
+        args.json.display()
+    );
+    Ok(())
+}
