@@ -9,7 +9,8 @@ use nalgebra::Vector3;
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 use rotorsid_multibody::superelement::{SuperelementParams, superelement_beam, uniform_stations};
 use rotorsid_multibody::{
-    Data, Hub, Model, hamiltonian_derivative, momentum, second_order_derivative, update_configuration,
+    Data, Hub, Model, hamiltonian_derivative, momentum, second_order_derivative,
+    update_configuration,
 };
 
 fn blade(n_el: usize) -> Model {
@@ -70,12 +71,15 @@ fn derivative(c: &mut Criterion) {
                     black_box(data.mass_matrix()[0])
                 })
             });
-            c.bench_function(&format!("multibody/derivative_second_order/n_dof={n}"), |b| {
-                b.iter(|| {
-                    second_order_derivative(&model, &mut data, 0.1, black_box(&x), &mut dx);
-                    black_box(dx[0])
-                })
-            });
+            c.bench_function(
+                &format!("multibody/derivative_second_order/n_dof={n}"),
+                |b| {
+                    b.iter(|| {
+                        second_order_derivative(&model, &mut data, 0.1, black_box(&x), &mut dx);
+                        black_box(dx[0])
+                    })
+                },
+            );
         }
     }
 }

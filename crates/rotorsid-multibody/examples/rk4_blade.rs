@@ -26,8 +26,18 @@ impl System for Blade<'_> {
 /// User + system CPU time of this process [s] from /proc/self/stat (Linux).
 fn cpu_seconds() -> f64 {
     let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
-    let fields: Vec<&str> = s.rsplit(')').next().unwrap_or("").split_whitespace().collect();
-    let ticks = |k: usize| fields.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    let fields: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let ticks = |k: usize| {
+        fields
+            .get(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
     (ticks(11) + ticks(12)) / 100.0
 }
 
@@ -50,7 +60,10 @@ fn main() {
     momentum(&model, &mut data, 0.0, &q, &qd, &mut p);
     let x0: Vec<f64> = q.into_iter().chain(p).collect();
     let steps = 80_000;
-    let mut sys = Blade { model: &model, data };
+    let mut sys = Blade {
+        model: &model,
+        data,
+    };
     let mut work = Rk4Work::new(2 * n);
     let mut record = vec![0.0; (steps + 1) * 2 * n];
     for run in 0..3 {
@@ -59,7 +72,12 @@ fn main() {
         rk4_integrate(
             &mut sys,
             &mut work,
-            &Rk4Params { dt: 5e-4, n_steps: steps, observe_every: 1, bound: Some(1e9) },
+            &Rk4Params {
+                dt: 5e-4,
+                n_steps: steps,
+                observe_every: 1,
+                bound: Some(1e9),
+            },
             0.0,
             &mut x,
             |_, k, _, x| record[k * 2 * n..(k + 1) * 2 * n].copy_from_slice(x),

@@ -9,7 +9,10 @@ use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion};
 
 fn assert_len(what: &str, got: usize, want: usize) {
-    assert_eq!(got, want, "multibody: {what} has length {got}, expected {want}");
+    assert_eq!(
+        got, want,
+        "multibody: {what} has length {got}, expected {want}"
+    );
 }
 
 /// Stage 1a: position-level kinematics at `(t, q)`.

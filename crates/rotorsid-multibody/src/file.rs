@@ -185,7 +185,10 @@ pub fn read_model_file(path: &Path) -> Result<ModelFile, Error> {
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let col = before.rfind('\n').map_or(before.len(), |k| before.len() - k - 1) + 1;
+    let col = before
+        .rfind('\n')
+        .map_or(before.len(), |k| before.len() - k - 1)
+        + 1;
     (line, col)
 }
 
@@ -323,17 +326,21 @@ pub fn parse_model(text: &str, origin: &str) -> Result<ModelFile, Error> {
             })
             .collect();
         let parent = rb.parent.as_deref().filter(|p| *p != "hub");
-        let layout =
-            add_superelement_beam(&mut builder, parent, &rb.prefix, &stations, &params, &sections)
-                .map_err(|e| at(beam.span(), "beam".into(), e))?;
+        let layout = add_superelement_beam(
+            &mut builder,
+            parent,
+            &rb.prefix,
+            &stations,
+            &params,
+            &sections,
+        )
+        .map_err(|e| at(beam.span(), "beam".into(), e))?;
         beam_layout = Some(layout);
     }
-    let model = builder
-        .build()
-        .map_err(|e| match locate(&raw, e) {
-            Ok((s, f, e)) => at(s, f, e),
-            Err(e) => at(0..0, "body".into(), e),
-        })?;
+    let model = builder.build().map_err(|e| match locate(&raw, e) {
+        Ok((s, f, e)) => at(s, f, e),
+        Err(e) => at(0..0, "body".into(), e),
+    })?;
     let mut initial_q = vec![0.0; model.n_dof()];
     for (name, q0) in initial {
         if let Some(i) = model.body_index(&name) {
@@ -358,8 +365,16 @@ fn locate(raw: &RawFile, e: Error) -> Result<(Range<usize>, String, Error), Erro
             "inertia" => b.inertia.span(),
             "axis" => b.axis.span(),
             "position" => b.position.span(),
-            "stiffness" => b.stiffness.as_ref().map(|s| s.span()).unwrap_or(b.name.span()),
-            "damping" => b.damping.as_ref().map(|s| s.span()).unwrap_or(b.name.span()),
+            "stiffness" => b
+                .stiffness
+                .as_ref()
+                .map(|s| s.span())
+                .unwrap_or(b.name.span()),
+            "damping" => b
+                .damping
+                .as_ref()
+                .map(|s| s.span())
+                .unwrap_or(b.name.span()),
             "neutral" => b
                 .neutral_deg
                 .as_ref()

@@ -48,7 +48,9 @@ pub enum Error {
         asymmetry: f64,
     },
     /// A body's inertia tensor has a non-positive principal moment.
-    #[error("body `{body}`: inertia tensor is not positive definite (principal moments {principal:?} kg m²)")]
+    #[error(
+        "body `{body}`: inertia tensor is not positive definite (principal moments {principal:?} kg m²)"
+    )]
     InertiaNotPositiveDefinite {
         /// The body.
         body: String,
@@ -413,11 +415,13 @@ impl Model {
     pub fn point_index(&self, name: &str) -> Option<usize> {
         self.points.iter().position(|p| p.name == name)
     }
-    /// Whether the Jacobi integral is conserved: constant hub speed, no yaw
-    /// rate, no damper, and gravity zero or along the shaft.
-    pub fn is_autonomous_in_hub_frame(&self) -> bool {
+    /// Whether the Jacobi integral is conserved (without external loads):
+    /// no yaw rate, no damper, and gravity zero or along the shaft.
+    pub fn conserves_jacobi_integral(&self) -> bool {
         let shaft = self.hub.hub_rotation(0.0) * Vector3::x();
-        self.hub.yaw_rate == 0.0 && self.gravity.cross(&shaft).norm() == 0.0
+        self.hub.yaw_rate == 0.0
+            && self.gravity.cross(&shaft).norm() == 0.0
+            && self.bodies.iter().all(|b| b.joint.damping == 0.0)
     }
     /// A copy with a different hub (for parameter sweeps).
     pub fn with_hub(&self, hub: Hub) -> Result<Model, Error> {
@@ -510,12 +514,14 @@ impl ModelBuilder {
         let mut parent_decl = vec![None; n];
         for (i, b) in self.bodies.iter().enumerate() {
             if let Some(p) = &b.parent {
-                let j = self.bodies.iter().position(|o| &o.name == p).ok_or_else(|| {
-                    Error::UnknownParent {
+                let j = self
+                    .bodies
+                    .iter()
+                    .position(|o| &o.name == p)
+                    .ok_or_else(|| Error::UnknownParent {
                         body: b.name.clone(),
                         parent: p.clone(),
-                    }
-                })?;
+                    })?;
                 parent_decl[i] = Some(j);
             }
         }
@@ -673,7 +679,11 @@ fn validate_body(b: &BodySpec) -> Result<(), Error> {
         });
     }
     let sym = (i + i.transpose()) * 0.5;
-    let mut ev: Vec<f64> = SymmetricEigen::new(sym).eigenvalues.iter().copied().collect();
+    let mut ev: Vec<f64> = SymmetricEigen::new(sym)
+        .eigenvalues
+        .iter()
+        .copied()
+        .collect();
     ev.sort_by(|a, b| a.total_cmp(b));
     let principal = [ev[0], ev[1], ev[2]];
     if !(ev[0] > 0.0) {

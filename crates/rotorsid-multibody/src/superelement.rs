@@ -187,12 +187,12 @@ fn invalid(what: &str, reason: String) -> Error {
     }
 }
 
-fn validate(
-    stations: &[BeamStation],
-    params: &SuperelementParams,
-) -> Result<Vec<f64>, Error> {
+fn validate(stations: &[BeamStation], params: &SuperelementParams) -> Result<Vec<f64>, Error> {
     if stations.len() < 2 {
-        return Err(invalid("beam stations", "need at least two stations".into()));
+        return Err(invalid(
+            "beam stations",
+            "need at least two stations".into(),
+        ));
     }
     for (k, s) in stations.iter().enumerate() {
         let vals = [
@@ -350,10 +350,10 @@ pub fn add_superelement_beam(
         let i_d = Matrix3::identity() * (m_d * 1e-2 * l * l);
         let name = |s: &str| format!("{prefix}e{}_{s}", k + 1);
         let add = |b: &mut ModelBuilder,
-                       nm: String,
-                       par: Option<String>,
-                       (mass, com, inertia): (f64, Vector3<f64>, Matrix3<f64>),
-                       joint: Joint| {
+                   nm: String,
+                   par: Option<String>,
+                   (mass, com, inertia): (f64, Vector3<f64>, Matrix3<f64>),
+                   joint: Joint| {
             b.body(BodySpec {
                 name: nm,
                 parent: par,
@@ -416,7 +416,11 @@ pub fn add_superelement_beam(
         spans.push((name("torsion"), mid, g2, mid));
         spans.push((name("flap2"), g2, tip_end, g2));
         builder.point(&name("hinge1"), Some(&name("flap1")), Vector3::zeros());
-        builder.point(&name("torsion_point"), Some(&name("torsion")), Vector3::zeros());
+        builder.point(
+            &name("torsion_point"),
+            Some(&name("torsion")),
+            Vector3::zeros(),
+        );
         builder.point(&name("hinge2"), Some(&name("flap2")), Vector3::zeros());
         layout
             .hinge_points
@@ -444,7 +448,11 @@ pub fn add_superelement_beam(
         let off = Vector3::new(sp.offset_x, sp.offset_y, 0.0);
         match spans.iter().rev().find(|(_, a, _, _)| r >= *a) {
             Some((body, _, _, origin)) => {
-                builder.point(&sp.name, Some(body), off + Vector3::new(0.0, 0.0, r - origin));
+                builder.point(
+                    &sp.name,
+                    Some(body),
+                    off + Vector3::new(0.0, 0.0, r - origin),
+                );
             }
             None => {
                 builder.point(&sp.name, parent, off + Vector3::new(0.0, 0.0, r));

@@ -56,7 +56,10 @@ fn uniform_cantilever_matches_euler_bernoulli_and_converges() {
             // Mode 1 is already at the floor set by the sections' rotary
             // inertia (j/m = 1e-6, ~3e-6 on ω₁) with 6 elements: skip it.
             for (k, (e, pe)) in errs.iter().zip(p).enumerate().skip(1) {
-                assert!(e < pe, "n_el={n_el} mode {k}: error {e} did not shrink from {pe}");
+                assert!(
+                    e < pe,
+                    "n_el={n_el} mode {k}: error {e} did not shrink from {pe}"
+                );
             }
             assert!(p[2] / errs[2] > 3.0, "bending mode 3 convergence too slow");
         }
@@ -118,7 +121,11 @@ fn rotating_cantilever_matches_published_table() {
     eprintln!("rotating cantilever worst rel error, 3 el: {worst3:.3?}, 12 el: {worst12:.3?}");
     for (k, tol) in [2e-2, 4.5e-2, 6e-2].iter().enumerate() {
         assert!(worst3[k] < *tol, "3 elements, mode {k}: {}", worst3[k]);
-        assert!(worst12[k] < worst3[k] / 10.0, "12 elements, mode {k}: {}", worst12[k]);
+        assert!(
+            worst12[k] < worst3[k] / 10.0,
+            "12 elements, mode {k}: {}",
+            worst12[k]
+        );
     }
 }
 
@@ -132,7 +139,10 @@ fn rotating_cantilever_richardson_extrapolation_hits_the_table() {
     for k in 0..3 {
         let ext = (4.0 * f24[k] - f12[k]) / 3.0;
         let e = rel(ext, WRIGHT_1982[12][k]);
-        eprintln!("λ=12 mode {k}: 12 el {:.6}, 24 el {:.6}, extrapolated {ext:.6}, table {}, rel {e:.2e}", f12[k], f24[k], WRIGHT_1982[12][k]);
+        eprintln!(
+            "λ=12 mode {k}: 12 el {:.6}, 24 el {:.6}, extrapolated {ext:.6}, table {}, rel {e:.2e}",
+            f12[k], f24[k], WRIGHT_1982[12][k]
+        );
         assert!(e < 2e-4);
     }
 }

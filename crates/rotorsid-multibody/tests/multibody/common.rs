@@ -65,7 +65,11 @@ pub fn random_model(rng: &mut ChaCha8Rng, n: usize, chain: bool, damping: bool) 
         };
         let joint = Joint::revolute(unit(rng), vec3(rng, 1.0))
             .with_spring(rng.random_range(0.0..50.0), rng.random_range(-0.3..0.3))
-            .with_damper(if damping { rng.random_range(0.0..2.0) } else { 0.0 });
+            .with_damper(if damping {
+                rng.random_range(0.0..2.0)
+            } else {
+                0.0
+            });
         b.body(BodySpec {
             name: format!("b{i}"),
             parent,
@@ -87,16 +91,28 @@ pub fn rod_chain(n: usize, l: f64, m: f64, g: f64) -> Model {
         let ir = m * l * l / 12.0;
         b.body(BodySpec {
             name: format!("rod{i}"),
-            parent: if i == 0 { None } else { Some(format!("rod{}", i - 1)) },
+            parent: if i == 0 {
+                None
+            } else {
+                Some(format!("rod{}", i - 1))
+            },
             mass: m,
             com: Vector3::new(0.0, 0.0, -0.5 * l),
             inertia: Matrix3::from_diagonal(&Vector3::new(ir, ir, 1e-6 * ir)),
             joint: Joint::revolute(
                 Vector3::y(),
-                if i == 0 { Vector3::zeros() } else { Vector3::new(0.0, 0.0, -l) },
+                if i == 0 {
+                    Vector3::zeros()
+                } else {
+                    Vector3::new(0.0, 0.0, -l)
+                },
             ),
         });
-        b.point(&format!("end{i}"), Some(&format!("rod{i}")), Vector3::new(0.0, 0.0, -l));
+        b.point(
+            &format!("end{i}"),
+            Some(&format!("rod{i}")),
+            Vector3::new(0.0, 0.0, -l),
+        );
     }
     b.build().unwrap()
 }
@@ -106,7 +122,9 @@ pub fn max_abs(v: &[f64]) -> f64 {
 }
 
 pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
+    a.iter()
+        .zip(b)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()))
 }
 
 use rotorsid_multibody::superelement::{
@@ -158,7 +176,8 @@ pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f6
     // moves the bending frequencies by O(j_z/m) ~ 1e-6: ignored.
     let groups = [&layout.flap, &layout.lag, &layout.torsion];
     let scale = a.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
-    let idx = |g: &[usize]| -> Vec<usize> { g.iter().copied().chain(g.iter().map(|i| i + n)).collect() };
+    let idx =
+        |g: &[usize]| -> Vec<usize> { g.iter().copied().chain(g.iter().map(|i| i + n)).collect() };
     for (gi, g) in groups.iter().enumerate() {
         for (hi, h) in groups.iter().enumerate() {
             if gi == hi || gi == 2 || hi == 2 {
@@ -166,7 +185,11 @@ pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f6
             }
             for &r in &idx(g) {
                 for &c in &idx(h) {
-                    assert!(a[r * 2 * n + c].abs() < 1e-9 * scale, "coupling {gi}-{hi}: {}", a[r * 2 * n + c]);
+                    assert!(
+                        a[r * 2 * n + c].abs() < 1e-9 * scale,
+                        "coupling {gi}-{hi}: {}",
+                        a[r * 2 * n + c]
+                    );
                 }
             }
         }
@@ -174,14 +197,22 @@ pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f6
     let freqs = |g: &[usize]| -> Vec<f64> {
         let ix = idx(g);
         let k = ix.len();
-        let sub: Vec<f64> = ix.iter().flat_map(|&r| ix.iter().map(move |&c| (r, c))).map(|(r, c)| a[r * 2 * n + c]).collect();
+        let sub: Vec<f64> = ix
+            .iter()
+            .flat_map(|&r| ix.iter().map(move |&c| (r, c)))
+            .map(|(r, c)| a[r * 2 * n + c])
+            .collect();
         modes(&sub, k, k / 2)
             .unwrap()
             .iter()
             .map(|m| 2.0 * std::f64::consts::PI * m.frequency_hz)
             .collect()
     };
-    let (f, l, t) = (freqs(&layout.flap), freqs(&layout.lag), freqs(&layout.torsion));
+    let (f, l, t) = (
+        freqs(&layout.flap),
+        freqs(&layout.lag),
+        freqs(&layout.torsion),
+    );
     (f, l, t)
 }
 
@@ -203,8 +234,12 @@ impl<'a> Sim<'a> {
     /// The Jacobi integral at state `x` (in this form) [J].
     pub fn jacobi(&mut self, t: f64, x: &[f64]) -> f64 {
         match self.form {
-            StateForm::Hamiltonian => rotorsid_multibody::kinematics_hamiltonian(self.model, &mut self.data, t, x),
-            StateForm::SecondOrder => rotorsid_multibody::kinematics_second_order(self.model, &mut self.data, t, x),
+            StateForm::Hamiltonian => {
+                rotorsid_multibody::kinematics_hamiltonian(self.model, &mut self.data, t, x)
+            }
+            StateForm::SecondOrder => {
+                rotorsid_multibody::kinematics_second_order(self.model, &mut self.data, t, x)
+            }
         }
         rotorsid_multibody::jacobi_integral(self.model, &self.data)
     }
@@ -216,8 +251,12 @@ impl rotorsid_integrate::System for Sim<'_> {
     }
     fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         match self.form {
-            StateForm::Hamiltonian => rotorsid_multibody::hamiltonian_derivative(self.model, &mut self.data, t, x, dxdt),
-            StateForm::SecondOrder => rotorsid_multibody::second_order_derivative(self.model, &mut self.data, t, x, dxdt),
+            StateForm::Hamiltonian => {
+                rotorsid_multibody::hamiltonian_derivative(self.model, &mut self.data, t, x, dxdt)
+            }
+            StateForm::SecondOrder => {
+                rotorsid_multibody::second_order_derivative(self.model, &mut self.data, t, x, dxdt)
+            }
         }
     }
 }

@@ -63,7 +63,10 @@ fn valid_files_build_models() {
     let b = parse_model(BEAM, "beam.toml").unwrap();
     assert_eq!(b.model.n_dof(), 15);
     let layout = b.beam.unwrap();
-    assert_eq!((layout.lag.len(), layout.flap.len(), layout.torsion.len()), (6, 6, 3));
+    assert_eq!(
+        (layout.lag.len(), layout.flap.len(), layout.torsion.len()),
+        (6, 6, 3)
+    );
     assert!(b.model.point_index("s9").is_some());
 }
 
@@ -80,13 +83,21 @@ fn expect(from: &str, to: &str, field: &str, check: impl Fn(&Error) -> bool) {
     let msg = err.to_string();
     assert!(msg.starts_with("bad.toml:"), "{msg}");
     match &err {
-        Error::InFile { line, field: f, source, .. } => {
+        Error::InFile {
+            line,
+            field: f,
+            source,
+            ..
+        } => {
             // the line where the replacement went (the last line of `to` for
             // multi-line insertions whose error is on the added key)
             let start = GOOD.find(from).unwrap();
             let first = GOOD[..start].matches('\n').count() + 1;
             let last = first + to.matches('\n').count();
-            assert!(*line == first || *line == last, "{msg}: expected line {first}..{last}");
+            assert!(
+                *line == first || *line == last,
+                "{msg}: expected line {first}..{last}"
+            );
             assert!(f.contains(field), "{msg}");
             assert!(check(source), "{msg}");
         }
@@ -96,8 +107,12 @@ fn expect(from: &str, to: &str, field: &str, check: impl Fn(&Error) -> bool) {
 
 #[test]
 fn every_validation_error_is_reported_with_its_line() {
-    expect("mass = 1.0", "mass = 0.0", "mass", |e| matches!(e, Error::NonPositiveMass { .. }));
-    expect("mass = 1.0", "mass = nan", "mass", |e| matches!(e, Error::NonFinite { .. }));
+    expect("mass = 1.0", "mass = 0.0", "mass", |e| {
+        matches!(e, Error::NonPositiveMass { .. })
+    });
+    expect("mass = 1.0", "mass = nan", "mass", |e| {
+        matches!(e, Error::NonFinite { .. })
+    });
     expect(
         "inertia = [0.2, 0.2, 0.01]",
         "inertia = [0.2, -0.2, 0.01]",
@@ -116,12 +131,18 @@ fn every_validation_error_is_reported_with_its_line() {
         "inertia",
         |e| matches!(e, Error::InertiaNotSymmetric { .. }),
     );
-    expect("axis = [1.0, 0.0, 0.0]", "axis = [0.0, 0.0, 0.0]", "axis", |e| {
-        matches!(e, Error::ZeroAxis { .. })
-    });
-    expect("axis = [1.0, 0.0, 0.0]", "axis = [1.0, 1.0, 0.0]", "axis", |e| {
-        matches!(e, Error::NonUnitAxis { .. })
-    });
+    expect(
+        "axis = [1.0, 0.0, 0.0]",
+        "axis = [0.0, 0.0, 0.0]",
+        "axis",
+        |e| matches!(e, Error::ZeroAxis { .. }),
+    );
+    expect(
+        "axis = [1.0, 0.0, 0.0]",
+        "axis = [1.0, 1.0, 0.0]",
+        "axis",
+        |e| matches!(e, Error::NonUnitAxis { .. }),
+    );
     expect("stiffness = 100.0", "stiffness = -1.0", "stiffness", |e| {
         matches!(e, Error::NegativeCoefficient { .. })
     });
@@ -143,14 +164,21 @@ fn every_validation_error_is_reported_with_its_line() {
         "body",
         |e| matches!(e, Error::UnknownPointBody { .. }),
     );
-    expect("speed_rpm = 10.0", "speed_rpm = inf", "hub.speed_rpm", |e| {
-        matches!(e, Error::NonFinite { .. })
-    });
+    expect(
+        "speed_rpm = 10.0",
+        "speed_rpm = inf",
+        "hub.speed_rpm",
+        |e| matches!(e, Error::NonFinite { .. }),
+    );
 }
 
 #[test]
 fn cycles_and_empty_models_are_rejected() {
-    let text = GOOD.replacen("name = \"upper\"\nmass", "name = \"upper\"\nparent = \"lower\"\nmass", 1);
+    let text = GOOD.replacen(
+        "name = \"upper\"\nmass",
+        "name = \"upper\"\nparent = \"lower\"\nmass",
+        1,
+    );
     match parse_model(&text, "cyc.toml").unwrap_err() {
         Error::InFile { source, .. } => assert!(matches!(*source, Error::Cycle { .. })),
         e => panic!("{e:?}"),
@@ -166,14 +194,20 @@ fn syntax_type_and_unknown_field_errors_carry_line_and_column() {
     for (from, to) in [
         ("mass = 2.0", "mass = \"heavy\""),
         ("mass = 2.0", "masss = 2.0"),
-        ("com = [0.0, 0.0, 0.5]\ninertia = [0.2", "com = [0.0, 0.0]\ninertia = [0.2"),
+        (
+            "com = [0.0, 0.0, 0.5]\ninertia = [0.2",
+            "com = [0.0, 0.0]\ninertia = [0.2",
+        ),
         ("speed_rpm = 10.0", "speed_rpm = = 10.0"),
     ] {
         let text = GOOD.replacen(from, to, 1);
         match parse_model(&text, "bad.toml").unwrap_err() {
             Error::Parse { line, column, .. } => {
                 let want = line_of(&text, to.lines().next().unwrap());
-                assert!(line == want || line == want + 1, "{to}: line {line} vs {want}");
+                assert!(
+                    line == want || line == want + 1,
+                    "{to}: line {line} vs {want}"
+                );
                 assert!(column >= 1);
             }
             e => panic!("{to}: {e:?}"),

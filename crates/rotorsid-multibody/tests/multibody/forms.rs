@@ -62,7 +62,10 @@ fn hamiltonian_and_second_order_forms_agree_to_1e_12() {
         let e_v = max_diff(&dh[..n], &qd) / sv;
         let e_p = max_diff(&dh[n..], &pdot_ne) / sp;
         worst = worst.max(e_v).max(e_p);
-        assert!(e_v < 1e-12 && e_p < 1e-12, "trial {trial} n={n}: q̇ rel {e_v:e}, ṗ rel {e_p:e}");
+        assert!(
+            e_v < 1e-12 && e_p < 1e-12,
+            "trial {trial} n={n}: q̇ rel {e_v:e}, ṗ rel {e_p:e}"
+        );
     }
     eprintln!("hamiltonian vs second-order: worst relative difference {worst:e}");
 }
@@ -112,7 +115,11 @@ fn dt_dq_matches_finite_differences_of_kinetic_energy() {
             let tm = kinetic_energy(&data);
             let fd = (tp - tm) / (2.0 * h);
             let err = (fd - dx[n + k]).abs() / t0.max(1.0);
-            assert!(err < 1e-7, "trial {trial} dof {k}: fd {fd} vs {}", dx[n + k]);
+            assert!(
+                err < 1e-7,
+                "trial {trial} dof {k}: fd {fd} vs {}",
+                dx[n + k]
+            );
         }
     }
 }
@@ -196,7 +203,10 @@ fn point_jacobians_match_finite_differences() {
                 let xm = *data.point_position(k);
                 let fd = (xp - xm) / (2.0 * h);
                 for r in 0..3 {
-                    assert!((fd[r] - jl[r * n + j]).abs() < 1e-8, "trial {trial} point {k} dof {j}");
+                    assert!(
+                        (fd[r] - jl[r * n + j]).abs() < 1e-8,
+                        "trial {trial} point {k} dof {j}"
+                    );
                 }
             }
         }

@@ -1,7 +1,7 @@
 //! Integration tests of rotorsid-multibody (one binary; modules by topic).
 
-mod common;
 mod beam;
+mod common;
 mod file;
 mod forms;
 mod time;

@@ -31,7 +31,8 @@ fn large_amplitude_pendulum_period_matches_elliptic_integral() {
     let (l, m, g): (f64, f64, f64) = (1.3, 2.0, 9.81);
     let model = rod_chain(1, l, m, g);
     let theta0: f64 = 2.6;
-    let exact = 4.0 * ((m * l * l / 3.0) / (m * g * l / 2.0)).sqrt() * elliptic_k((theta0 / 2.0).sin());
+    let exact =
+        4.0 * ((m * l * l / 3.0) / (m * g * l / 2.0)).sqrt() * elliptic_k((theta0 / 2.0).sin());
     for form in [StateForm::Hamiltonian, StateForm::SecondOrder] {
         let mut sim = Sim::new(&model, form);
         let mut x = to_hamiltonian(&model, 0.0, &[theta0, 0.0]);
@@ -45,7 +46,12 @@ fn large_amplitude_pendulum_period_matches_elliptic_integral() {
         rk4_integrate(
             &mut sim,
             &mut work,
-            &Rk4Params { dt, n_steps: 40_000, observe_every: 1, bound: None },
+            &Rk4Params {
+                dt,
+                n_steps: 40_000,
+                observe_every: 1,
+                bound: None,
+            },
             0.0,
             &mut x,
             |_, _, t, x| {
@@ -96,7 +102,12 @@ fn double_pendulum_conserves_jacobi_integral_over_40_s() {
         rk4_integrate(
             &mut sim,
             &mut work,
-            &Rk4Params { dt: 5e-4, n_steps: 80_000, observe_every: 400, bound: None },
+            &Rk4Params {
+                dt: 5e-4,
+                n_steps: 80_000,
+                observe_every: 400,
+                bound: None,
+            },
             0.0,
             &mut x,
             |_, _, t, x| hs.push((t, x.to_vec())),
@@ -123,7 +134,10 @@ fn kinetic_scale(model: &Model) -> f64 {
 #[test]
 fn rk4_order_four_and_agreement_with_adaptive_reference() {
     let model = double_pendulum(false)
-        .with_hub(Hub { yaw_rate: 0.3, ..Hub::spinning(1.0) })
+        .with_hub(Hub {
+            yaw_rate: 0.3,
+            ..Hub::spinning(1.0)
+        })
         .unwrap();
     let x0 = to_hamiltonian(&model, 0.0, &[1.0, -0.5, 0.3, 0.8]);
     let t_end = 2.0;
@@ -133,7 +147,11 @@ fn rk4_order_four_and_agreement_with_adaptive_reference() {
         &mut sim,
         // Dop853 of ode_solvers 0.6 reports false stiffness on this
         // time-dependent (yawing) system after a few dozen steps; Dopri5 does not.
-        &AdaptiveParams { method: AdaptiveMethod::Dopri5, rtol: 1e-13, atol: 1e-13 },
+        &AdaptiveParams {
+            method: AdaptiveMethod::Dopri5,
+            rtol: 1e-13,
+            atol: 1e-13,
+        },
         0.0,
         t_end,
         &mut reference,
@@ -147,7 +165,12 @@ fn rk4_order_four_and_agreement_with_adaptive_reference() {
         rk4_integrate(
             &mut sim,
             &mut work,
-            &Rk4Params { dt, n_steps, observe_every: n_steps, bound: None },
+            &Rk4Params {
+                dt,
+                n_steps,
+                observe_every: n_steps,
+                bound: None,
+            },
             0.0,
             &mut x,
             |_, _, _, _| {},
@@ -173,7 +196,12 @@ fn rk4_order_four_and_agreement_with_adaptive_reference() {
         rk4_integrate(
             &mut s,
             &mut work,
-            &Rk4Params { dt: 5e-4, n_steps: 4000, observe_every: 4000, bound: None },
+            &Rk4Params {
+                dt: 5e-4,
+                n_steps: 4000,
+                observe_every: 4000,
+                bound: None,
+            },
             0.0,
             &mut x,
             |_, _, _, _| {},
@@ -204,7 +232,11 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
         &mut data,
         0.0,
         &vec![0.0; n],
-        &EquilibriumParams { tolerance: 1e-6, max_iterations: 20, fd_step: 1e-6 },
+        &EquilibriumParams {
+            tolerance: 1e-6,
+            max_iterations: 20,
+            fd_step: 1e-6,
+        },
         |_, _| {},
     )
     .unwrap();
@@ -215,13 +247,19 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
         &mut data,
         0.0,
         &x_eq,
-        &LinearizeParams { form: StateForm::SecondOrder, q_step: 1e-3 },
+        &LinearizeParams {
+            form: StateForm::SecondOrder,
+            q_step: 1e-3,
+        },
         |_, _| {},
     );
     let ms = modes(&a, 2 * n, 2 * n).unwrap();
     assert_eq!(ms.len(), n);
     let top_hz = ms[n - 1].frequency_hz;
-    eprintln!("15-DOF blade: modes {:.2?} Hz", ms.iter().map(|m| m.frequency_hz).collect::<Vec<_>>());
+    eprintln!(
+        "15-DOF blade: modes {:.2?} Hz",
+        ms.iter().map(|m| m.frequency_hz).collect::<Vec<_>>()
+    );
     assert!(top_hz > 60.0 && top_hz < 90.0, "highest mode {top_hz} Hz");
     let mut h2 = Sim::new(&model, StateForm::SecondOrder);
     let h_eq = h2.jacobi(0.0, &x_eq);
@@ -230,7 +268,9 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
     for m in &ms {
         let w = 2.0 * PI * m.frequency_hz;
         let re: Vec<f64> = m.shape.iter().map(|z| z.0).collect();
-        let amp = (0..n).map(|i| re[i].abs().max(re[i + n].abs() / w)).fold(0.0, f64::max);
+        let amp = (0..n)
+            .map(|i| re[i].abs().max(re[i + n].abs() / w))
+            .fold(0.0, f64::max);
         let dx: Vec<f64> = re.iter().map(|v| 1e-4 * v / amp).collect();
         let xm: Vec<f64> = x_eq.iter().zip(&dx).map(|(a, b)| a + b).collect();
         modal.push((w, h2.jacobi(0.0, &xm) - h_eq));
@@ -240,7 +280,10 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
     }
     let e0 = h2.jacobi(0.0, &x0) - h_eq;
     let e_sum: f64 = modal.iter().map(|m| m.1).sum();
-    assert!((e0 - e_sum).abs() < 1e-3 * e0, "modal energies {e_sum} vs total {e0}");
+    assert!(
+        (e0 - e_sum).abs() < 1e-3 * e0,
+        "modal energies {e_sum} vs total {e0}"
+    );
     let xh0 = to_hamiltonian(&model, 0.0, &x0);
     let t_end: f64 = 4.0;
     let mut drifts = Vec::new();
@@ -252,7 +295,12 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
         rk4_integrate(
             &mut sim,
             &mut work,
-            &Rk4Params { dt, n_steps, observe_every: n_steps, bound: None },
+            &Rk4Params {
+                dt,
+                n_steps,
+                observe_every: n_steps,
+                bound: None,
+            },
             0.0,
             &mut x,
             |_, _, _, _| {},
@@ -272,7 +320,10 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
             100.0 * obs / e0,
             100.0 * obs / e0 / t_end
         );
-        assert!((obs - pred).abs() < 1e-3 * pred.abs(), "dt {dt}: observed {obs} vs predicted {pred}");
+        assert!(
+            (obs - pred).abs() < 1e-3 * pred.abs(),
+            "dt {dt}: observed {obs} vs predicted {pred}"
+        );
         drifts.push(obs);
     }
     let r1 = drifts[0] / drifts[1];
