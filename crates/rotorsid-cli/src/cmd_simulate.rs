@@ -83,10 +83,20 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
 }
 
 /// Write `text` to `path` atomically (temporary file in the same directory, then rename).
-pub fn write_atomic(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     let name = path.file_name().context("output path has no file name")?;
-    let tmp = dir.join(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
+    let tmp = dir.join(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
     let result = (|| -> std::io::Result<()> {
         let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
         write(&mut f)?;
@@ -125,7 +135,11 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     let n_steps_f = args.duration / args.dt;
     let n_steps = n_steps_f.round() as usize;
     if (n_steps_f - n_steps as f64).abs() > 1e-6 {
-        bail!("--duration {} is not a whole number of steps of {}", args.duration, args.dt);
+        bail!(
+            "--duration {} is not a whole number of steps of {}",
+            args.duration,
+            args.dt
+        );
     }
     let mut q0 = file.initial_q.clone();
     if let Some(spec) = &args.initial {
@@ -245,7 +259,12 @@ position = [0.0, 0.0, -1.0]
             lines.next().unwrap(),
             "time [s],bob [rad],bob_dot [rad/s],tip_x_hub [m],tip_y_hub [m],tip_z_hub [m]"
         );
-        let first: Vec<f64> = lines.next().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+        let first: Vec<f64> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(|v| v.parse().unwrap())
+            .collect();
         assert_eq!(first[..3], [0.0, 0.2, 0.0]);
         assert_eq!(text.lines().count(), 102);
         let json = dir.path().join("modes.json");
@@ -256,7 +275,8 @@ position = [0.0, 0.0, -1.0]
             tolerance: 1e-10,
         })
         .unwrap();
-        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(json).unwrap()).unwrap();
         let f = v["modes"][0]["frequency_hz"].as_f64().unwrap();
         // point-mass pendulum of 1 m with I_c = 1e-4: ω² = g / (1 + 1e-4)
         let exact = (9.81_f64 / (1.0 + 1e-4)).sqrt() / (2.0 * std::f64::consts::PI);
