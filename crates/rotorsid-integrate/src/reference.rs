@@ -32,6 +32,12 @@ pub struct AdaptiveParams {
     pub atol: f64,
 }
 
+/// ode_solvers tests for stiffness every `n_stiff` accepted steps and aborts
+/// when its heuristic fires; at the tight tolerances of a reference solution
+/// that heuristic misfires on smooth time-dependent systems (seen on a yawing
+/// hub with Dop853), so the test is never run: the step count is the guard.
+const NO_STIFFNESS_TEST: u32 = u32::MAX;
+
 struct Adapter<'a, S: System + ?Sized> {
     system: RefCell<&'a mut S>,
     x_buf: RefCell<(Vec<f64>, Vec<f64>)>,
@@ -102,7 +108,7 @@ pub fn integrate_adaptive<S: System + ?Sized>(
                 span,
                 0.0,
                 n_max,
-                1000,
+                NO_STIFFNESS_TEST,
                 OutputType::Sparse,
             );
             let stats = s.integrate().map_err(|e| fail(e.to_string()))?;
@@ -125,7 +131,7 @@ pub fn integrate_adaptive<S: System + ?Sized>(
                 span,
                 0.0,
                 n_max,
-                1000,
+                NO_STIFFNESS_TEST,
                 OutputType::Sparse,
             );
             let stats = s.integrate().map_err(|e| fail(e.to_string()))?;
