@@ -10,6 +10,8 @@ use clap::{Parser, Subcommand};
 
 mod cmd_bem;
 mod cmd_info;
+mod cmd_linearize;
+mod cmd_simulate;
 #[allow(dead_code)] // used by `analyze` (its issue); tested here.
 mod plots;
 #[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
@@ -29,6 +31,10 @@ enum Command {
     Info,
     /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
     Bem(cmd_bem::BemArgs),
+    /// Simulate a multibody model file with RK4 and write a capture CSV.
+    Simulate(cmd_simulate::SimulateArgs),
+    /// Static equilibrium and exact modes of a multibody model file (modal JSON).
+    Linearize(cmd_linearize::LinearizeArgs),
 }
 
 fn main() -> ExitCode {
@@ -36,6 +42,8 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info => cmd_info::run(),
         Command::Bem(args) => cmd_bem::run(args),
+        Command::Simulate(args) => cmd_simulate::run(args),
+        Command::Linearize(args) => cmd_linearize::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
