@@ -29,6 +29,7 @@
 //! ```
 
 pub mod blade;
+pub mod experiment;
 pub mod linear;
 pub mod nm80;
 pub mod steady;

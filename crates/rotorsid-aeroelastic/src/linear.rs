@@ -54,10 +54,14 @@ fn ordinal(k: usize) -> String {
 }
 
 /// Label modes by hinge-group participation, counting within each group in
-/// order of frequency. `groups` = (lag, flap, torsion) DOF indices.
+/// order of frequency. `groups` = (lag, flap, torsion) DOF indices;
+/// `stiffness` [N m/rad] per DOF weighs each hinge's |φ|², so the shares are
+/// those of the mode's spring energy (a torsion hinge's radian is not a lag
+/// hinge's radian).
 pub fn label_modes(
     modes: &[rotorsid_multibody::Mode],
     groups: [&[usize]; 3],
+    stiffness: &[f64],
     real_label: &str,
 ) -> Vec<ExactMode> {
     let names = ["lag", "flap", "torsion"];
@@ -69,7 +73,7 @@ pub fn label_modes(
             for (g, idx) in groups.iter().enumerate() {
                 share[g] = idx
                     .iter()
-                    .map(|&i| m.shape[i].0.powi(2) + m.shape[i].1.powi(2))
+                    .map(|&i| stiffness[i] * (m.shape[i].0.powi(2) + m.shape[i].1.powi(2)))
                     .sum();
             }
             let tot: f64 = share.iter().sum();
@@ -95,6 +99,11 @@ pub fn label_modes(
             }
         })
         .collect()
+}
+
+/// Hinge spring stiffness per DOF [N m/rad].
+pub fn stiffnesses(model: &rotorsid_multibody::Model) -> Vec<f64> {
+    model.bodies().iter().map(|b| b.joint.stiffness).collect()
 }
 
 /// The Jacobian of the coupled derivative at the steady state (central
@@ -156,7 +165,8 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
         "aperiodic"
     };
     let l = &model.layout;
-    let modes = label_modes(&raw, [&l.lag, &l.flap, &l.torsion], real);
+    let k = stiffnesses(&model.structure);
+    let modes = label_modes(&raw, [&l.lag, &l.flap, &l.torsion], &k, real);
     Ok(Linearization {
         n_state: ns,
         a,
@@ -216,6 +226,7 @@ pub fn structural_modes(
     Ok(label_modes(
         &raw,
         [&layout.lag, &layout.flap, &layout.torsion],
+        &stiffnesses(&model),
         "aperiodic",
     ))
 }

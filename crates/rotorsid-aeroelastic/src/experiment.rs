@@ -1,0 +1,254 @@
+//! Free-decay experiments as in the reference study (section 4.2): from the
+//! steady state, every hinge is perturbed by a fraction of its own steady
+//! deflection (flap ±10–20 %, torsion ±60 %, lag ±80–100 %, signs alternating
+//! along the span so that higher modes are excited too), times an amplitude
+//! scale; the blade is released at rest (q̇ = 0, inflow state at its steady
+//! value) and integrated with RK4; every sample records q, q̇, a, a′ (at the
+//! section nearest 75 % R), rotor thrust and power, and the x, y, z of every
+//! hinge point (and the tip) in the hub frame, each minus its steady value.
+
+use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
+
+use crate::Error;
+use crate::steady::SteadyState;
+use crate::system::{AeroelasticModel, AeroelasticSystem, Wake};
+
+/// Perturbation fractions of the steady deflection, cycled along each group.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Perturbation {
+    /// Fractions for the flap hinges, root to tip, cycled [-].
+    pub flap: Vec<f64>,
+    /// Fractions for the lag hinges [-].
+    pub lag: Vec<f64>,
+    /// Fractions for the torsion hinges [-].
+    pub torsion: Vec<f64>,
+}
+
+impl Perturbation {
+    /// The reference study's ranges with alternating signs: flap
+    /// +20, −10, +15, −20, +10, −15 %; lag +100, −80, +90, −100, +80, −90 %;
+    /// torsion +60, −60, +60 %.
+    pub fn reference() -> Self {
+        Self {
+            flap: vec![0.20, -0.10, 0.15, -0.20, 0.10, -0.15],
+            lag: vec![1.0, -0.8, 0.9, -1.0, 0.8, -0.9],
+            torsion: vec![0.6, -0.6, 0.6],
+        }
+    }
+}
+
+/// Knobs of a free-decay experiment.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DecayParams {
+    /// Simulated time [s] (the reference study: 40).
+    pub duration: f64,
+    /// RK4 step [s] (the reference study: 0.5e-3).
+    pub dt: f64,
+    /// Sampling rate [Hz]; must divide 1/dt into a whole number of steps.
+    pub sample_rate: f64,
+    /// Scale on the perturbation (the reference study: 1, 4, 16).
+    pub amplitude_scale: f64,
+    /// Perturbation fractions.
+    pub perturbation: Perturbation,
+}
+
+impl DecayParams {
+    /// 40 s, 0.5 ms, 2 kHz, the reference perturbation times `amplitude_scale`.
+    pub fn reference(amplitude_scale: f64) -> Self {
+        Self {
+            duration: 40.0,
+            dt: 0.5e-3,
+            sample_rate: 2000.0,
+            amplitude_scale,
+            perturbation: Perturbation::reference(),
+        }
+    }
+}
+
+/// A recorded free decay (sample-major values, steady state subtracted).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DecayRun {
+    /// Channel names and units.
+    pub channels: Vec<(String, String)>,
+    /// Sample interval [s].
+    pub sample_interval: f64,
+    /// Number of samples.
+    pub n_samples: usize,
+    /// Values, sample after sample (n_samples × channels).
+    pub values: Vec<f64>,
+    /// The steady value of each channel (subtracted).
+    pub steady_values: Vec<f64>,
+    /// The initial state.
+    pub x_initial: Vec<f64>,
+    /// RK4 steps taken.
+    pub steps: usize,
+}
+
+impl DecayRun {
+    /// The column of channel `name`.
+    pub fn channel(&self, name: &str) -> Option<Vec<f64>> {
+        let c = self.channels.iter().position(|(n, _)| n == name)?;
+        let nc = self.channels.len();
+        Some(
+            (0..self.n_samples)
+                .map(|k| self.values[k * nc + c])
+                .collect(),
+        )
+    }
+}
+
+/// Channel list of a model's decay record: `q1..qn [rad]`, `qd1..qdn
+/// [rad/s]`, `a [-]`, `a_prime [-]`, `thrust [N]`, `power [W]`, then
+/// `<hinge point>_x|_y|_z [m]`.
+pub fn decay_channels(model: &AeroelasticModel) -> Vec<(String, String)> {
+    let n = model.n_dof();
+    let mut ch = Vec::new();
+    for i in 0..n {
+        ch.push((format!("q{}", i + 1), "rad".to_string()));
+    }
+    for i in 0..n {
+        ch.push((format!("qd{}", i + 1), "rad/s".to_string()));
+    }
+    ch.push(("a".into(), "-".into()));
+    ch.push(("a_prime".into(), "-".into()));
+    ch.push(("thrust".into(), "N".into()));
+    ch.push(("power".into(), "W".into()));
+    for name in &model.layout.hinge_points {
+        for c in ["x", "y", "z"] {
+            ch.push((format!("{name}_{c}"), "m".into()));
+        }
+    }
+    ch
+}
+
+/// Evaluate the system at (t, x) and write one sample of the channels.
+fn sample(
+    sys: &mut AeroelasticSystem<'_>,
+    t: f64,
+    x: &[f64],
+    dxdt: &mut [f64],
+    i75: usize,
+    out: &mut [f64],
+) {
+    sys.derivative(t, x, dxdt);
+    let m = sys.model();
+    let n = m.n_dof();
+    out[..n].copy_from_slice(&x[..n]);
+    out[n..2 * n].copy_from_slice(sys.mb.qdot());
+    let a = match m.coupling.wake {
+        Wake::DynamicInflow(_) => {
+            let ne = m.n_induction();
+            if ne == 1 { x[2 * n] } else { x[2 * n + i75] }
+        }
+        _ => {
+            let ind = sys.induction();
+            if ind.len() == 1 { ind[0] } else { ind[i75] }
+        }
+    };
+    let b = m.aero.n_blades() as f64;
+    out[2 * n] = a;
+    out[2 * n + 1] = sys.aero.sections[i75].a_prime_qs;
+    out[2 * n + 2] = b * sys.totals.thrust;
+    out[2 * n + 3] = b * sys.totals.power;
+    let mut c = 2 * n + 4;
+    for &k in &m.hinge_points {
+        let p = sys.mb.point_position_hub(k);
+        out[c..c + 3].copy_from_slice(&[p.x, p.y, p.z]);
+        c += 3;
+    }
+}
+
+/// The perturbed initial state of a decay from `steady`.
+pub fn perturbed_state(
+    model: &AeroelasticModel,
+    steady: &SteadyState,
+    perturbation: &Perturbation,
+    amplitude_scale: f64,
+) -> Vec<f64> {
+    let n = model.n_dof();
+    let mut q = steady.q.clone();
+    let l = &model.layout;
+    for (idx, fr) in [
+        (&l.flap, &perturbation.flap),
+        (&l.lag, &perturbation.lag),
+        (&l.torsion, &perturbation.torsion),
+    ] {
+        if fr.is_empty() {
+            continue;
+        }
+        for (j, &i) in idx.iter().enumerate() {
+            q[i] += amplitude_scale * fr[j % fr.len()] * steady.q[i];
+        }
+    }
+    let mut data = rotorsid_multibody::Data::new(&model.structure);
+    rotorsid_multibody::kinematics(&model.structure, &mut data, 0.0, &q, &vec![0.0; n]);
+    let mut x = steady.x.clone();
+    x[..n].copy_from_slice(&q);
+    x[n..2 * n].copy_from_slice(data.p());
+    x
+}
+
+/// Run a free-decay experiment from `steady` (the model's wake decides the
+/// state: frozen and quasi-steady [q, p], dynamic inflow [q, p, w]).
+pub fn free_decay(
+    model: &AeroelasticModel,
+    steady: &SteadyState,
+    params: &DecayParams,
+) -> Result<DecayRun, Error> {
+    let steps_per_sample = 1.0 / (params.sample_rate * params.dt);
+    let every = steps_per_sample.round() as usize;
+    if !(params.dt > 0.0
+        && params.duration > 0.0
+        && every >= 1
+        && (steps_per_sample - every as f64).abs() < 1e-9
+        && params.amplitude_scale.is_finite())
+    {
+        return Err(Error::Simulation(format!(
+            "dt {} s, duration {} s, sample rate {} Hz: need dt, duration > 0 and a whole number of steps per sample",
+            params.dt, params.duration, params.sample_rate
+        )));
+    }
+    let n_steps = (params.duration / params.dt).round() as usize;
+    let n_steps = n_steps - n_steps % every;
+    let channels = decay_channels(model);
+    let nc = channels.len();
+    let i75 = model.section_near(0.75);
+    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut dxdt = vec![0.0; model.state_dim()];
+    let mut steady_values = vec![0.0; nc];
+    sample(&mut sys, 0.0, &steady.x, &mut dxdt, i75, &mut steady_values);
+    let mut x = perturbed_state(model, steady, &params.perturbation, params.amplitude_scale);
+    let x_initial = x.clone();
+    let n_samples = n_steps / every + 1;
+    let mut values = vec![0.0; n_samples * nc];
+    let mut work = Rk4Work::new(model.state_dim());
+    let mut row = vec![0.0; nc];
+    let summary = rk4_integrate(
+        &mut sys,
+        &mut work,
+        &Rk4Params {
+            dt: params.dt,
+            n_steps,
+            observe_every: every,
+            bound: Some(1e12),
+        },
+        0.0,
+        &mut x,
+        |sys, k, t, x| {
+            sample(sys, t, x, &mut dxdt, i75, &mut row);
+            for c in 0..nc {
+                values[k * nc + c] = row[c] - steady_values[c];
+            }
+        },
+    )
+    .map_err(|e| Error::Simulation(e.to_string()))?;
+    Ok(DecayRun {
+        channels,
+        sample_interval: params.dt * every as f64,
+        n_samples,
+        values,
+        steady_values,
+        x_initial,
+        steps: summary.n_steps,
+    })
+}
