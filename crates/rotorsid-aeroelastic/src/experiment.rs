@@ -134,7 +134,7 @@ fn sample(
     let m = sys.model();
     let n = m.n_dof();
     out[..n].copy_from_slice(&x[..n]);
-    out[n..2 * n].copy_from_slice(sys.mb.qdot());
+    out[n..2 * n].copy_from_slice(&x[n..2 * n]);
     let a = match m.coupling.wake {
         Wake::DynamicInflow(_) => {
             let ne = m.n_induction();
@@ -180,16 +180,14 @@ pub fn perturbed_state(
             q[i] += amplitude_scale * fr[j % fr.len()] * steady.q[i];
         }
     }
-    let mut data = rotorsid_multibody::Data::new(&model.structure);
-    rotorsid_multibody::kinematics(&model.structure, &mut data, 0.0, &q, &vec![0.0; n]);
     let mut x = steady.x.clone();
     x[..n].copy_from_slice(&q);
-    x[n..2 * n].copy_from_slice(data.p());
+    x[n..2 * n].iter_mut().for_each(|v| *v = 0.0);
     x
 }
 
 /// Run a free-decay experiment from `steady` (the model's wake decides the
-/// state: frozen and quasi-steady [q, p], dynamic inflow [q, p, w]).
+/// state: frozen and quasi-steady [q, q̇], dynamic inflow [q, q̇, w]).
 pub fn free_decay(
     model: &AeroelasticModel,
     steady: &SteadyState,

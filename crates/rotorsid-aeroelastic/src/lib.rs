@@ -8,7 +8,7 @@
 //! * [`nm80`]: the derivation of the NM80-class blade's distributions from the
 //!   NREL 5-MW blade, calibrated to the NM80's public facts.
 //!
-//! The coupled `[q, p, a]` system, steady state, free-decay experiments and
+//! The coupled `[q, q̇, a]` system, steady state, free-decay experiments and
 //! exact linearization follow with their issue.
 //!
 //! # Example

@@ -4,7 +4,7 @@
 
 use rotorsid_integrate::System;
 use rotorsid_multibody::{
-    EquilibriumParams, Hub, LinearizeParams, StateForm, kinematics, linearize as mb_linearize,
+    EquilibriumParams, Hub, LinearizeParams, StateForm, linearize as mb_linearize,
     modes as mb_modes, static_equilibrium,
 };
 
@@ -108,15 +108,12 @@ pub fn stiffnesses(model: &rotorsid_multibody::Model) -> Vec<f64> {
 
 /// The Jacobian of the coupled derivative at the steady state (central
 /// differences with Richardson extrapolation from h and h/2: truncation
-/// O(h⁴)); angles h = 1e-5 rad, momenta h = 1e-5 rad/s × the mass-matrix
-/// diagonal, inflow h = 1e-5. Then its modes.
+/// O(h⁴)); angles h = 1e-5 rad, rates h = 1e-5 rad/s (the derivative is
+/// quadratic in them: exact), inflow h = 1e-5. Then its modes.
 pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linearization, Error> {
     let n = model.n_dof();
     let ns = model.state_dim();
     let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
-    let zeros = vec![0.0; n];
-    kinematics(&model.structure, &mut sys.mb, 0.0, &steady.q, &zeros);
-    let mdiag: Vec<f64> = (0..n).map(|i| sys.mb.mass_matrix()[i * n + i]).collect();
     let x0 = &steady.x;
     assert_eq!(
         x0.len(),
@@ -129,12 +126,7 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
     let mut fm = vec![0.0; ns];
     let mut d1 = vec![0.0; ns];
     for j in 0..ns {
-        let h = 1e-5
-            * if j >= n && j < 2 * n {
-                mdiag[j - n]
-            } else {
-                1.0
-            };
+        let h = 1e-5;
         for (pass, hh) in [h, 0.5 * h].into_iter().enumerate() {
             xp[j] = x0[j] + hh;
             if model.coupling.wake == Wake::QuasiSteady {

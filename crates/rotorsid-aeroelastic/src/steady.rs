@@ -2,9 +2,9 @@
 //! frame under aerodynamic and centrifugal loads with consistent induction,
 //! by Newton iteration on `z = [q, a, a′]`:
 //!
-//! R(z) = [ṗ(q, p = b(q); a, a′), a_qs(q, a, a′) − a, a′_qs(q, a, a′) − a′] = 0,
+//! R(z) = [M q̈(q, q̇ = 0; a, a′), a_qs(q, a, a′) − a, a′_qs(q, a, a′) − a′] = 0,
 //!
-//! where ṗ at q̇ = 0 is the static generalized-force residual (centrifugal,
+//! where M q̈ at q̇ = 0 is the static generalized-force residual (centrifugal,
 //! springs, aerodynamic loads) [N m], and a_qs, a′_qs are the quasi-steady
 //! inductions the current loads imply (`rotorsid_aero::blade_loads`: the
 //! rotor thrust of B identical blades for uniform induction, the annulus
@@ -41,13 +41,11 @@ impl SteadyParams {
 pub struct SteadyState {
     /// Hinge angles [rad].
     pub q: Vec<f64>,
-    /// Generalized momenta p = b(q) [kg m²/s].
-    pub p: Vec<f64>,
     /// Axial induction per induction element [-].
     pub induction: Vec<f64>,
     /// Tangential induction per section [-].
     pub a_prime: Vec<f64>,
-    /// The coupled state x = [q, p, w] for the model's wake (w: the
+    /// The coupled state x = [q, q̇ = 0, w] for the model's wake (w: the
     /// dynamic-inflow steady state when that is on).
     pub x: Vec<f64>,
     /// Max norm of the generalized-force residual [N m].
@@ -224,7 +222,6 @@ pub fn steady_state(model: &AeroelasticModel, params: &SteadyParams) -> Result<S
     // final evaluation at z: loads, totals, momenta
     eval(&mut sys, &z, &mut r);
     let q = z[..n].to_vec();
-    let p = sys.mb.p().to_vec();
     let (induction, a_prime) = if aero {
         (z[n..n + ne].to_vec(), z[n + ne..].to_vec())
     } else {
@@ -232,7 +229,7 @@ pub fn steady_state(model: &AeroelasticModel, params: &SteadyParams) -> Result<S
     };
     let mut x = Vec::with_capacity(model.state_dim());
     x.extend_from_slice(&q);
-    x.extend_from_slice(&p);
+    x.extend(std::iter::repeat_n(0.0, n));
     if let Wake::DynamicInflow(m) = model.coupling.wake {
         let mut w = vec![0.0; model.n_inflow_state()];
         rotorsid_aero::dynamic_inflow::steady_state(&m, &induction, &mut w);
@@ -246,7 +243,6 @@ pub fn steady_state(model: &AeroelasticModel, params: &SteadyParams) -> Result<S
     let b = model.aero.n_blades() as f64;
     Ok(SteadyState {
         q,
-        p,
         induction,
         a_prime,
         x,

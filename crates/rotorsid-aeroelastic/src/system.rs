@@ -3,9 +3,11 @@
 //! induction (frozen, a dynamic-inflow state, or quasi-steady).
 //!
 //! # State layout
-//! `x = [q (n), p (n), w (n_w)]`: the n hinge angles [rad] in the beam's DOF
-//! order (per element: lag1, flap1, torsion, lag2, flap2), their generalized
-//! momenta [kg m²/s] (the multibody Hamiltonian form), and, only with
+//! `x = [q (n), q̇ (n), w (n_w)]`: the n hinge angles [rad] in the beam's DOF
+//! order (per element: lag1, flap1, torsion, lag2, flap2), their rates
+//! [rad/s] (the multibody second-order form, the reference study's state;
+//! the Hamiltonian form's inertial momenta carry the large hub-induced part
+//! b(q) ~ Ω J, which spoils finite-difference linearization), and, only with
 //! [`Wake::DynamicInflow`], the dynamic-inflow state of
 //! `rotorsid_aero::dynamic_inflow` (`w[..n_el]` is the axial induction: one
 //! value with uniform induction, one per section with annular induction).
@@ -30,7 +32,7 @@ use rotorsid_multibody::superelement::{
     BeamLayout, BeamStation, SectionPoint, SuperelementParams, superelement_beam,
 };
 use rotorsid_multibody::{
-    Data, Hub, LoadFrame, Model, add_point_load, hamiltonian_rates, kinematics_hamiltonian,
+    Data, Hub, LoadFrame, Model, add_point_load, kinematics_second_order, second_order_rates,
 };
 
 use crate::Error;
@@ -40,7 +42,7 @@ use crate::structure::StructuralTable;
 /// How the induction behaves in time.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Wake {
-    /// Frozen wake: a and a′ fixed at their steady values (state [q, p]).
+    /// Frozen wake: a and a′ fixed at their steady values (state [q, q̇]).
     Frozen,
     /// Dynamic inflow: a is a state relaxing to its quasi-steady value; a′ frozen.
     DynamicInflow(DynamicInflowModel),
@@ -475,11 +477,11 @@ impl<'m> AeroelasticSystem<'m> {
         totals
     }
 
-    /// Kinematics at `(t, [q, p])`, loads from the induction `source`,
-    /// structural rates into `dqp` (2n entries).
+    /// Kinematics at `(t, [q, q̇])`, loads from the induction `source`,
+    /// structural rates `[q̇, q̈]` into `dqp` (2n entries).
     fn structure_rates(&mut self, t: f64, qp: &[f64], source: Source<'_>, dqp: &mut [f64]) {
         let m = self.model;
-        kinematics_hamiltonian(&m.structure, &mut self.mb, t, qp);
+        kinematics_second_order(&m.structure, &mut self.mb, t, qp);
         if m.coupling.aerodynamics {
             self.fill_input(t);
             let totals = match source {
@@ -509,14 +511,13 @@ impl<'m> AeroelasticSystem<'m> {
                 );
             }
         }
-        hamiltonian_rates(&m.structure, &mut self.mb, dqp);
+        second_order_rates(&m.structure, &mut self.mb, dqp);
     }
 
     /// Static residual at rest in the rotating frame (q̇ = 0) with the
     /// induction `induction` and tangential induction `a_prime` frozen:
-    /// `force` (n) = ṗ [N m], `ind` (n_el) = a_qs − a, `ind_prime`
-    /// (sections) = a′_qs − a′. Allocation-free apart from nothing: uses the
-    /// caller's `qp` (2n) and `dqp` (2n) scratch.
+    /// `force` (n) = M q̈ [N m], `ind` (n_el) = a_qs − a, `ind_prime`
+    /// (sections) = a′_qs − a′. Uses the caller's `qp` (2n) and `dqp` (2n) scratch.
     pub(crate) fn static_residual(
         &mut self,
         q: &[f64],
@@ -528,13 +529,13 @@ impl<'m> AeroelasticSystem<'m> {
     ) {
         let m = self.model;
         let n = m.n_dof();
-        let zeros = &mut dqp[..n];
-        zeros.iter_mut().for_each(|v| *v = 0.0);
-        rotorsid_multibody::kinematics(&m.structure, &mut self.mb, 0.0, q, zeros);
         qp[..n].copy_from_slice(q);
-        qp[n..].copy_from_slice(self.mb.p());
+        qp[n..].iter_mut().for_each(|v| *v = 0.0);
         self.structure_rates(0.0, qp, Source::Fixed, dqp);
-        force.copy_from_slice(&dqp[n..]);
+        let mm = self.mb.mass_matrix();
+        for (i, f) in force.iter_mut().enumerate() {
+            *f = (0..n).map(|j| mm[i * n + j] * dqp[n + j]).sum();
+        }
         for i in 0..ind.len() {
             ind[i] = self.a_qs[i] - self.induction[i];
         }
