@@ -30,6 +30,7 @@
 
 pub mod blade;
 pub mod experiment;
+pub mod file;
 pub mod linear;
 pub mod nm80;
 pub mod steady;
