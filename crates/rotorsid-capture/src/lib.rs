@@ -1,4 +1,64 @@
-//! `rotorsid-capture`: Uniformly sampled multichannel records: observers, perturbations, stacking, CSV.
+//! `rotorsid-capture`: uniformly sampled multichannel records.
 //!
-//! Not built yet: see the project's issues. This crate's place in the layers
-//! is fixed in `docs/architecture.md`.
+//! The one concept is the [`Record`]: channels (each a name and a unit)
+//! sampled every `dt` seconds from `t0`,
+//!
+//! ```text
+//! x_k = x(t0 + k dt),   k = 0 .. n_samples − 1,
+//! ```
+//!
+//! stored as an `n_samples × n_channels` array (row-major: one sample after
+//! the other), with free-form serde metadata. A record knows nothing of where
+//! it came from: rotorsid's own simulations (filled by a [`Recorder`] in the
+//! integrator's observer), OpenFAST or HAWC2 output, or measurements.
+//!
+//! Operations make the perturbation records the identification needs:
+//! [`Record::remove_mean`], [`Record::subtract`] (a steady state or a
+//! reference response at the same times), [`Record::subtract_periodic`] (a
+//! periodic steady response at the same azimuths), [`Record::trim`],
+//! [`Record::select`], and [`Experiments`] (stacking several records so
+//! that no `(x_k, x_{k+1})` pair spans two records).
+//!
+//! Files: [`read_csv`] / [`write_csv`] use the header
+//! `time,<name> [unit],...` (units optional, `\n` or `\r\n` line ends) and a
+//! JSON sidecar (`run.csv` → `run.json`, [`Sidecar`]) for the metadata.
+//! Writes are atomic ([`write_atomic`]). Malformed input gives an [`Error`]
+//! naming file, line and column (the 1-based CSV field); parsing never
+//! panics, whatever the bytes.
+//!
+//! External crates: `ndarray` holds the samples (a plain 2-D array other
+//! crates can view without copying), `serde`/`serde_json` the metadata and
+//! sidecar, `thiserror` the error type. The CSV parser is our own (the
+//! format is small, and owning it gives exact line and column errors).
+//!
+//! # Example
+//!
+//! ```
+//! use rotorsid_capture::{parse_csv, CsvParams};
+//!
+//! let text = "time,q1 [rad],q2\n0,1,2\n0.5,3,4\r\n1.0,5,6\n";
+//! let mut record = parse_csv(text.as_bytes(), None, &CsvParams::default()).unwrap();
+//! assert_eq!(record.channel_names(), ["q1", "q2"]);
+//! assert_eq!(record.channels()[0].unit.as_deref(), Some("rad"));
+//! assert_eq!(record.dt(), 0.5);
+//! let means = record.remove_mean();
+//! assert_eq!(means, [3.0, 4.0]);
+//! assert_eq!(record.sample(0), [-2.0, -2.0]);
+//!
+//! let bad = "time,q1\n0,1\n0.5,x\n";
+//! let err = parse_csv(bad.as_bytes(), None, &CsvParams::default()).unwrap_err();
+//! assert_eq!(err.to_string(), "<input>:3:2: not a number: `x`");
+//! ```
+
+mod csv;
+mod error;
+mod record;
+mod recorder;
+
+pub use crate::csv::{
+    CsvParams, Sidecar, format_value, parse_csv, read_csv, sidecar_path, to_csv_string,
+    write_atomic, write_csv,
+};
+pub use error::{Error, Location};
+pub use record::{Channel, Experiments, Metadata, Record};
+pub use recorder::Recorder;

@@ -1,4 +1,13 @@
-//! `rotorsid-ident`: Least-squares identification of linear state-space models from free-decay records; modal analysis.
-//!
-//! Not built yet: see the project's issues. This crate's place in the layers
-//! is fixed in `docs/architecture.md`.
+//! `rotorsid-ident`: linear models from records; modal analysis.
+mod error;
+mod fit;
+mod identify;
+mod lsq;
+mod modal;
+mod zoh;
+pub use error::{Error, Involved};
+pub use fit::{Fit, FitAccumulator, fit, simulate, vaf_percent};
+pub use identify::*;
+pub use lsq::*;
+pub use modal::*;
+pub use zoh::*;

@@ -1,0 +1,2 @@
+//! Benchmarks of the identification (placeholder).
+fn main() {}
