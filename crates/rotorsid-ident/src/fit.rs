@@ -5,7 +5,9 @@
 //! response `x̂_{k+1} = A_d x̂_k`, `x̂_0 = x_0` of each record, the
 //! statistics pooled over all records.
 
-use faer::MatRef;
+use faer::linalg::matmul::matmul;
+use faer::reborrow::{Reborrow, ReborrowMut};
+use faer::{Accum, Mat, MatRef, Par};
 
 /// Fit statistics per channel.
 #[derive(Debug, Clone, PartialEq)]
@@ -144,30 +146,204 @@ pub fn simulate(a_d: MatRef<'_, f64>, x0: &[f64], out: &mut [f64]) {
 pub fn fit(a_d: MatRef<'_, f64>, records: &[MatRef<'_, f64>]) -> Fit {
     let n = a_d.nrows();
     assert_eq!(a_d.ncols(), n, "fit: A_d must be square");
-    let a = dense_col_major(a_d);
     let mut shift = vec![0.0; n];
     if let Some(z) = records.first() {
         assert_eq!(z.nrows(), n, "fit: record rows");
         column(*z, 0, &mut shift);
     }
     let mut acc = FitAccumulator::new(shift);
-    let mut x = vec![0.0; n];
-    let mut next = vec![0.0; n];
-    let mut y = vec![0.0; n];
+    let powers = Powers::new(a_d, SIM_BLOCK);
     for z in records {
         assert_eq!(z.nrows(), n, "fit: record rows");
         if z.ncols() == 0 {
             continue;
         }
-        column(*z, 0, &mut x);
-        for k in 0..z.ncols() {
-            column(*z, k, &mut y);
-            acc.add(&y, &x);
-            matvec(&a, &x, &mut next);
-            std::mem::swap(&mut x, &mut next);
-        }
+        free_response_chunks(&powers, *z, |z_chunk, starts, blocks| {
+            pulp::Arch::new().dispatch(AccumulateKernel {
+                acc: &mut acc,
+                y: z_chunk,
+                starts,
+                blocks,
+            });
+        });
     }
     acc.fit()
+}
+
+/// Steps per block of the blocked free response.
+const SIM_BLOCK: usize = 64;
+/// Blocks per chunk (a chunk of 64 × 32 samples stays in cache).
+const SIM_CHUNK_BLOCKS: usize = 32;
+
+/// `[A; A²; …; A^b]` stacked (`b n × n`), for the blocked free response.
+struct Powers {
+    n: usize,
+    b: usize,
+    stacked: Mat<f64>,
+    /// `A^b`, column-major dense.
+    a_b: Vec<f64>,
+}
+
+impl Powers {
+    fn new(a: MatRef<'_, f64>, b: usize) -> Self {
+        let n = a.nrows();
+        let mut stacked = Mat::<f64>::zeros(b * n, n);
+        stacked.as_mut().submatrix_mut(0, 0, n, n).copy_from(a);
+        for i in 1..b {
+            let (prev, mut cur) = stacked.as_mut().split_at_row_mut(i * n);
+            matmul(
+                cur.rb_mut().submatrix_mut(0, 0, n, n),
+                Accum::Replace,
+                a,
+                prev.rb().submatrix((i - 1) * n, 0, n, n),
+                1.0,
+                Par::Seq,
+            );
+        }
+        let a_b = dense_col_major(stacked.as_ref().submatrix((b - 1) * n, 0, n, n));
+        Powers { n, b, stacked, a_b }
+    }
+}
+
+/// The free response `x̂_k = A^k x_0` (`x_0` = first column of `z`),
+/// delivered chunk by chunk as `(z columns, block starts, block interiors)`:
+/// sample `j b` of the chunk is `starts[:, j]`, sample `j b + i` (`i ≥ 1`)
+/// is rows `(i−1) n .. i n` of `blocks[:, j]`. Blocked: `x̂` at block
+/// starts by `A^b`, inside the blocks by one matrix product with the stacked
+/// powers, so the work is matrix–matrix products (fast) instead of 80,000
+/// dependent matrix–vector products; the values agree with the step-by-step
+/// recursion to round-off.
+fn free_response_chunks(
+    powers: &Powers,
+    z: MatRef<'_, f64>,
+    mut sink: impl FnMut(MatRef<'_, f64>, MatRef<'_, f64>, MatRef<'_, f64>),
+) {
+    let (n, b) = (powers.n, powers.b);
+    let m = z.ncols();
+    let mut x = vec![0.0; n];
+    column(z, 0, &mut x);
+    let mut next = vec![0.0; n];
+    let chunk_blocks = SIM_CHUNK_BLOCKS;
+    let mut starts = Mat::<f64>::zeros(n, chunk_blocks);
+    let mut out = Mat::<f64>::zeros(b * n, chunk_blocks);
+    let mut k0 = 0; // first sample of the chunk: x̂_{k0} = x
+    while k0 < m {
+        let remaining = m - k0;
+        let n_blocks = remaining.div_ceil(b).min(chunk_blocks);
+        for j in 0..n_blocks {
+            starts
+                .as_mut()
+                .col_mut(j)
+                .try_as_col_major_mut()
+                .expect("Mat columns are contiguous")
+                .as_slice_mut()
+                .copy_from_slice(&x);
+            matvec(&powers.a_b, &x, &mut next);
+            std::mem::swap(&mut x, &mut next);
+        }
+        // out[:, j] = [A; …; A^b] x̂_{k0 + j b}: samples k0 + j b + 1 ..= k0 + (j+1) b.
+        matmul(
+            out.as_mut().submatrix_mut(0, 0, b * n, n_blocks),
+            Accum::Replace,
+            powers.stacked.as_ref(),
+            starts.as_ref().submatrix(0, 0, n, n_blocks),
+            1.0,
+            Par::Seq,
+        );
+        let len = remaining.min(n_blocks * b);
+        sink(
+            z.subcols(k0, len),
+            starts.as_ref().submatrix(0, 0, n, n_blocks),
+            out.as_ref().submatrix(0, 0, b * n, n_blocks),
+        );
+        k0 += len;
+    }
+}
+
+/// Accumulate the fit sums over a chunk, compiled with the CPU's SIMD
+/// features by `pulp`'s (safe) runtime dispatch.
+struct AccumulateKernel<'a, 'b, 'c> {
+    acc: &'a mut FitAccumulator,
+    y: MatRef<'b, f64>,
+    starts: MatRef<'c, f64>,
+    blocks: MatRef<'c, f64>,
+}
+
+impl pulp::WithSimd for AccumulateKernel<'_, '_, '_> {
+    type Output = ();
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        let AccumulateKernel {
+            acc,
+            y,
+            starts,
+            blocks,
+        } = self;
+        let n = y.nrows();
+        let b = blocks.nrows() / n.max(1);
+        let mut ybuf = vec![0.0; n];
+        let FitAccumulator {
+            shift,
+            count,
+            sum_y,
+            sum_yy,
+            sum_e,
+            sum_ee,
+        } = acc;
+        for k in 0..y.ncols() {
+            let (j, i) = (k / b, k % b);
+            let y_k: &[f64] = match y.col(k).try_as_col_major() {
+                Some(c) => c.as_slice(),
+                None => {
+                    column(y, k, &mut ybuf);
+                    &ybuf
+                }
+            };
+            let x_k: &[f64] = if i == 0 {
+                starts
+                    .col(j)
+                    .try_as_col_major()
+                    .expect("contiguous")
+                    .as_slice()
+            } else {
+                &blocks
+                    .col(j)
+                    .try_as_col_major()
+                    .expect("contiguous")
+                    .as_slice()[(i - 1) * n..i * n]
+            };
+            accumulate(shift, sum_y, sum_yy, sum_e, sum_ee, y_k, x_k);
+        }
+        *count += y.ncols();
+    }
+}
+
+#[inline(always)]
+fn accumulate(
+    shift: &[f64],
+    sum_y: &mut [f64],
+    sum_yy: &mut [f64],
+    sum_e: &mut [f64],
+    sum_ee: &mut [f64],
+    y: &[f64],
+    y_est: &[f64],
+) {
+    let n = y.len();
+    let (shift, sum_y, sum_yy) = (&shift[..n], &mut sum_y[..n], &mut sum_yy[..n]);
+    let (sum_e, sum_ee, y_est) = (&mut sum_e[..n], &mut sum_ee[..n], &y_est[..n]);
+    // One output array per loop: each vectorizes (few alias checks).
+    for ((s, &yi), &c) in sum_y.iter_mut().zip(y).zip(shift) {
+        *s += yi - c;
+    }
+    for ((s, &yi), &c) in sum_yy.iter_mut().zip(y).zip(shift) {
+        *s += (yi - c) * (yi - c);
+    }
+    for ((s, &yi), &xi) in sum_e.iter_mut().zip(y).zip(y_est) {
+        *s += yi - xi;
+    }
+    for ((s, &yi), &xi) in sum_ee.iter_mut().zip(y).zip(y_est) {
+        *s += (yi - xi) * (yi - xi);
+    }
 }
 
 /// VAF [%] of one channel: `100 (1 − var(y − ŷ)/var(y))`.

@@ -40,6 +40,9 @@ use crate::error::Involved;
 /// a wide margin). Above it, Householder QR is used.
 pub const CHOLESKY_QR2_MAX_CONDITION: f64 = 1e6;
 
+/// Columns of `X` processed at a time by CholeskyQR2 (a chunk of `W` stays in cache).
+const CHUNK_COLUMNS: usize = 2048;
+
 /// How the least-squares problem is solved.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum LsqMethod {
@@ -241,21 +244,32 @@ fn cholesky_qr2(
     }
     // L0 = D L0s, so that X Xᵀ = L0 L0ᵀ.
     let l0 = Mat::<f64>::from_fn(n, n, |i, j| d[i] * l0s[(i, j)]);
+    // W = L0⁻¹ X in column chunks that stay in cache (no N-sized buffer).
     let max_cols = segments.iter().map(|(x, _)| x.ncols()).max().unwrap_or(0);
-    let mut w = Mat::<f64>::zeros(n, max_cols);
+    let chunk = CHUNK_COLUMNS.min(max_cols.max(1));
+    let mut w = Mat::<f64>::zeros(n, chunk);
     let mut g1 = Mat::<f64>::zeros(n, n);
     let mut pw = Mat::<f64>::zeros(n, p);
     for (x, y) in segments {
         let m = x.ncols();
-        if m == 0 {
-            continue;
+        let mut start = 0;
+        while start < m {
+            let len = chunk.min(m - start);
+            let mut ws = w.as_mut().submatrix_mut(0, 0, n, len);
+            ws.copy_from(x.subcols(start, len));
+            solve_lower_triangular_in_place(l0.as_ref(), ws.rb_mut(), Par::Seq);
+            let ws = ws.rb();
+            matmul(g1.as_mut(), Accum::Add, ws, ws.transpose(), 1.0, Par::Seq);
+            matmul(
+                pw.as_mut(),
+                Accum::Add,
+                ws,
+                y.subcols(start, len).transpose(),
+                1.0,
+                Par::Seq,
+            );
+            start += len;
         }
-        let mut ws = w.as_mut().submatrix_mut(0, 0, n, m);
-        ws.copy_from(*x);
-        solve_lower_triangular_in_place(l0.as_ref(), ws.rb_mut(), Par::Seq);
-        let ws = ws.rb();
-        matmul(g1.as_mut(), Accum::Add, ws, ws.transpose(), 1.0, Par::Seq);
-        matmul(pw.as_mut(), Accum::Add, ws, y.transpose(), 1.0, Par::Seq);
     }
     let l1 = cholesky_lower(&g1)?;
     // R = R1 R0 = L1ᵀ L0ᵀ = (L0 L1)ᵀ ; F = L1⁻¹ P.

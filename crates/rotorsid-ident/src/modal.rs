@@ -56,7 +56,8 @@ pub struct Mode {
     pub damped_frequency_hz: f64,
     /// Damping ratio `−σ/|λ|` (a fraction; negative = unstable).
     pub damping_ratio: f64,
-    /// Mode shape, normalized so that its largest displacement entry is 1 at zero phase.
+    /// Mode shape, normalized so that its largest displacement entry is 1 at
+    /// zero phase (its largest entry, if the displacement part vanishes).
     pub shape: Vec<C64>,
     /// Index of that largest displacement entry.
     pub dominant_state: usize,
@@ -150,11 +151,17 @@ pub fn modes_from_eigen(
             continue; // the conjugate partner is reported
         }
         let phi: Vec<C64> = (0..n).map(|i| eigenvectors[(i, k)]).collect();
-        let dominant_state = disp
-            .iter()
-            .copied()
-            .max_by(|&a, &b| phi[a].norm().total_cmp(&phi[b].norm()).then(b.cmp(&a)))
-            .unwrap_or(0);
+        let largest = |set: &mut dyn Iterator<Item = usize>| {
+            set.max_by(|&a, &b| phi[a].norm().total_cmp(&phi[b].norm()).then(b.cmp(&a)))
+                .unwrap_or(0)
+        };
+        let overall = largest(&mut (0..n));
+        let mut dominant_state = largest(&mut disp.iter().copied());
+        // A mode without displacement part (e.g. a pure inflow mode) is
+        // normalized on its largest entry.
+        if phi[dominant_state].norm() <= 1e-9 * phi[overall].norm() {
+            dominant_state = overall;
+        }
         let pivot = phi[dominant_state];
         let shape: Vec<C64> = if pivot.norm() > 0.0 {
             phi.iter().map(|&v| v / pivot).collect()

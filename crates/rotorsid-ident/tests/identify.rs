@@ -56,3 +56,82 @@ fn random_stable_systems_are_recovered_to_1e_6() {
     }
     eprintln!("worst rel f error {worst_f:e}, worst ζ error {worst_z:e}, worst VAF {worst_vaf}");
 }
+
+#[test]
+fn stacked_short_records_recover_the_modes() {
+    // Eight records of 0.3 s (600 samples) each from different initial
+    // states: too short to see the slow modes move much, but together they
+    // span the state space. No pair spans two records (checked by the exact
+    // recovery: a pair across records would not satisfy x_{k+1} = A_d x_k).
+    for (seed, &n) in [4usize, 11, 24, 40].iter().enumerate() {
+        let seed = 100 + seed as u64;
+        let sys = random_system(seed, n);
+        let records: Vec<_> = (0..8)
+            .map(|r| {
+                decay(
+                    &sys,
+                    &random_x0(seed * 31 + r, n),
+                    600,
+                    r as f64 * 10.0,
+                    0.0,
+                    0,
+                )
+            })
+            .collect();
+        let ex = experiments(records);
+        assert_eq!(ex.pair_count(), 8 * 599);
+        let nm = names(n);
+        let states: Vec<&str> = nm.iter().map(String::as_str).collect();
+        let model = identify(&ex, &states, &IdentParams::standard(1e8)).unwrap();
+        for (m, &(f, z)) in model.modal.modes.iter().zip(&sorted_modes(&sys)) {
+            assert!(
+                (m.frequency_hz - f).abs() / f < 1e-6,
+                "n = {n}: f {} vs {f}",
+                m.frequency_hz
+            );
+            assert!(
+                (m.damping_ratio - z).abs() < 1e-6,
+                "n = {n}: ζ {} vs {z}",
+                m.damping_ratio
+            );
+        }
+        assert!(
+            model.fit.vaf_percent.iter().all(|&v| v > 99.999),
+            "{:?}",
+            model.fit.vaf_percent
+        );
+    }
+}
+
+#[test]
+fn concatenating_records_into_one_would_break_the_fit() {
+    // Guard of the stacking rule: the same data glued into one record (a
+    // jump between experiments) gives a visibly worse model.
+    let n = 6;
+    let sys = random_system(7, n);
+    let a = decay(&sys, &random_x0(1, n), 400, 0.0, 0.0, 0);
+    let b = decay(&sys, &random_x0(2, n), 400, 0.0, 0.0, 0);
+    let nm = names(n);
+    let states: Vec<&str> = nm.iter().map(String::as_str).collect();
+    let stacked = identify(
+        &experiments(vec![a.clone(), b.clone()]),
+        &states,
+        &IdentParams::standard(1e8),
+    )
+    .unwrap();
+    let mut glued = a.as_slice().to_vec();
+    glued.extend_from_slice(b.as_slice());
+    let glued =
+        rotorsid_capture::Record::from_sample_major(a.channels().to_vec(), a.dt(), 0.0, glued)
+            .unwrap();
+    let glued = identify(
+        &experiments(vec![glued]),
+        &states,
+        &IdentParams::standard(1e8),
+    )
+    .unwrap();
+    let err =
+        |m: &rotorsid_ident::TimeInvariantModel| max_abs_diff(m.a_d.as_ref(), sys.a_d.as_ref());
+    assert!(err(&stacked) < 1e-10, "stacked error {}", err(&stacked));
+    assert!(err(&glued) > 1e-4, "glued error {}", err(&glued));
+}
