@@ -6,7 +6,11 @@ use proptest::prelude::*;
 use rotorsid_capture::*;
 
 fn parse(text: &str) -> Result<Record, Error> {
-    parse_csv(text.as_bytes(), Some(Path::new("run.csv")), &CsvParams::default())
+    parse_csv(
+        text.as_bytes(),
+        Some(Path::new("run.csv")),
+        &CsvParams::default(),
+    )
 }
 
 /// The error's Display and its location (line, column).
@@ -21,7 +25,17 @@ fn err(text: &str) -> (Error, String, usize, usize) {
 fn every_malformed_case_names_file_line_and_column() {
     // ragged row: fewer fields (column of the first missing field)
     let (e, s, l, c) = err("time,a,b\n0,1,2\n0.1,1\n");
-    assert!(matches!(e, Error::Ragged { expected: 3, found: 2, .. }), "{s}");
+    assert!(
+        matches!(
+            e,
+            Error::Ragged {
+                expected: 3,
+                found: 2,
+                ..
+            }
+        ),
+        "{s}"
+    );
     assert_eq!((l, c), (3, 3));
     assert_eq!(s, "run.csv:3:3: expected 3 fields, found 2");
     // ragged row: more fields
@@ -70,10 +84,25 @@ fn every_malformed_case_names_file_line_and_column() {
     assert_eq!(c, 3);
     // duplicated channel name (also with different units)
     let (e, s, l, c) = err("time,a [m],b,a [rad]\n0,1,2,3\n");
-    assert!(matches!(e, Error::DuplicateChannel { first_column: 2, .. }), "{s}");
+    assert!(
+        matches!(
+            e,
+            Error::DuplicateChannel {
+                first_column: 2,
+                ..
+            }
+        ),
+        "{s}"
+    );
     assert_eq!((l, c), (1, 4));
     let (e, _, _, _) = err("time,time\n0,1\n");
-    assert!(matches!(e, Error::DuplicateChannel { first_column: 1, .. }));
+    assert!(matches!(
+        e,
+        Error::DuplicateChannel {
+            first_column: 1,
+            ..
+        }
+    ));
     // malformed unit
     let (e, _, l, c) = err("time,a [m\n0,1\n");
     assert!(matches!(e, Error::BadUnit { .. }));
@@ -84,7 +113,10 @@ fn every_malformed_case_names_file_line_and_column() {
     for text in ["", "\n\n", "\r\n"] {
         let (e, s, _, _) = err(text);
         assert!(matches!(e, Error::EmptyFile { .. }), "{text:?}");
-        assert_eq!(s, "run.csv:1: empty file (expected a header `time,<name> [unit],...`)");
+        assert_eq!(
+            s,
+            "run.csv:1: empty file (expected a header `time,<name> [unit],...`)"
+        );
     }
     let (e, _, _, _) = err("time,a\n");
     assert!(matches!(e, Error::NoSamples { .. }));
@@ -101,7 +133,8 @@ fn every_malformed_case_names_file_line_and_column() {
 
 #[test]
 fn header_units_line_ends_and_whitespace() {
-    let r = parse("\u{feff}time [s], q1 [rad] ,q2,  v [m/s]\r\n0, 1, 2, 3\r\n0.5,4,5,6\r\n\r\n").unwrap();
+    let r = parse("\u{feff}time [s], q1 [rad] ,q2,  v [m/s]\r\n0, 1, 2, 3\r\n0.5,4,5,6\r\n\r\n")
+        .unwrap();
     assert_eq!(r.channel_names(), ["q1", "q2", "v"]);
     assert_eq!(r.channels()[0].unit.as_deref(), Some("rad"));
     assert_eq!(r.channels()[1].unit, None);
@@ -117,7 +150,9 @@ fn time_tolerance_is_relative_to_the_first_step() {
     let text = "time,a\n0,1\n0.3333,1\n0.6667,1\n1.0000,1\n";
     let r = parse(text).unwrap();
     assert!((r.dt() - 1.0 / 3.0).abs() < 1e-12);
-    let strict = CsvParams { time_tolerance: 1e-6 };
+    let strict = CsvParams {
+        time_tolerance: 1e-6,
+    };
     assert!(matches!(
         parse_csv(text.as_bytes(), None, &strict),
         Err(Error::NonUniformTime { .. })
@@ -129,16 +164,27 @@ fn sample_record() -> Record {
     let mut v = Vec::new();
     for k in 0..n {
         let t = k as f64 * 0.01;
-        v.extend_from_slice(&[(3.0 * t).sin() + 2.0, 1e-20 * k as f64, -1.5e12 + 0.1 * t, 1.0 / 3.0]);
+        v.extend_from_slice(&[
+            (3.0 * t).sin() + 2.0,
+            1e-20 * k as f64,
+            -1.5e12 + 0.1 * t,
+            1.0 / 3.0,
+        ]);
     }
     let mut r = Record::from_sample_major(
-        vec![Channel::new("q1", "rad"), Channel::unitless("tiny"), Channel::new("big", "N"), Channel::unitless("third")],
+        vec![
+            Channel::new("q1", "rad"),
+            Channel::unitless("tiny"),
+            Channel::new("big", "N"),
+            Channel::unitless("third"),
+        ],
         0.01,
         0.25,
         v,
     )
     .unwrap();
-    r.metadata.insert("wind_speed_m_s".into(), serde_json::json!(7.0));
+    r.metadata
+        .insert("wind_speed_m_s".into(), serde_json::json!(7.0));
     r
 }
 
@@ -156,7 +202,10 @@ fn csv_and_json_round_trip_bit_for_bit() {
     assert!((back.dt() - r.dt()).abs() < 1e-15);
     assert_eq!(back.metadata, r.metadata);
     // No temporary files left behind.
-    let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 2, "{names:?}");
 }
 
@@ -168,7 +217,7 @@ fn a_malformed_sidecar_is_reported_with_its_line_and_column() {
     std::fs::write(dir.path().join("run.json"), "{\n  \"channels\": [,]\n}").unwrap();
     let e = read_csv(&path, &CsvParams::default()).unwrap_err();
     match e {
-        Error::Metadata { line, column, .. } => assert_eq!((line, column), (2, 16)) // the `,` after `[`,
+        Error::Metadata { line, column, .. } => assert_eq!((line, column), (2, 16)), // the `,` after `[`
         other => panic!("{other}"),
     }
 }
@@ -178,7 +227,10 @@ fn a_failed_write_leaves_no_partial_file() {
     let dir = tempfile::tempdir().unwrap();
     // Target inside a missing directory: error, nothing created.
     let path = dir.path().join("missing").join("run.csv");
-    assert!(matches!(write_csv(&sample_record(), &path), Err(Error::Io { .. })));
+    assert!(matches!(
+        write_csv(&sample_record(), &path),
+        Err(Error::Io { .. })
+    ));
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
     // Overwriting replaces the old content completely.
     let path = dir.path().join("out.csv");
@@ -206,10 +258,19 @@ fn mean_removal_subtraction_trim_and_selection() {
     for j in 0..4 {
         let col = m.data().column(j).to_vec();
         let mean: f64 = col.iter().sum::<f64>() / col.len() as f64;
-        assert!(mean.abs() <= 1e-12 * means[j].abs().max(1.0), "channel {j}: mean {mean}");
+        assert!(
+            mean.abs() <= 1e-12 * means[j].abs().max(1.0),
+            "channel {j}: mean {mean}"
+        );
     }
     // steady-state subtraction (one-sample reference)
-    let steady = Record::from_sample_major(r.channels().to_vec(), 1.0, 0.0, vec![2.0, 0.0, -1.5e12, 1.0 / 3.0]).unwrap();
+    let steady = Record::from_sample_major(
+        r.channels().to_vec(),
+        1.0,
+        0.0,
+        vec![2.0, 0.0, -1.5e12, 1.0 / 3.0],
+    )
+    .unwrap();
     let mut p = r.clone();
     p.subtract(&steady).unwrap();
     assert_eq!(p.sample(0)[3], 0.0);
@@ -222,13 +283,21 @@ fn mean_removal_subtraction_trim_and_selection() {
     assert!(z.as_slice().iter().all(|&v| v == 0.0));
     // out of range / off grid
     let mut late = r.clone();
-    assert!(matches!(late.subtract(&r.trim(0.3, 0.4).unwrap()), Err(Error::Mismatch { .. })));
+    assert!(matches!(
+        late.subtract(&r.trim(0.3, 0.4).unwrap()),
+        Err(Error::Mismatch { .. })
+    ));
     // periodic steady response: a 10-sample period tiled
     let period = r.slice_samples(0, 10);
     let mut q = r.clone();
     q.subtract_periodic(&period).unwrap();
     for k in 0..r.n_samples() {
-        let want: Vec<f64> = r.sample(k).iter().zip(period.sample(k % 10)).map(|(a, b)| a - b).collect();
+        let want: Vec<f64> = r
+            .sample(k)
+            .iter()
+            .zip(period.sample(k % 10))
+            .map(|(a, b)| a - b)
+            .collect();
         assert_eq!(q.sample(k), want.as_slice());
     }
     // selection in the requested order
@@ -246,15 +315,29 @@ fn stacking_keeps_records_apart_and_checks_them() {
     let ex = Experiments::new(vec![a.clone(), b.clone()]).unwrap();
     assert_eq!(ex.pair_count(), (a.n_samples() - 1) + (b.n_samples() - 1));
     let other = r.select(&["q1"]).unwrap();
-    assert!(matches!(Experiments::new(vec![a.clone(), other]), Err(Error::Mismatch { .. })));
-    let coarse = Record::from_sample_major(r.channels().to_vec(), 0.02, 0.0, r.as_slice()[..8].to_vec()).unwrap();
-    assert!(matches!(Experiments::new(vec![a, coarse]), Err(Error::Mismatch { .. })));
+    assert!(matches!(
+        Experiments::new(vec![a.clone(), other]),
+        Err(Error::Mismatch { .. })
+    ));
+    let coarse =
+        Record::from_sample_major(r.channels().to_vec(), 0.02, 0.0, r.as_slice()[..8].to_vec())
+            .unwrap();
+    assert!(matches!(
+        Experiments::new(vec![a, coarse]),
+        Err(Error::Mismatch { .. })
+    ));
     assert!(Experiments::new(vec![]).is_err());
 }
 
 #[test]
 fn recorder_reserves_once_and_checks_time() {
-    let mut rec = Recorder::new(vec![Channel::unitless("x"), Channel::unitless("v")], 0.5, 1.0, 4).unwrap();
+    let mut rec = Recorder::new(
+        vec![Channel::unitless("x"), Channel::unitless("v")],
+        0.5,
+        1.0,
+        4,
+    )
+    .unwrap();
     for k in 0..4 {
         rec.push_with(1.0 + 0.5 * k as f64, |row| {
             row[0] = k as f64;
@@ -264,7 +347,15 @@ fn recorder_reserves_once_and_checks_time() {
     let r = rec.finish().unwrap();
     assert_eq!(r.sample(3), [3.0, -3.0]);
     assert_eq!(r.time(3), 2.5);
-    assert!(Recorder::new(vec![Channel::unitless("x"), Channel::unitless("x")], 0.5, 0.0, 1).is_err());
+    assert!(
+        Recorder::new(
+            vec![Channel::unitless("x"), Channel::unitless("x")],
+            0.5,
+            0.0,
+            1
+        )
+        .is_err()
+    );
     let mut bad = Recorder::new(vec![Channel::unitless("x")], 0.5, 0.0, 1).unwrap();
     bad.push(0.0, &[f64::NAN]);
     assert!(bad.finish().is_err());
