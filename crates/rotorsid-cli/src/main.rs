@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_identify;
 mod cmd_info;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
@@ -22,12 +23,15 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Identify a linear model from CSV records and print its modes.
+    Identify(cmd_identify::IdentifyArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Identify(args) => cmd_identify::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -192,7 +192,7 @@ pub fn identify(
         least_squares_segments(&segments, &params.lsq).map_err(|e| e.with_state_names(states))?;
     let a_d = lsq.matrix.clone();
     let dt = experiments.dt();
-    let continuous = discrete_to_continuous(a_d.as_ref(), dt, &params.zoh)?;
+    let continuous = to_continuous(&lsq, dt, &params.zoh)?;
     let modal = modes_from_eigen(
         &continuous.eigenvalues,
         continuous.eigenvectors.as_ref(),
@@ -288,10 +288,21 @@ pub fn identify_outputs(
 pub enum BootstrapUnit {
     /// Whole records, with replacement.
     Records,
-    /// Contiguous blocks, `per_record` of them from each record, with replacement.
+    /// Contiguous blocks of sample pairs, `per_record` of them from each
+    /// record, with replacement. Suits long, roughly stationary records; in
+    /// a single transient decay a resample that misses the first block loses
+    /// a strongly damped mode (probability ≈ 1/e), and its spread explodes.
     Blocks {
         /// Blocks per record.
         per_record: usize,
+    },
+    /// Moving blocks of the one-step residuals `e_k = x_{k+1} − A_d x_k`
+    /// (fixed regressors): each resample is `y*_k = A_d x_k + e*_k` with
+    /// `e*` glued from randomly chosen residual blocks of `block_len` pairs.
+    /// Keeps the excitation of every mode; suits single decays.
+    ResidualBlocks {
+        /// Residual block length in sample pairs (e.g. 50).
+        block_len: usize,
     },
 }
 
@@ -331,6 +342,40 @@ pub struct Bootstrap {
     pub n_ok: usize,
     /// Resamples whose identification failed (near-singular, guard).
     pub n_failed: usize,
+}
+
+/// ZOH conversion of an identified `A_d`. With a truncated rank `R < n` the
+/// data live in the span of the first `R` right singular vectors `V_R`, and
+/// `A_d` maps the rest to zero (no logarithm): the conversion is done on the
+/// reduced matrix `V_Rᵀ A_d V_R` and mapped back, `A_c = V_R log(·)/Δt V_Rᵀ`,
+/// eigenvectors `V_R ψ` (R modes).
+pub fn to_continuous(lsq: &LeastSquares, dt: f64, zoh: &ZohParams) -> Result<Continuous, Error> {
+    let n = lsq.matrix.nrows();
+    if lsq.rank == n || lsq.matrix.ncols() != n {
+        return discrete_to_continuous(lsq.matrix.as_ref(), dt, zoh);
+    }
+    let vr = lsq.singular_vectors.as_ref().subcols(0, lsq.rank);
+    let reduced = vr.transpose() * &lsq.matrix * vr;
+    let c = discrete_to_continuous(reduced.as_ref(), dt, zoh)?;
+    let vr_c = Mat::<crate::C64>::from_fn(n, lsq.rank, |i, j| crate::C64::new(vr[(i, j)], 0.0));
+    let eigenvectors = &vr_c * &c.eigenvectors;
+    let a_c = vr * &c.a_c * vr.transpose();
+    Ok(Continuous {
+        a_c,
+        eigenvectors,
+        ..c
+    })
+}
+
+fn reidentify(
+    segments: &[(MatRef<'_, f64>, MatRef<'_, f64>)],
+    dt: f64,
+    params: &IdentParams,
+    modal_params: &ModalParams,
+) -> Result<ModalAnalysis, Error> {
+    let lsq = least_squares_segments(segments, &params.lsq)?;
+    let c = to_continuous(&lsq, dt, &params.zoh)?;
+    modes_from_eigen(&c.eigenvalues, c.eigenvectors.as_ref(), modal_params)
 }
 
 fn std_dev(v: &[f64]) -> Option<f64> {
@@ -382,6 +427,13 @@ pub fn bootstrap(
                     units.push((r, start, end - start));
                 }
             }
+            BootstrapUnit::ResidualBlocks { block_len } => {
+                assert!(block_len >= 1, "bootstrap: block_len must be >= 1");
+                let len = block_len.min(pairs);
+                for start in 0..=(pairs - len) {
+                    units.push((r, start, len));
+                }
+            }
         }
     }
     if units.len() < 2 {
@@ -389,23 +441,80 @@ pub fn bootstrap(
             "bootstrap needs at least two records or blocks".into(),
         ));
     }
+    // Residuals e = Y − A_d X per record (for ResidualBlocks).
+    let residuals: Vec<Mat<f64>> = match boot.unit {
+        BootstrapUnit::ResidualBlocks { .. } => data
+            .iter()
+            .map(|d| {
+                let z = d.mat();
+                let m = z.ncols() - 1;
+                let mut e = z.subcols(1, m).to_owned();
+                faer::linalg::matmul::matmul(
+                    e.as_mut(),
+                    faer::Accum::Add,
+                    model.a_d.as_ref(),
+                    z.subcols(0, m),
+                    -1.0,
+                    faer::Par::Seq,
+                );
+                e
+            })
+            .collect(),
+        _ => Vec::new(),
+    };
     let mut rng = ChaCha8Rng::seed_from_u64(boot.seed);
     let n_modes = model.modal.modes.len();
     let mut freqs: Vec<Vec<f64>> = vec![Vec::new(); n_modes];
     let mut damps: Vec<Vec<f64>> = vec![Vec::new(); n_modes];
     let (mut n_ok, mut n_failed) = (0, 0);
     for _ in 0..boot.n_resamples {
-        let segments: Vec<_> = (0..units.len())
-            .map(|_| {
-                let (r, s, len) = units[rng.random_range(0..units.len())];
-                let z = data[r].mat();
-                (z.subcols(s, len), z.subcols(s + 1, len))
-            })
-            .collect();
-        let result = least_squares_segments(&segments, &params.lsq).and_then(|lsq| {
-            let c = discrete_to_continuous(lsq.matrix.as_ref(), model.dt, &params.zoh)?;
-            modes_from_eigen(&c.eigenvalues, c.eigenvectors.as_ref(), &modal_params)
-        });
+        let result = match boot.unit {
+            BootstrapUnit::ResidualBlocks { .. } => {
+                // y* = A_d x + e*, e* glued from random residual blocks.
+                let ys: Vec<Mat<f64>> = data
+                    .iter()
+                    .map(|d| {
+                        let z = d.mat();
+                        let m = z.ncols() - 1;
+                        let mut y = Mat::<f64>::zeros(z.nrows(), m);
+                        let mut k = 0;
+                        while k < m {
+                            let (r, s, len) = units[rng.random_range(0..units.len())];
+                            let take = len.min(m - k);
+                            y.as_mut()
+                                .subcols_mut(k, take)
+                                .copy_from(residuals[r].as_ref().subcols(s, take));
+                            k += take;
+                        }
+                        faer::linalg::matmul::matmul(
+                            y.as_mut(),
+                            faer::Accum::Add,
+                            model.a_d.as_ref(),
+                            z.subcols(0, m),
+                            1.0,
+                            faer::Par::Seq,
+                        );
+                        y
+                    })
+                    .collect();
+                let segments: Vec<_> = data
+                    .iter()
+                    .zip(&ys)
+                    .map(|(d, y)| (d.mat().subcols(0, y.ncols()), y.as_ref()))
+                    .collect();
+                reidentify(&segments, model.dt, params, &modal_params)
+            }
+            _ => {
+                let segments: Vec<_> = (0..units.len())
+                    .map(|_| {
+                        let (r, s, len) = units[rng.random_range(0..units.len())];
+                        let z = data[r].mat();
+                        (z.subcols(s, len), z.subcols(s + 1, len))
+                    })
+                    .collect();
+                reidentify(&segments, model.dt, params, &modal_params)
+            }
+        };
         let Ok(modal) = result else {
             n_failed += 1;
             continue;

@@ -104,22 +104,18 @@ pub fn modal_analysis(a_c: MatRef<'_, f64>, params: &ModalParams) -> Result<Moda
 }
 
 /// Modal analysis from a known eigendecomposition (eigenvalues [1/s] and
-/// eigenvector columns), e.g. the one the ZOH conversion already computed.
+/// eigenvector columns, `n_states × n_eigenvalues`), e.g. the one the ZOH
+/// conversion already computed.
 pub fn modes_from_eigen(
     eigenvalues: &[C64],
     eigenvectors: MatRef<'_, C64>,
     params: &ModalParams,
 ) -> Result<ModalAnalysis, Error> {
-    let n = eigenvalues.len();
-    assert_eq!(
-        eigenvectors.nrows(),
-        n,
-        "modes_from_eigen: eigenvector length"
-    );
+    let n = eigenvectors.nrows();
     assert_eq!(
         eigenvectors.ncols(),
-        n,
-        "modes_from_eigen: eigenvector count"
+        eigenvalues.len(),
+        "modes_from_eigen: one eigenvector column per eigenvalue"
     );
     for g in &params.groups {
         if let Some(&i) = g.states.iter().find(|&&i| i >= n) {

@@ -71,7 +71,8 @@ pub struct Continuous {
     pub discrete_eigenvalues: Vec<C64>,
     /// Eigenvalues of `A_c`, `ln(λ_d)/Δt` [1/s], same order.
     pub eigenvalues: Vec<C64>,
-    /// Eigenvectors (columns, unit 2-norm), shared by `A_d` and `A_c`.
+    /// Eigenvectors (columns, unit 2-norm), shared by `A_d` and `A_c`
+    /// (`n × R` after a rank-`R` truncation, see `to_continuous`).
     pub eigenvectors: Mat<C64>,
     /// The guards' measurements.
     pub diagnostics: ZohDiagnostics,

@@ -68,8 +68,7 @@ fn errors_grow_smoothly_with_the_noise_level() {
     assert!(e[0].1 < 1e-5, "{e:?}");
 }
 
-#[test]
-fn bootstrap_standard_deviations_cover_the_true_values() {
+fn coverage(unit: BootstrapUnit) -> (usize, usize, usize) {
     let sys = two_mode_system();
     let truth = sorted_modes(&sys);
     let nm = state_names(4);
@@ -77,7 +76,7 @@ fn bootstrap_standard_deviations_cover_the_true_values() {
     let params = IdentParams::standard(1e8);
     let boot = BootstrapParams {
         n_resamples: 40,
-        unit: BootstrapUnit::Blocks { per_record: 8 },
+        unit,
         seed: 1,
         pair: PairParams {
             frequency_weight: 1.0,
@@ -85,9 +84,7 @@ fn bootstrap_standard_deviations_cover_the_true_values() {
         min_mac: 0.5,
     };
     let n_seeds = 20;
-    let mut covered = 0;
-    let mut covered_1sigma = 0;
-    let mut total = 0;
+    let (mut covered, mut covered_1sigma, mut total) = (0, 0, 0);
     for seed in 0..n_seeds {
         let rec = decay(&sys, &[1.0, -0.5, 0.3, 0.8], 20_000, 0.0, 1e-3, 1000 + seed);
         let ex = experiments(vec![rec]);
@@ -102,20 +99,33 @@ fn bootstrap_standard_deviations_cover_the_true_values() {
         );
         for ((m, s), &(f, z)) in model.modal.modes.iter().zip(&b.modes).zip(&truth) {
             let (sf, sz) = (s.std_frequency_hz.unwrap(), s.std_damping_ratio.unwrap());
+            let (ef, ez) = ((m.frequency_hz - f).abs(), (m.damping_ratio - z).abs());
             total += 2;
-            covered += usize::from((m.frequency_hz - f).abs() <= 2.0 * sf);
-            covered += usize::from((m.damping_ratio - z).abs() <= 2.0 * sz);
-            covered_1sigma += usize::from((m.frequency_hz - f).abs() <= sf);
-            covered_1sigma += usize::from((m.damping_ratio - z).abs() <= sz);
+            covered += usize::from(ef <= 2.0 * sf) + usize::from(ez <= 2.0 * sz);
+            covered_1sigma += usize::from(ef <= sf) + usize::from(ez <= sz);
         }
     }
     eprintln!(
-        "bootstrap ±2σ covered the true f and ζ in {covered} of {total} cases (±1σ: {covered_1sigma})"
+        "{unit:?}: bootstrap ±2σ covered the true f and ζ in {covered} of {total} cases (±1σ: {covered_1sigma})"
     );
-    // "Most seeds": at least 75 % (a ±2σ interval of an unbiased estimate
-    // would cover ~95 %; the least-squares bias from noise on the regressor
-    // lowers that).
-    assert!(covered * 4 >= total * 3, "covered {covered} of {total}");
+    (covered, covered_1sigma, total)
+}
+
+#[test]
+fn bootstrap_standard_deviations_cover_the_true_values() {
+    // 20 noise seeds × 2 modes × (f, ζ); 0.1 % RMS measurement noise.
+    // "Most seeds": at least 75 % within ±2σ (an unbiased Gaussian estimate
+    // would give ~95 %; noise on the regressor biases least squares).
+    for unit in [
+        BootstrapUnit::Blocks { per_record: 8 },
+        BootstrapUnit::ResidualBlocks { block_len: 50 },
+    ] {
+        let (covered, _, total) = coverage(unit);
+        assert!(
+            covered * 4 >= total * 3,
+            "{unit:?}: covered {covered} of {total}"
+        );
+    }
 }
 
 #[test]

@@ -1,0 +1,411 @@
+//! `rotorsid identify`: identify a time-invariant linear model from CSV records and print its modes.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use rotorsid_capture::{CsvParams, Experiments, read_csv, write_atomic};
+use rotorsid_ident::{
+    BootstrapParams, BootstrapUnit, IdentParams, ModeSpread, OutputModel, PairParams,
+    TimeInvariantModel, bootstrap, identify, identify_outputs,
+};
+use serde::Serialize;
+use serde::ser::SerializeMap;
+
+/// Arguments of `rotorsid identify`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct IdentifyArgs {
+    /// CSV records (`time,<name> [unit],...`), one experiment each; pairs
+    /// (x_k, x_k+1) never span two files.
+    #[arg(required = true, value_name = "FILE.csv")]
+    pub files: Vec<PathBuf>,
+    /// State channels, comma separated (default: every channel but `time`
+    /// and the outputs).
+    #[arg(long, value_delimiter = ',', value_name = "a,b,...")]
+    pub states: Vec<String>,
+    /// Output channels y = C x to identify, comma separated.
+    #[arg(long, value_delimiter = ',', value_name = "c,d,...")]
+    pub outputs: Vec<String>,
+    /// A named group of states for mode labels, `name=ch,ch` (repeatable).
+    #[arg(long = "groups", value_name = "NAME=CH,CH")]
+    pub groups: Vec<String>,
+    /// The displacement states, on which mode shapes are normalized
+    /// (default: all states).
+    #[arg(long, value_delimiter = ',', value_name = "q1,q2,...")]
+    pub displacements: Vec<String>,
+    /// Subtract each record's mean from every channel first (perturbations
+    /// about the steady state).
+    #[arg(long)]
+    pub remove_mean: bool,
+    /// Fail when the condition number of the state data exceeds this.
+    #[arg(long, default_value_t = 1e8, value_name = "X")]
+    pub max_condition: f64,
+    /// Solve by truncated SVD keeping R singular values instead of failing
+    /// on near-singular data.
+    #[arg(long, value_name = "R")]
+    pub rank: Option<usize>,
+    /// Bootstrap resamples for the standard deviations of f and ζ (0: none);
+    /// over records with 4 or more files, else over moving blocks of 50
+    /// one-step residuals.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub bootstrap: usize,
+    /// Seed of the bootstrap.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Relative tolerance of the CSV time step.
+    #[arg(long, default_value_t = 1e-3)]
+    pub time_tolerance: f64,
+    /// Write the model summary as JSON to this file (atomically).
+    #[arg(long, value_name = "OUT.json")]
+    pub json: Option<PathBuf>,
+}
+
+/// A map serialized in the given order.
+struct Ordered<'a>(&'a [(String, f64)]);
+
+impl Serialize for Ordered<'_> {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut m = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in self.0 {
+            m.serialize_entry(k, &finite(*v))?;
+        }
+        m.end()
+    }
+}
+
+fn finite(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}
+
+#[derive(Serialize)]
+struct JsonMode {
+    frequency_hz: f64,
+    damping_ratio: f64,
+    eigenvalue: [f64; 2],
+    label: String,
+    shape: Vec<[f64; 2]>,
+    std_frequency_hz: Option<f64>,
+    std_damping_ratio: Option<f64>,
+}
+
+#[derive(Serialize)]
+struct JsonRealMode {
+    eigenvalue: f64,
+}
+
+#[derive(Serialize)]
+struct JsonOutputs<'a> {
+    names: &'a [String],
+    c: Vec<Vec<f64>>,
+    vaf_percent: Ordered<'a>,
+    vaf_simulated_percent: Ordered<'a>,
+}
+
+#[derive(Serialize)]
+struct JsonModel<'a> {
+    kind: &'static str,
+    dt: f64,
+    states: &'a [String],
+    singular_values: &'a [f64],
+    condition_number: Option<f64>,
+    modes: Vec<JsonMode>,
+    real_modes: Vec<JsonRealMode>,
+    vaf_percent: Ordered<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    outputs: Option<JsonOutputs<'a>>,
+}
+
+fn parse_group(text: &str) -> anyhow::Result<(String, Vec<String>)> {
+    let Some((name, members)) = text.split_once('=') else {
+        bail!("--groups `{text}`: expected NAME=ch,ch");
+    };
+    let members: Vec<String> = members
+        .split(',')
+        .map(|s| s.trim().to_string())
+        .filter(|s| !s.is_empty())
+        .collect();
+    if name.trim().is_empty() || members.is_empty() {
+        bail!("--groups `{text}`: expected NAME=ch,ch");
+    }
+    Ok((name.trim().to_string(), members))
+}
+
+/// Everything `identify` computes, for printing and JSON.
+pub struct Outcome {
+    /// The model.
+    pub model: TimeInvariantModel,
+    /// Bootstrap spreads, one per mode (when asked).
+    pub spread: Option<Vec<ModeSpread>>,
+    /// The output model (when asked).
+    pub outputs: Option<OutputModel>,
+    /// Number of records.
+    pub n_records: usize,
+}
+
+/// Read the records and identify (no printing).
+pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
+    let csv = CsvParams {
+        time_tolerance: args.time_tolerance,
+    };
+    let mut records = Vec::with_capacity(args.files.len());
+    for f in &args.files {
+        let mut r = read_csv(f, &csv)?;
+        if args.remove_mean {
+            r.remove_mean();
+        }
+        records.push(r);
+    }
+    let first = &records[0];
+    let states: Vec<String> = if args.states.is_empty() {
+        first
+            .channel_names()
+            .into_iter()
+            .filter(|c| !args.outputs.iter().any(|o| o == c))
+            .map(str::to_string)
+            .collect()
+    } else {
+        args.states.clone()
+    };
+    let state_refs: Vec<&str> = states.iter().map(String::as_str).collect();
+    let output_refs: Vec<&str> = args.outputs.iter().map(String::as_str).collect();
+    // Keep only the channels used, so that records may carry other channels.
+    let mut used = state_refs.clone();
+    used.extend(output_refs.iter().copied());
+    let records = records
+        .iter()
+        .map(|r| r.select(&used))
+        .collect::<Result<Vec<_>, _>>()?;
+    let n_records = records.len();
+    let experiments = Experiments::new(records)?;
+    let mut params = IdentParams::standard(args.max_condition);
+    params.lsq.rank = args.rank;
+    if !args.displacements.is_empty() {
+        params.displacements = Some(args.displacements.clone());
+    }
+    params.groups = args
+        .groups
+        .iter()
+        .map(|g| parse_group(g))
+        .collect::<anyhow::Result<_>>()?;
+    let model = identify(&experiments, &state_refs, &params)?;
+    let spread = if args.bootstrap > 0 {
+        let unit = if n_records >= 4 {
+            BootstrapUnit::Records
+        } else {
+            BootstrapUnit::ResidualBlocks { block_len: 50 }
+        };
+        let b = bootstrap(
+            &experiments,
+            &model,
+            &params,
+            &BootstrapParams {
+                n_resamples: args.bootstrap,
+                unit,
+                seed: args.seed,
+                pair: PairParams {
+                    frequency_weight: 1.0,
+                },
+                min_mac: 0.5,
+            },
+        )?;
+        Some(b.modes)
+    } else {
+        None
+    };
+    let outputs = if output_refs.is_empty() {
+        None
+    } else {
+        Some(identify_outputs(
+            &experiments,
+            &model,
+            &output_refs,
+            &params.lsq,
+        )?)
+    };
+    Ok(Outcome {
+        model,
+        spread,
+        outputs,
+        n_records,
+    })
+}
+
+/// The JSON summary (the shape documented in the README).
+pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
+    let m = &outcome.model;
+    let vaf: Vec<(String, f64)> = m
+        .states
+        .iter()
+        .cloned()
+        .zip(m.fit.vaf_percent.iter().copied())
+        .collect();
+    let (out_vaf, out_vaf_sim): (Vec<(String, f64)>, Vec<(String, f64)>) = match &outcome.outputs {
+        Some(o) => (
+            o.outputs
+                .iter()
+                .cloned()
+                .zip(o.vaf_percent.iter().copied())
+                .collect(),
+            o.outputs
+                .iter()
+                .cloned()
+                .zip(o.vaf_simulated_percent.iter().copied())
+                .collect(),
+        ),
+        None => (Vec::new(), Vec::new()),
+    };
+    let json = JsonModel {
+        kind: "time-invariant",
+        dt: m.dt,
+        states: &m.states,
+        singular_values: &m.lsq.singular_values,
+        condition_number: finite(m.lsq.condition_number),
+        modes: m
+            .modal
+            .modes
+            .iter()
+            .enumerate()
+            .map(|(i, mode)| {
+                let s = outcome.spread.as_ref().map(|s| s[i]);
+                JsonMode {
+                    frequency_hz: mode.frequency_hz,
+                    damping_ratio: mode.damping_ratio,
+                    eigenvalue: [mode.eigenvalue.re, mode.eigenvalue.im],
+                    label: mode.label.clone(),
+                    shape: mode.shape.iter().map(|c| [c.re, c.im]).collect(),
+                    std_frequency_hz: s.and_then(|s| s.std_frequency_hz),
+                    std_damping_ratio: s.and_then(|s| s.std_damping_ratio),
+                }
+            })
+            .collect(),
+        real_modes: m
+            .modal
+            .real_modes
+            .iter()
+            .map(|r| JsonRealMode {
+                eigenvalue: r.eigenvalue,
+            })
+            .collect(),
+        vaf_percent: Ordered(&vaf),
+        outputs: outcome.outputs.as_ref().map(|o| JsonOutputs {
+            names: &o.outputs,
+            c: (0..o.c.nrows())
+                .map(|i| (0..o.c.ncols()).map(|j| o.c[(i, j)]).collect())
+                .collect(),
+            vaf_percent: Ordered(&out_vaf),
+            vaf_simulated_percent: Ordered(&out_vaf_sim),
+        }),
+    };
+    let mut text = serde_json::to_string_pretty(&json)?;
+    text.push('\n');
+    Ok(text)
+}
+
+/// The modal table and fit as printed.
+pub fn to_table(outcome: &Outcome) -> String {
+    let m = &outcome.model;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "time-invariant model: {} record(s), {} sample pairs, dt = {} s, {} states",
+        outcome.n_records,
+        m.lsq.n_samples,
+        m.dt,
+        m.states.len()
+    );
+    let _ = writeln!(
+        s,
+        "singular values {:.3e} .. {:.3e}, condition number {:.3e} ({:?}{})",
+        m.lsq.singular_values[0],
+        m.lsq.singular_values[m.lsq.singular_values.len() - 1],
+        m.lsq.condition_number,
+        m.lsq.route,
+        if m.lsq.rank < m.states.len() {
+            format!(", truncated to rank {}", m.lsq.rank)
+        } else {
+            String::new()
+        }
+    );
+    let _ = writeln!(s);
+    let boot = outcome.spread.is_some();
+    let _ = write!(
+        s,
+        "{:>4}  {:>10}  {:>9}  {:<12}",
+        "mode", "f [Hz]", "ζ [%]", "label"
+    );
+    if boot {
+        let _ = write!(s, "  {:>10}  {:>9}", "σ f [Hz]", "σ ζ [%]");
+    }
+    let _ = writeln!(s);
+    for (i, mode) in m.modal.modes.iter().enumerate() {
+        let _ = write!(
+            s,
+            "{:>4}  {:>10.4}  {:>9.3}  {:<12}",
+            i + 1,
+            mode.frequency_hz,
+            100.0 * mode.damping_ratio,
+            mode.label
+        );
+        if let Some(sp) = &outcome.spread {
+            let f = sp[i]
+                .std_frequency_hz
+                .map(|v| format!("{v:.4}"))
+                .unwrap_or("-".into());
+            let z = sp[i]
+                .std_damping_ratio
+                .map(|v| format!("{:.3}", 100.0 * v))
+                .unwrap_or("-".into());
+            let _ = write!(s, "  {f:>10}  {z:>9}");
+        }
+        let _ = writeln!(s);
+    }
+    for r in &m.modal.real_modes {
+        let _ = writeln!(
+            s,
+            "real  λ = {:.4} 1/s (time constant {:.4} s)  {}",
+            r.eigenvalue,
+            -1.0 / r.eigenvalue,
+            r.label
+        );
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "{:<12}  {:>10}  {:>10}",
+        "channel", "VAF [%]", "NRMSE [%]"
+    );
+    for (i, name) in m.states.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "{:<12}  {:>10.4}  {:>10.4}",
+            name, m.fit.vaf_percent[i], m.fit.nrmse_fit_percent[i]
+        );
+    }
+    if let Some(o) = &outcome.outputs {
+        let _ = writeln!(s);
+        let _ = writeln!(
+            s,
+            "{:<12}  {:>10}  {:>14}",
+            "output", "VAF [%]", "simulated [%]"
+        );
+        for (i, name) in o.outputs.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "{:<12}  {:>10.4}  {:>14.4}",
+                name, o.vaf_percent[i], o.vaf_simulated_percent[i]
+            );
+        }
+    }
+    s
+}
+
+/// Run `rotorsid identify`.
+pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
+    let outcome = compute(args)?;
+    print!("{}", to_table(&outcome));
+    if let Some(path) = &args.json {
+        let text = to_json(&outcome)?;
+        write_atomic(path, text.as_bytes()).with_context(|| "writing the JSON summary")?;
+    }
+    Ok(())
+}

@@ -1,0 +1,144 @@
+//! `rotorsid identify` end to end: the shipped example record, and malformed input.
+
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_rotorsid");
+const EXAMPLE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/decay.csv");
+const EXAMPLE_JSON: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/decay.json");
+
+#[test]
+fn identify_the_example_record_and_write_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("model.json");
+    let status = Command::new(BIN)
+        .args([
+            "identify",
+            EXAMPLE,
+            "--groups",
+            "lag=q1",
+            "--groups",
+            "flap=q2",
+            "--groups",
+            "torsion=q3",
+        ])
+        .args(["--displacements", "q1,q2,q3", "--bootstrap", "20", "--json"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        status.status.success(),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let table = String::from_utf8(status.stdout).unwrap();
+    assert!(
+        table.contains("f [Hz]") && table.contains("VAF [%]") && table.contains("torsion"),
+        "{table}"
+    );
+    let json: serde_json::Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
+    assert_eq!(json["kind"], "time-invariant");
+    assert_eq!(json["dt"], 0.005);
+    assert_eq!(json["states"].as_array().unwrap().len(), 6);
+    assert_eq!(json["singular_values"].as_array().unwrap().len(), 6);
+    assert!(json["condition_number"].as_f64().unwrap() > 1.0);
+    assert!(json["real_modes"].as_array().unwrap().is_empty());
+    // The exact modes, from the sidecar the generator wrote.
+    let meta: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(EXAMPLE_JSON).unwrap()).unwrap();
+    let exact = meta["metadata"]["exact_modes"].as_array().unwrap();
+    let modes = json["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3);
+    let labels: Vec<&str> = modes.iter().map(|m| m["label"].as_str().unwrap()).collect();
+    assert_eq!(labels, ["flap", "lag", "torsion"]);
+    for (m, e) in modes.iter().zip(exact) {
+        let (f, fe) = (
+            m["frequency_hz"].as_f64().unwrap(),
+            e["frequency_hz"].as_f64().unwrap(),
+        );
+        let (z, ze) = (
+            m["damping_ratio"].as_f64().unwrap(),
+            e["damping_ratio"].as_f64().unwrap(),
+        );
+        // 0.1 % noise: frequencies to 1e-3 relative, damping to 1e-3 absolute.
+        assert!((f - fe).abs() < 1e-3 * fe, "f {f} vs {fe}");
+        assert!((z - ze).abs() < 1e-3, "ζ {z} vs {ze}");
+        let ev = m["eigenvalue"].as_array().unwrap();
+        let (re, im) = (ev[0].as_f64().unwrap(), ev[1].as_f64().unwrap());
+        assert!((-re / re.hypot(im) - z).abs() < 1e-12 && im > 0.0);
+        let shape = m["shape"].as_array().unwrap();
+        assert_eq!(shape.len(), 6);
+        assert!(
+            shape.iter().take(3).any(|c| c[0] == 1.0 && c[1] == 0.0),
+            "{shape:?}"
+        );
+        assert!(m["std_frequency_hz"].as_f64().unwrap() > 0.0);
+        assert!(m["std_damping_ratio"].as_f64().unwrap() > 0.0);
+    }
+    let vaf = json["vaf_percent"].as_object().unwrap();
+    assert_eq!(vaf.len(), 6);
+    assert!(vaf.values().all(|v| v.as_f64().unwrap() > 99.99));
+}
+
+fn run_err(args: &[&str]) -> (i32, String) {
+    let out = Command::new(BIN).args(args).output().unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+#[test]
+fn malformed_input_gives_one_line_naming_file_line_and_column() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "time,q1,q2\n0,1,2\n0.1,1,oops\n").unwrap();
+    let (code, err) = run_err(&["identify", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.starts_with("error: ") && err.contains("bad.csv:3:3: not a number: `oops`"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"));
+    // Ragged row.
+    std::fs::write(&bad, "time,q1,q2\n0,1,2\n0.1,1\n").unwrap();
+    let (code, err) = run_err(&["identify", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("bad.csv:3:3: expected 3 fields, found 2"),
+        "{err}"
+    );
+    // A requested channel that does not exist.
+    let (code, err) = run_err(&["identify", EXAMPLE, "--states", "q1,nope"]);
+    assert_eq!(code, 1);
+    assert_eq!(err.lines().count(), 1);
+    assert!(err.contains("decay.csv:1: no channel `nope`"), "{err}");
+    // Identical channels: the near-singularity error names them.
+    let dup = dir.path().join("dup.csv");
+    let text = std::fs::read_to_string(EXAMPLE).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let first = line.split(',').nth(1).unwrap();
+        out.push_str(line);
+        out.push(',');
+        out.push_str(if i == 0 { "copy [rad]" } else { first });
+        out.push('\n');
+    }
+    std::fs::write(&dup, out).unwrap();
+    let (code, err) = run_err(&["identify", dup.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert_eq!(err.lines().count(), 1);
+    assert!(
+        err.contains("near-singular") && err.contains("q1 (") && err.contains("copy ("),
+        "{err}"
+    );
+    let ok = Command::new(BIN)
+        .args(["identify", dup.to_str().unwrap(), "--rank", "6"])
+        .output()
+        .unwrap();
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+}
