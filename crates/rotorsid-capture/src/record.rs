@@ -140,7 +140,7 @@ impl Record {
         values: Vec<f64>,
     ) -> Result<Self, Error> {
         let n_channels = channels.len().max(1);
-        if values.len() % n_channels != 0 {
+        if !values.len().is_multiple_of(n_channels) {
             return Err(Error::InvalidRecord {
                 file: None,
                 reason: format!(

@@ -239,7 +239,8 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
         .cloned()
         .zip(m.fit.vaf_percent.iter().copied())
         .collect();
-    let (out_vaf, out_vaf_sim): (Vec<(String, f64)>, Vec<(String, f64)>) = match &outcome.outputs {
+    type Named = Vec<(String, f64)>;
+    let (out_vaf, out_vaf_sim): (Named, Named) = match &outcome.outputs {
         Some(o) => (
             o.outputs
                 .iter()
