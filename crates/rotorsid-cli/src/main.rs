@@ -8,8 +8,13 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_bem;
 mod cmd_identify;
 mod cmd_info;
+#[allow(dead_code)] // used by `analyze` (its issue); tested here.
+mod plots;
+#[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
+mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]
@@ -25,6 +30,8 @@ enum Command {
     Info,
     /// Identify a linear model from CSV records and print its modes.
     Identify(cmd_identify::IdentifyArgs),
+    /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
+    Bem(cmd_bem::BemArgs),
 }
 
 fn main() -> ExitCode {
@@ -32,6 +39,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Info => cmd_info::run(),
         Command::Identify(args) => cmd_identify::run(&args),
+        Command::Bem(args) => cmd_bem::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
