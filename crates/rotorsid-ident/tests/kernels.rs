@@ -79,56 +79,62 @@ fn qr_is_more_accurate_than_normal_equations_on_ill_conditioned_data() {
     let rec = decay(&sys, &[1.0, 0.2, -0.4, 0.7], 20_000, 0.0, 0.0, 0);
     let z = MatRef::from_column_major_slice(rec.as_slice(), n, 20_000);
     // Scale-mix the states so that X is ill-conditioned: x' = M x, A' = M A M⁻¹.
-    let eps = 3e-6;
-    let m = Mat::<f64>::from_fn(n, n, |i, j| match (i, j) {
-        (0, 0) => 1.0,
-        (1, 0) => 1.0,
-        (1, 1) => eps,
-        (i, j) if i == j => 1.0,
-        _ => 0.0,
-    });
-    let zm = &m * z;
-    let minv = Mat::<f64>::from_fn(n, n, |i, j| match (i, j) {
-        (0, 0) => 1.0,
-        (1, 0) => -1.0 / eps,
-        (1, 1) => 1.0 / eps,
-        (i, j) if i == j => 1.0,
-        _ => 0.0,
-    });
-    let a_true = &m * &sys.a_d * &minv;
-    let (x, y) = (
-        zm.as_ref().subcols(0, 19_999),
-        zm.as_ref().subcols(1, 19_999),
-    );
-    let solve = |method| {
-        let s = least_squares(
-            x,
-            y,
-            &LsqParams {
-                method,
-                max_condition: 1e14,
-                rank: None,
-            },
-        )
-        .unwrap();
-        let err = max_abs_diff(s.matrix.as_ref(), a_true.as_ref())
-            / max_abs_diff(a_true.as_ref(), Mat::<f64>::zeros(n, n).as_ref());
-        (s.condition_number, err, s.route)
-    };
-    let (cond, e_qr, route) = solve(LsqMethod::Qr);
-    let (_, e_hh, _) = solve(LsqMethod::Householder);
-    let (_, e_ne, _) = solve(LsqMethod::NormalEquations);
-    eprintln!(
-        "κ = {cond:.2e}: relative error QR ({route:?}) {e_qr:.2e}, Householder {e_hh:.2e}, normal equations {e_ne:.2e}"
-    );
-    assert!(cond > 1e5, "κ {cond}");
-    // Stable routes: error ≲ κ u; normal equations: error ≈ κ² u, much larger.
-    assert!(e_qr < 1e-15 * cond * 100.0, "QR error {e_qr}");
-    assert!(e_hh < 1e-15 * cond * 100.0, "Householder error {e_hh}");
-    assert!(
-        e_ne > 10.0 * e_qr.max(e_hh),
-        "normal equations {e_ne} vs QR {e_qr}"
-    );
+    // ε = 3e-5 gives κ ≈ 1.5e5 (CholeskyQR2 range), 3e-6 gives κ ≈ 1.5e6 (Householder).
+    for (eps, expected_route) in [
+        (3e-5, SolveRoute::CholeskyQr2),
+        (3e-6, SolveRoute::Householder),
+    ] {
+        let m = Mat::<f64>::from_fn(n, n, |i, j| match (i, j) {
+            (0, 0) => 1.0,
+            (1, 0) => 1.0,
+            (1, 1) => eps,
+            (i, j) if i == j => 1.0,
+            _ => 0.0,
+        });
+        let zm = &m * z;
+        let minv = Mat::<f64>::from_fn(n, n, |i, j| match (i, j) {
+            (0, 0) => 1.0,
+            (1, 0) => -1.0 / eps,
+            (1, 1) => 1.0 / eps,
+            (i, j) if i == j => 1.0,
+            _ => 0.0,
+        });
+        let a_true = &m * &sys.a_d * &minv;
+        let (x, y) = (
+            zm.as_ref().subcols(0, 19_999),
+            zm.as_ref().subcols(1, 19_999),
+        );
+        let solve = |method| {
+            let s = least_squares(
+                x,
+                y,
+                &LsqParams {
+                    method,
+                    max_condition: 1e14,
+                    rank: None,
+                },
+            )
+            .unwrap();
+            let err = max_abs_diff(s.matrix.as_ref(), a_true.as_ref())
+                / max_abs_diff(a_true.as_ref(), Mat::<f64>::zeros(n, n).as_ref());
+            (s.condition_number, err, s.route)
+        };
+        let (cond, e_qr, route) = solve(LsqMethod::Qr);
+        let (_, e_hh, _) = solve(LsqMethod::Householder);
+        let (_, e_ne, _) = solve(LsqMethod::NormalEquations);
+        eprintln!(
+            "κ = {cond:.2e}: relative error QR ({route:?}) {e_qr:.2e}, Householder {e_hh:.2e}, normal equations {e_ne:.2e}"
+        );
+        assert_eq!(route, expected_route);
+        assert!(cond > 1e5, "κ {cond}");
+        // Stable routes: error ≲ κ u (×100 margin); normal equations ≈ κ² u, much larger.
+        assert!(e_qr < 1e-15 * cond * 100.0, "QR error {e_qr}");
+        assert!(e_hh < 1e-15 * cond * 100.0, "Householder error {e_hh}");
+        assert!(
+            e_ne > 10.0 * e_qr.max(e_hh),
+            "normal equations {e_ne} vs QR {e_qr}"
+        );
+    }
 }
 
 #[test]
