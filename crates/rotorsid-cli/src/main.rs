@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_bem;
+mod cmd_identify;
 mod cmd_info;
 mod cmd_linearize;
 mod cmd_simulate;
@@ -29,6 +30,8 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Identify a linear model from CSV records and print its modes.
+    Identify(cmd_identify::IdentifyArgs),
     /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
     Bem(cmd_bem::BemArgs),
     /// Simulate a multibody model file with RK4 and write a capture CSV.
@@ -41,6 +44,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Identify(args) => cmd_identify::run(&args),
         Command::Bem(args) => cmd_bem::run(args),
         Command::Simulate(args) => cmd_simulate::run(args),
         Command::Linearize(args) => cmd_linearize::run(args),
