@@ -24,7 +24,17 @@ fn main() {
         .expect("model");
         let s = steady_state(&m, &SteadyParams::TIGHT).expect("steady");
         let t0 = std::time::Instant::now();
-        let run = free_decay(&m, &s, &DecayParams::reference(1.0)).expect("decay");
+        let run = free_decay(
+            &m,
+            &s,
+            &DecayParams::reference(
+                std::env::args()
+                    .nth(1)
+                    .map(|s| s.parse().unwrap())
+                    .unwrap_or(1.0),
+            ),
+        )
+        .expect("decay");
         println!(
             "{wake:?}: {} steps, {} samples in {:?}",
             run.steps,

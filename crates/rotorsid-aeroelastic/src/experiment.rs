@@ -250,3 +250,49 @@ pub fn free_decay(
         steps: summary.n_steps,
     })
 }
+
+impl DecayRun {
+    /// The run as a capture [`rotorsid_capture::Record`] (t0 = 0), with the
+    /// blade, operating point, wake, amplitude scale and the subtracted
+    /// steady values in its metadata.
+    pub fn to_record(
+        &self,
+        model: &AeroelasticModel,
+        params: &DecayParams,
+    ) -> Result<rotorsid_capture::Record, Error> {
+        let channels = self
+            .channels
+            .iter()
+            .map(|(n, u)| rotorsid_capture::Channel::new(n.clone(), u.clone()))
+            .collect();
+        let mut r = rotorsid_capture::Record::from_sample_major(
+            channels,
+            self.sample_interval,
+            0.0,
+            self.values.clone(),
+        )
+        .map_err(|e| Error::Simulation(e.to_string()))?;
+        let md = &mut r.metadata;
+        md.insert("source".into(), "rotorsid-aeroelastic free decay".into());
+        md.insert("blade".into(), model.blade.clone().into());
+        md.insert("wind_speed_m_s".into(), model.op.wind_speed.into());
+        md.insert(
+            "rotor_speed_rpm".into(),
+            (model.op.rotor_speed * 30.0 / std::f64::consts::PI).into(),
+        );
+        md.insert("pitch_deg".into(), model.op.pitch.to_degrees().into());
+        md.insert("wake".into(), format!("{:?}", model.coupling.wake).into());
+        md.insert(
+            "induction".into(),
+            format!("{:?}", model.coupling.induction).into(),
+        );
+        md.insert("amplitude_scale".into(), params.amplitude_scale.into());
+        md.insert("dt_s".into(), params.dt.into());
+        md.insert("steady_state_subtracted".into(), true.into());
+        md.insert(
+            "steady_values".into(),
+            serde_json::Value::from(self.steady_values.clone()),
+        );
+        Ok(r)
+    }
+}

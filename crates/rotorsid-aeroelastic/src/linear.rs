@@ -42,6 +42,17 @@ pub struct Linearization {
     pub modes: Vec<ExactMode>,
 }
 
+/// Run `f` (a faer eigen-solve) on a scoped thread of its own.
+///
+/// Measured here: after a faer eigen-decomposition, the SSE-compiled RK4
+/// loop of the same thread ran about 6× slower (2.4 s → 15 s for the 40 s
+/// NM80 decay), which is the signature of a dirty AVX upper-register state
+/// left by the SIMD kernels (no `vzeroupper`). A fresh thread starts clean,
+/// and the calling thread's state is never touched.
+pub fn isolated<T: Send>(f: impl FnOnce() -> T + Send) -> T {
+    std::thread::scope(|s| s.spawn(f).join().expect("eigen-solve thread panicked"))
+}
+
 fn ordinal(k: usize) -> String {
     let suffix = match (k % 10, k % 100) {
         (1, 11) | (2, 12) | (3, 13) => "th",
@@ -150,7 +161,7 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
             }
         }
     }
-    let raw = mb_modes(&a, ns, n).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, ns, n)).map_err(|e| Error::Eigen(e.0))?;
     let real = if matches!(model.coupling.wake, Wake::DynamicInflow(_)) {
         "inflow"
     } else {
@@ -214,7 +225,7 @@ pub fn structural_modes(
         },
         |_, _| {},
     );
-    let raw = mb_modes(&a, 2 * n, n).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, 2 * n, n)).map_err(|e| Error::Eigen(e.0))?;
     Ok(label_modes(
         &raw,
         [&layout.lag, &layout.flap, &layout.torsion],

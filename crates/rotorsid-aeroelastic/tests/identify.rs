@@ -1,0 +1,101 @@
+//! Identification from simulated free decays against the exact
+//! linearization (the reference study's experiment, section 4.2).
+
+use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
+use rotorsid_aeroelastic::linear::linearize;
+use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_capture::Experiments;
+use rotorsid_ident::{IdentParams, identify};
+
+fn check(wake: Wake, with_a: bool) {
+    let b = blade::nm80().unwrap();
+    let s = b.schedule.at(&b.aero, 7.0).unwrap();
+    let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
+    let m = AeroelasticModel::new(
+        &b,
+        op,
+        CouplingParams::reference(wake),
+        StructureParams::REFERENCE,
+    )
+    .unwrap();
+    let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
+    let exact = linearize(&m, &st).unwrap();
+    let params = DecayParams::reference(0.01);
+    let t0 = std::time::Instant::now();
+    let run = free_decay(&m, &st, &params).unwrap();
+    let sim_time = t0.elapsed();
+    let record = run.to_record(&m, &params).unwrap();
+    let n = m.n_dof();
+    let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
+    if with_a {
+        states.push("a".into());
+    }
+    states.extend((1..=n).map(|i| format!("qd{i}")));
+    let names: Vec<&str> = states.iter().map(String::as_str).collect();
+    let mut ip = IdentParams::standard(1e12);
+    ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
+    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
+    let id = rotorsid_aeroelastic::linear::isolated(|| {
+        identify(&Experiments::new(vec![record]).unwrap(), &names, &ip)
+    })
+    .unwrap();
+    println!(
+        "{wake:?} a-state {with_a}: simulation {sim_time:?}, condition {:.2e}",
+        id.lsq.condition_number
+    );
+    // the first five exact modes (frozen: all oscillatory; dynamic inflow:
+    // skip the real inflow eigenvalue)
+    let exact_osc: Vec<_> = exact
+        .modes
+        .iter()
+        .filter(|m| m.eigenvalue.1 != 0.0)
+        .take(5)
+        .collect();
+    for e in &exact_osc {
+        let best = id
+            .modal
+            .modes
+            .iter()
+            .min_by(|x, y| {
+                (x.frequency_hz - e.frequency_hz)
+                    .abs()
+                    .total_cmp(&(y.frequency_hz - e.frequency_hz).abs())
+            })
+            .unwrap();
+        let df = best.frequency_hz / e.frequency_hz - 1.0;
+        let dz = best.damping_ratio - e.damping_ratio;
+        println!(
+            "  {:11} exact f {:.5} Hz ζ {:.5} | identified f {:.5} Hz ζ {:.5} | Δf {:+.2e} Δζ {:+.2e}",
+            e.label, e.frequency_hz, e.damping_ratio, best.frequency_hz, best.damping_ratio, df, dz
+        );
+        // the acceptance: 0.5 % in frequency, 0.005 in damping ratio
+        assert!(
+            df.abs() < 5e-3 && dz.abs() < 5e-3,
+            "{}: Δf {df}, Δζ {dz}",
+            e.label
+        );
+    }
+    let worst = id
+        .fit
+        .vaf_percent
+        .iter()
+        .take(n)
+        .fold(f64::INFINITY, |a, &v| a.min(v));
+    println!("  lowest hinge VAF {worst:.5} %");
+    // linear response at scale 0.01: VAF of every hinge above 99.9 %
+    assert!(worst > 99.9, "VAF {:?}", id.fit.vaf_percent);
+}
+
+#[test]
+fn identified_matches_exact_frozen_wake_7_m_s() {
+    check(Wake::Frozen, false);
+}
+
+#[test]
+fn identified_matches_exact_dynamic_inflow_with_a_state_7_m_s() {
+    check(Wake::DynamicInflow(DynamicInflowModel::PittPeters), true);
+}
