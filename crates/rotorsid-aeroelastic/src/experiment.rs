@@ -193,6 +193,17 @@ pub fn free_decay(
     steady: &SteadyState,
     params: &DecayParams,
 ) -> Result<DecayRun, Error> {
+    free_decay_with_progress(model, steady, params, |_, _| {})
+}
+
+/// [`free_decay`] calling `progress(sample, n_samples)` after every sample
+/// (for a progress bar; keep it cheap).
+pub fn free_decay_with_progress(
+    model: &AeroelasticModel,
+    steady: &SteadyState,
+    params: &DecayParams,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<DecayRun, Error> {
     let steps_per_sample = 1.0 / (params.sample_rate * params.dt);
     let every = steps_per_sample.round() as usize;
     if !(params.dt > 0.0
@@ -237,6 +248,7 @@ pub fn free_decay(
             for c in 0..nc {
                 values[k * nc + c] = row[c] - steady_values[c];
             }
+            progress(k + 1, n_samples);
         },
     )
     .map_err(|e| Error::Simulation(e.to_string()))?;

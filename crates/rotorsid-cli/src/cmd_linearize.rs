@@ -16,11 +16,14 @@ use crate::cmd_simulate::write_atomic;
 #[derive(Debug, Args)]
 pub struct LinearizeArgs {
     /// The model file (TOML).
+    #[arg(long, required_unless_present = "blade", conflicts_with = "blade")]
+    pub model: Option<PathBuf>,
+    /// The aero-elastic blade instead of a model file (module cmd_blade).
+    #[command(flatten)]
+    pub blade: crate::cmd_blade::BladeLinArgs,
+    /// Output JSON file (required with --model).
     #[arg(long)]
-    pub model: PathBuf,
-    /// Output JSON file.
-    #[arg(long)]
-    pub json: PathBuf,
+    pub json: Option<PathBuf>,
     /// Time of the linearization [s] (matters only with yaw or gravity off the shaft).
     #[arg(long, default_value_t = 0.0)]
     pub time: f64,
@@ -57,7 +60,18 @@ struct LinearizeJson {
 
 /// Run `rotorsid linearize`.
 pub fn run(args: LinearizeArgs) -> Result<()> {
-    let file = rotorsid_multibody::read_model_file(&args.model)?;
+    if args.blade.blade.is_some() {
+        return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
+    }
+    let model_path = args
+        .model
+        .clone()
+        .context("--model or --blade is required")?;
+    let json_path = args
+        .json
+        .clone()
+        .context("--json OUT.json is required with --model")?;
+    let file = rotorsid_multibody::read_model_file(&model_path)?;
     let model = &file.model;
     let n = model.n_dof();
     let mut data = Data::new(model);
@@ -90,7 +104,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
     let mut states: Vec<String> = model.bodies().iter().map(|b| b.name.clone()).collect();
     states.extend(model.bodies().iter().map(|b| format!("{}_dot", b.name)));
     let out = LinearizeJson {
-        source: args.model.display().to_string(),
+        source: model_path.display().to_string(),
         method: "multibody linearization (central differences, Richardson) at the static equilibrium",
         states,
         equilibrium: EquilibriumJson {
@@ -110,13 +124,13 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             .collect(),
     };
     let text = serde_json::to_string_pretty(&out)?;
-    write_atomic(&args.json, |w| w.write_all(text.as_bytes()))?;
+    write_atomic(&json_path, |w| w.write_all(text.as_bytes()))?;
     eprintln!(
         "equilibrium residual {:.2e} N m after {} iterations; {} modes written to {}",
         eq.residual,
         eq.iterations,
         ms.len(),
-        args.json.display()
+        json_path.display()
     );
     Ok(())
 }

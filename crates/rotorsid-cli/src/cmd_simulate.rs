@@ -13,16 +13,19 @@ use rotorsid_multibody::{Data, Model, hamiltonian_derivative, kinematics_hamilto
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// The model file (TOML, format in rotorsid-multibody's `file` docs).
-    #[arg(long)]
-    pub model: PathBuf,
+    #[arg(long, required_unless_present = "blade", conflicts_with = "blade")]
+    pub model: Option<PathBuf>,
+    /// The aero-elastic blade instead of a model file (module cmd_blade).
+    #[command(flatten)]
+    pub blade: crate::cmd_blade::BladeSimArgs,
     /// Simulated time [s].
-    #[arg(long)]
+    #[arg(long, default_value_t = 40.0)]
     pub duration: f64,
     /// RK4 step [s].
-    #[arg(long)]
+    #[arg(long, default_value_t = 0.0005)]
     pub dt: f64,
     /// Output sample rate [Hz]; 1/(dt · rate) must be a whole number of steps.
-    #[arg(long)]
+    #[arg(long, default_value_t = 2000.0)]
     pub sample_rate: f64,
     /// Output CSV file.
     #[arg(long)]
@@ -111,7 +114,20 @@ pub fn write_atomic(
 
 /// Run `rotorsid simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
-    let file = rotorsid_multibody::read_model_file(&args.model)?;
+    if args.blade.blade.is_some() {
+        return crate::cmd_blade::simulate(
+            &args.blade,
+            args.duration,
+            args.dt,
+            args.sample_rate,
+            &args.out,
+        );
+    }
+    let model_path = args
+        .model
+        .clone()
+        .context("--model or --blade is required")?;
+    let file = rotorsid_multibody::read_model_file(&model_path)?;
     let model = &file.model;
     let n = model.n_dof();
     if !(args.dt > 0.0 && args.dt.is_finite()) {
@@ -201,7 +217,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
             row[2 * n + 1 + 3 * j..2 * n + 4 + 3 * j].copy_from_slice(r.as_slice());
         }
     })
-    .with_context(|| format!("simulating {}", args.model.display()))?;
+    .with_context(|| format!("simulating {}", model_path.display()))?;
     write_atomic(&args.out, |w| {
         writeln!(w, "{}", header.join(","))?;
         for row in rows.chunks(width) {
@@ -213,7 +229,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     eprintln!(
         "simulated {} s of {} ({n} DOF) in {n_steps} steps; wrote {n_samples} samples to {}",
         args.duration,
-        args.model.display(),
+        model_path.display(),
         args.out.display()
     );
     Ok(())
@@ -244,7 +260,8 @@ position = [0.0, 0.0, -1.0]
         std::fs::write(&model, PENDULUM).unwrap();
         let out = dir.path().join("run.csv");
         run(SimulateArgs {
-            model: model.clone(),
+            model: Some(model.clone()),
+            blade: crate::cmd_blade::BladeSimArgs::none(),
             duration: 1.0,
             dt: 1e-3,
             sample_rate: 100.0,
@@ -269,8 +286,9 @@ position = [0.0, 0.0, -1.0]
         assert_eq!(text.lines().count(), 102);
         let json = dir.path().join("modes.json");
         crate::cmd_linearize::run(crate::cmd_linearize::LinearizeArgs {
-            model,
-            json: json.clone(),
+            model: Some(model),
+            blade: crate::cmd_blade::BladeLinArgs::none(),
+            json: Some(json.clone()),
             time: 0.0,
             tolerance: 1e-10,
         })
@@ -289,7 +307,8 @@ position = [0.0, 0.0, -1.0]
         let model = dir.path().join("p.toml");
         std::fs::write(&model, PENDULUM).unwrap();
         let args = |rate: f64, init: &str| SimulateArgs {
-            model: model.clone(),
+            model: Some(model.clone()),
+            blade: crate::cmd_blade::BladeSimArgs::none(),
             duration: 1.0,
             dt: 1e-3,
             sample_rate: rate,

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_bem;
+mod cmd_blade;
 mod cmd_identify;
 mod cmd_info;
 mod cmd_linearize;

@@ -1,0 +1,393 @@
+//! `rotorsid simulate --blade` and `rotorsid linearize --blade`: the coupled
+//! aero-elastic blade (rotorsid-aeroelastic): free-decay experiments written
+//! as capture CSV, and exact modes as the modal JSON of `rotorsid identify`.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
+use rotorsid_aeroelastic::experiment::{DecayParams, Perturbation, free_decay_with_progress};
+use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::linear::linearize;
+use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
+use rotorsid_aeroelastic::system::{
+    AeroelasticModel, CouplingParams, Induction, StructureParams, Wake,
+};
+use serde::Serialize;
+
+use crate::cmd_simulate::write_atomic;
+
+/// Wake model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum WakeArg {
+    /// a and a′ fixed at their steady values.
+    Frozen,
+    /// a a state (Pitt–Peters dynamic inflow).
+    Dynamic,
+    /// a in momentum equilibrium at every instant.
+    QuasiSteady,
+}
+
+/// Induction layout.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum InductionArg {
+    /// One a for the rotor (the reference study).
+    Uniform,
+    /// One a per annulus.
+    Annular,
+}
+
+/// Aerodynamics on/off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AeroArg {
+    /// Coupled.
+    On,
+    /// The structure alone.
+    Off,
+}
+
+/// `--blade` options of `rotorsid simulate`.
+#[derive(Debug, Clone, Args)]
+pub struct BladeSimArgs {
+    /// A blade: `nm80`, `nrel5mw` or a blade TOML file (docs/blade-file.md).
+    #[arg(long)]
+    pub blade: Option<String>,
+    /// Uniform wind speed [m/s] (rotor speed and pitch from the blade's schedule).
+    #[arg(long)]
+    pub wind: Option<f64>,
+    /// Wake model.
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub wake: WakeArg,
+    /// Induction layout.
+    #[arg(long, value_enum, default_value = "uniform")]
+    pub induction: InductionArg,
+    /// Scale on the reference perturbation (flap 10–20 %, torsion 60 %, lag 80–100 %).
+    #[arg(long, default_value_t = 1.0)]
+    pub amplitude_scale: f64,
+}
+
+/// `--blade` options of `rotorsid linearize`.
+#[derive(Debug, Clone, Args)]
+pub struct BladeLinArgs {
+    /// A blade: `nm80`, `nrel5mw` or a blade TOML file.
+    #[arg(long)]
+    pub blade: Option<String>,
+    /// Uniform wind speed [m/s].
+    #[arg(long)]
+    pub wind: Option<f64>,
+    /// Wake model.
+    #[arg(long, value_enum, default_value = "frozen")]
+    pub wake: WakeArg,
+    /// Induction layout.
+    #[arg(long, value_enum, default_value = "uniform")]
+    pub induction: InductionArg,
+    /// Rotor speed [rpm], overriding the schedule.
+    #[arg(long)]
+    pub rotor_speed: Option<f64>,
+    /// Pitch [deg], overriding the schedule.
+    #[arg(long)]
+    pub pitch: Option<f64>,
+    /// `off`: the structure alone (then `--wind` is not needed).
+    #[arg(long, value_enum, default_value = "on")]
+    pub aero: AeroArg,
+}
+
+#[cfg(test)]
+impl BladeSimArgs {
+    /// No blade (the `--model` path).
+    pub fn none() -> Self {
+        Self {
+            blade: None,
+            wind: None,
+            wake: WakeArg::Frozen,
+            induction: InductionArg::Uniform,
+            amplitude_scale: 1.0,
+        }
+    }
+}
+
+#[cfg(test)]
+impl BladeLinArgs {
+    /// No blade (the `--model` path).
+    pub fn none() -> Self {
+        Self {
+            blade: None,
+            wind: None,
+            wake: WakeArg::Frozen,
+            induction: InductionArg::Uniform,
+            rotor_speed: None,
+            pitch: None,
+            aero: AeroArg::On,
+        }
+    }
+}
+
+fn load_blade(spec: &str) -> Result<Blade> {
+    match builtin_blade(spec) {
+        Some(b) => Ok(b?),
+        None => {
+            let p = Path::new(spec);
+            if !p.exists() {
+                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
+            }
+            Ok(read_blade_file(p)?)
+        }
+    }
+}
+
+fn coupling(wake: WakeArg, induction: InductionArg, aero: bool) -> CouplingParams {
+    let mut c = CouplingParams::reference(match wake {
+        WakeArg::Frozen => Wake::Frozen,
+        WakeArg::Dynamic => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
+        WakeArg::QuasiSteady => Wake::QuasiSteady,
+    });
+    c.induction = match induction {
+        InductionArg::Uniform => Induction::Uniform,
+        InductionArg::Annular => Induction::Annular,
+    };
+    c.aerodynamics = aero;
+    c
+}
+
+fn check_wind(wind: Option<f64>) -> Result<f64> {
+    let u = wind.context("--wind U [m/s] is required with --blade")?;
+    if !(u > 0.0 && u.is_finite()) {
+        bail!("--wind {u} must be > 0");
+    }
+    Ok(u)
+}
+
+fn rpm(rad_s: f64) -> f64 {
+    rad_s * 30.0 / std::f64::consts::PI
+}
+
+/// `rotorsid simulate --blade ...`: steady state, free decay, capture CSV.
+pub fn simulate(
+    args: &BladeSimArgs,
+    duration: f64,
+    dt: f64,
+    sample_rate: f64,
+    out: &Path,
+) -> Result<()> {
+    let spec = args.blade.as_deref().context("--blade")?;
+    let blade = load_blade(spec)?;
+    let u = check_wind(args.wind)?;
+    if !args.amplitude_scale.is_finite() {
+        bail!("--amplitude-scale must be finite");
+    }
+    let sp = blade.schedule.at(&blade.aero, u)?;
+    let op = OperatingPoint::axial(u, sp.point.rotor_speed, sp.point.pitch);
+    let model = AeroelasticModel::new(
+        &blade,
+        op,
+        coupling(args.wake, args.induction, true),
+        StructureParams::REFERENCE,
+    )?;
+    let steady = steady_state(&model, &SteadyParams::TIGHT)?;
+    let params = DecayParams {
+        duration,
+        dt,
+        sample_rate,
+        amplitude_scale: args.amplitude_scale,
+        perturbation: Perturbation::reference(),
+    };
+    let bar = std::io::stderr().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new(100);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b.set_message(format!("{} at {u} m/s", blade.name));
+        b
+    });
+    let mut last = 0;
+    let run = free_decay_with_progress(&model, &steady, &params, |k, n| {
+        if let Some(b) = &bar {
+            let pct = (100 * k / n.max(1)) as u64;
+            if pct != last {
+                b.set_position(pct);
+                last = pct;
+            }
+        }
+    })?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let record = run.to_record(&model, &params)?;
+    rotorsid_capture::write_csv(&record, out)
+        .with_context(|| format!("writing {}", out.display()))?;
+    println!(
+        "{}: {u} m/s, {:.2} rpm, pitch {:.2}°, steady state in {} iterations (residual {:.1e} N m); \
+         {} RK4 steps, {} samples of {} channels written to {} (steady state subtracted)",
+        blade.name,
+        rpm(op.rotor_speed),
+        op.pitch.to_degrees(),
+        steady.iterations,
+        steady.force_residual,
+        run.steps,
+        run.n_samples,
+        run.channels.len(),
+        out.display()
+    );
+    Ok(())
+}
+
+#[derive(Serialize)]
+struct JsonMode {
+    frequency_hz: f64,
+    damping_ratio: f64,
+    eigenvalue: [f64; 2],
+    label: String,
+    shape: Vec<[f64; 2]>,
+    participation: [f64; 3],
+}
+
+#[derive(Serialize)]
+struct JsonRealMode {
+    eigenvalue: f64,
+    label: String,
+}
+
+#[derive(Serialize)]
+struct JsonSteady<'a> {
+    q: &'a [f64],
+    induction: &'a [f64],
+    force_residual: f64,
+    induction_residual: f64,
+    iterations: usize,
+    rotor_thrust_n: f64,
+    rotor_power_w: f64,
+}
+
+#[derive(Serialize)]
+struct JsonExact<'a> {
+    kind: &'static str,
+    blade: &'a str,
+    wind_speed_m_s: Option<f64>,
+    rotor_speed_rpm: f64,
+    pitch_deg: f64,
+    wake: String,
+    induction: String,
+    aerodynamics: bool,
+    states: Vec<String>,
+    steady_state: JsonSteady<'a>,
+    modes: Vec<JsonMode>,
+    real_modes: Vec<JsonRealMode>,
+}
+
+/// `rotorsid linearize --blade ...`: steady state and exact modes.
+pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()> {
+    let spec = args.blade.as_deref().context("--blade")?;
+    let blade = load_blade(spec)?;
+    let aero = args.aero == AeroArg::On;
+    let (u, mut omega, mut pitch) = if aero || args.wind.is_some() {
+        let u = check_wind(args.wind)?;
+        let sp = blade.schedule.at(&blade.aero, u)?;
+        (Some(u), sp.point.rotor_speed, sp.point.pitch)
+    } else {
+        (None, 0.0, 0.0)
+    };
+    if let Some(r) = args.rotor_speed {
+        if !(r >= 0.0 && r.is_finite()) {
+            bail!("--rotor-speed {r} must be >= 0");
+        }
+        omega = r * std::f64::consts::PI / 30.0;
+    }
+    if let Some(p) = args.pitch {
+        if !p.is_finite() {
+            bail!("--pitch {p} must be finite");
+        }
+        pitch = p.to_radians();
+    }
+    let op = OperatingPoint::axial(u.unwrap_or(0.0), omega, pitch);
+    let model = AeroelasticModel::new(
+        &blade,
+        op,
+        coupling(args.wake, args.induction, aero),
+        StructureParams::REFERENCE,
+    )?;
+    let steady: SteadyState = steady_state(&model, &SteadyParams::TIGHT)?;
+    let lin = linearize(&model, &steady)?;
+    let n = model.n_dof();
+    let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
+    states.extend((1..=n).map(|i| format!("qd{i}")));
+    states.extend((0..model.n_inflow_state()).map(|i| format!("w{}", i + 1)));
+    println!(
+        "{}: {} rpm, pitch {:.2}°, wind {}, aerodynamics {}; steady state: {} iterations, residual {:.1e} N m",
+        blade.name,
+        format_args!("{:.2}", rpm(omega)),
+        pitch.to_degrees(),
+        u.map(|u| format!("{u} m/s"))
+            .unwrap_or_else(|| "none".into()),
+        if aero { "on" } else { "off" },
+        steady.iterations,
+        steady.force_residual
+    );
+    println!("{:>4} {:>10} {:>9}  label", "mode", "f [Hz]", "ζ [%]");
+    let mut k = 0;
+    for m in lin.modes.iter().filter(|m| m.eigenvalue.1 != 0.0) {
+        k += 1;
+        println!(
+            "{k:>4} {:>10.4} {:>9.3}  {}",
+            m.frequency_hz,
+            100.0 * m.damping_ratio,
+            m.label
+        );
+    }
+    for m in lin.modes.iter().filter(|m| m.eigenvalue.1 == 0.0) {
+        println!("real eigenvalue {:.4} 1/s ({})", m.eigenvalue.0, m.label);
+    }
+    if let Some(path) = json {
+        let doc = JsonExact {
+            kind: "exact-linearization",
+            blade: &blade.name,
+            wind_speed_m_s: u,
+            rotor_speed_rpm: rpm(omega),
+            pitch_deg: pitch.to_degrees(),
+            wake: format!("{:?}", args.wake).to_lowercase(),
+            induction: format!("{:?}", args.induction).to_lowercase(),
+            aerodynamics: aero,
+            states,
+            steady_state: JsonSteady {
+                q: &steady.q,
+                induction: &steady.induction,
+                force_residual: steady.force_residual,
+                induction_residual: steady.induction_residual,
+                iterations: steady.iterations,
+                rotor_thrust_n: steady.rotor_thrust,
+                rotor_power_w: steady.rotor_power,
+            },
+            modes: lin
+                .modes
+                .iter()
+                .filter(|m| m.eigenvalue.1 != 0.0)
+                .map(|m| JsonMode {
+                    frequency_hz: m.frequency_hz,
+                    damping_ratio: m.damping_ratio,
+                    eigenvalue: [m.eigenvalue.0, m.eigenvalue.1],
+                    label: m.label.clone(),
+                    shape: m.shape.iter().map(|c| [c.0, c.1]).collect(),
+                    participation: m.participation,
+                })
+                .collect(),
+            real_modes: lin
+                .modes
+                .iter()
+                .filter(|m| m.eigenvalue.1 == 0.0)
+                .map(|m| JsonRealMode {
+                    eigenvalue: m.eigenvalue.0,
+                    label: m.label.clone(),
+                })
+                .collect(),
+        };
+        let mut text = serde_json::to_string_pretty(&doc)?;
+        text.push('\n');
+        write_atomic(path, |w| w.write_all(text.as_bytes()))?;
+        println!("modes written to {}", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,96 @@
+//! `rotorsid simulate --blade` and `rotorsid linearize --blade` end to end.
+
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_rotorsid");
+
+#[test]
+fn linearize_nm80_standstill_structure_gives_the_calibrated_first_flap() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("modes.json");
+    let o = Command::new(BIN)
+        .args(["linearize", "--blade", "nm80", "--aero", "off", "--json"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let m0 = &v["modes"][0];
+    assert_eq!(m0["label"], "1st flap");
+    // 0.955 Hz by construction of the NM80-class blade
+    assert!(
+        (m0["frequency_hz"].as_f64().unwrap() - 0.955).abs() < 1e-6,
+        "{m0}"
+    );
+    assert_eq!(v["modes"][1]["label"], "1st lag");
+}
+
+#[test]
+fn simulate_nm80_writes_a_record_identify_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run.csv");
+    let o = Command::new(BIN)
+        .args([
+            "simulate",
+            "--blade",
+            "nm80",
+            "--wind",
+            "10",
+            "--wake",
+            "dynamic",
+            "--duration",
+            "0.5",
+            "--amplitude-scale",
+            "0.01",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = text.lines().next().unwrap();
+    for ch in [
+        "q1 [rad]",
+        "qd15 [rad/s]",
+        "a [-]",
+        "a_prime [-]",
+        "thrust [N]",
+        "power [W]",
+        "tip_z [m]",
+    ] {
+        assert!(header.contains(ch), "{ch} missing in {header}");
+    }
+    // 0.5 s at 2 kHz: 1001 samples
+    assert_eq!(text.lines().count(), 1 + 1001);
+    let o = Command::new(BIN)
+        .args(["identify"])
+        .arg(&out)
+        .args([
+            "--states",
+            "q1,q2,q3,qd1,qd2,qd3",
+            "--max-condition",
+            "1e14",
+        ])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn blade_errors_are_one_line() {
+    for args in [
+        vec![
+            "simulate", "--blade", "nm81", "--wind", "7", "--out", "x.csv",
+        ],
+        vec!["simulate", "--blade", "nm80", "--out", "x.csv"],
+        vec!["linearize", "--blade", "nm80", "--wind", "-3"],
+    ] {
+        let o = Command::new(BIN).args(&args).output().unwrap();
+        assert!(!o.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.starts_with("error: "), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
