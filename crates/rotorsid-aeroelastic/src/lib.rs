@@ -2,31 +2,50 @@
 //! that knows both the structure (`rotorsid-multibody`) and the aerodynamics
 //! (`rotorsid-aero`).
 //!
-//! Built so far:
-//! * [`structure`]: distributed structural properties along the span, the
-//!   OpenFAST readers (ElastoDyn and BeamDyn blade files) and mass integrals;
-//! * [`nm80`]: the derivation of the NM80-class blade's distributions from the
-//!   NREL 5-MW blade, calibrated to the NM80's public facts.
+//! # The one concept
+//! A super-element blade on a hub turning at constant Ω, loaded at strip-centre
+//! sections by BEM aerodynamics whose section velocities come from the
+//! multibody kinematics:
 //!
-//! The coupled `[q, q̇, a]` system, steady state, free-decay experiments and
-//! exact linearization follow with their issue.
+//! M(q) q̈ = −K q − c(q, q̇) + Q_aero(q, q̇, a, a′),   τ ȧ = a_qs(q, q̇, a) − a (dynamic inflow),
 //!
-//! # Example
+//! one flat state `x = [q, q̇, w]` ([`system`]). Around it: the steady state
+//! in the rotating frame with consistent induction (Newton, [`steady`]), the
+//! exact linearization and its labelled modes ([`linear`]), and the reference
+//! study's free-decay experiment recorded as a capture record ([`experiment`]).
 //!
-//! The NREL 5-MW blade from its OpenFAST files has the published mass:
+//! # Modules
+//! * [`structure`]: distributed structural tables, ElastoDyn/BeamDyn readers, mass integrals;
+//! * [`nm80`]: the NM80-class derivation from the NREL 5-MW blade (docs/nm80-blade.md);
+//! * [`blade`]: [`blade::Blade`] (structure + rigid rotor + schedule), the
+//!   built-in `nm80` and `nrel5mw` blades, the schedule rule, strip-centre sections;
+//! * [`file`]: the blade TOML file (docs/blade-file.md) with located errors;
+//! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
+//! * [`steady`], [`linear`], [`experiment`].
+//!
+//! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
 //! ```
-//! use rotorsid_aeroelastic::structure::{read_beamdyn_blade, read_elastodyn_blade, table_from_openfast};
+//! use rotorsid_aeroelastic::{blade, linear, steady, system::*};
 //!
-//! let ed = read_elastodyn_blade(
-//!     include_str!("../../../data/nrel5mw/NRELOffshrBsline5MW_Blade.dat"), "Blade.dat").unwrap();
-//! let bd = read_beamdyn_blade(
-//!     include_str!("../../../data/nrel5mw/NRELOffshrBsline5MW_BeamDyn_Blade.dat"), "BeamDyn.dat").unwrap();
-//! // 17,740 kg published (ElastoDyn's node integration); see `table_from_openfast`.
-//! let blade = table_from_openfast(&ed, &bd, 61.5, 17_740.0 / 16_845.0 / 1.04536, "NREL 5-MW").unwrap();
-//! let mass = blade.mass_integrals().mass_kg;
-//! assert!((mass - 17_740.0).abs() < 2.0);
+//! let b = blade::nm80().unwrap();
+//! let s = b.schedule.at(&b.aero, 7.0).unwrap();
+//! let op = rotorsid_aero::OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
+//! let model = AeroelasticModel::new(&b, op, CouplingParams::reference(Wake::Frozen),
+//!     StructureParams::REFERENCE).unwrap();
+//! let st = steady::steady_state(&model, &steady::SteadyParams::TIGHT).unwrap();
+//! assert!(st.force_residual < 1e-6);
+//! let lin = linear::linearize(&model, &st).unwrap();
+//! assert_eq!(lin.modes[0].label, "1st flap");
+//! assert!(lin.modes[0].damping_ratio > 0.2); // strong aerodynamic flap damping
+//! assert_eq!(lin.modes[1].label, "1st lag");
 //! ```
+//!
+//! # External crates
+//! * `nalgebra`: the multibody crate's small vectors and rotations (section frames);
+//! * `toml` (with `serde`): the blade file, with spans for line numbers;
+//! * `serde_json`: record metadata; `serde`: serialisable results;
+//! * `thiserror`: the typed [`Error`].
 
 pub mod blade;
 pub mod experiment;

@@ -1,0 +1,71 @@
+//! The reference study's sensitivity experiment: identified against exact
+//! modes of the NM80-class blade at 7–19 m/s and amplitude scales 0.01, 1, 4,
+//! 16, with the VAF per hinge (`cargo run --release -p rotorsid-aeroelastic
+//! --example nm80_study [frozen|dynamic]`).
+
+use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
+use rotorsid_aeroelastic::linear::{isolated, linearize};
+use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_capture::Experiments;
+use rotorsid_ident::{IdentParams, identify};
+
+fn main() {
+    let dynamic = std::env::args().nth(1).as_deref() == Some("dynamic");
+    let wake = if dynamic {
+        Wake::DynamicInflow(DynamicInflowModel::PittPeters)
+    } else {
+        Wake::Frozen
+    };
+    let b = blade::nm80().unwrap();
+    for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
+        let s = b.schedule.at(&b.aero, u).unwrap();
+        let op = OperatingPoint::axial(u, s.point.rotor_speed, s.point.pitch);
+        let m = AeroelasticModel::new(&b, op, CouplingParams::reference(wake), StructureParams::REFERENCE).unwrap();
+        let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
+        let exact = linearize(&m, &st).unwrap();
+        let ex: Vec<_> = exact.modes.iter().filter(|m| m.eigenvalue.1 != 0.0).take(5).collect();
+        println!("U = {u} m/s ({:?}): exact {}", wake, ex.iter().map(|m| format!("{} {:.4} Hz ζ {:.4}", m.label, m.frequency_hz, m.damping_ratio)).collect::<Vec<_>>().join("; "));
+        for scale in [0.01, 1.0, 4.0, 16.0] {
+            let p = DecayParams::reference(scale);
+            let run = free_decay(&m, &st, &p).unwrap();
+            let rec = run.to_record(&m, &p).unwrap();
+            let n = m.n_dof();
+            let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
+            if dynamic {
+                states.push("a".into());
+            }
+            states.extend((1..=n).map(|i| format!("qd{i}")));
+            let names: Vec<&str> = states.iter().map(String::as_str).collect();
+            let mut ip = IdentParams::standard(1e14);
+            ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
+            let id = match isolated(|| identify(&Experiments::new(vec![rec]).unwrap(), &names, &ip)) {
+                Ok(x) => x,
+                Err(e) => {
+                    println!("  scale {scale}: identification failed: {e}");
+                    continue;
+                }
+            };
+            let mut line = format!("  scale {scale:>5}: cond {:.1e};", id.lsq.condition_number);
+            for e in &ex {
+                let best = id.modal.modes.iter().min_by(|x, y| (x.frequency_hz - e.frequency_hz).abs().total_cmp(&(y.frequency_hz - e.frequency_hz).abs())).unwrap();
+                line.push_str(&format!(
+                    " {} Δf {:+.2}% ζ {:.4} (Δ {:+.1}%);",
+                    e.label,
+                    100.0 * (best.frequency_hz / e.frequency_hz - 1.0),
+                    best.damping_ratio,
+                    100.0 * (best.damping_ratio / e.damping_ratio - 1.0)
+                ));
+            }
+            println!("{line}");
+            let vaf: Vec<String> = id.fit.vaf_percent.iter().take(n).map(|v| format!("{v:.2}")).collect();
+            println!("    VAF q1..q{n} [%]: {}", vaf.join(" "));
+            if dynamic {
+                println!("    VAF a [%]: {:.2}", id.fit.vaf_percent[n]);
+            }
+        }
+    }
+}
