@@ -24,11 +24,32 @@ fn main() {
     for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
         let s = b.schedule.at(&b.aero, u).unwrap();
         let op = OperatingPoint::axial(u, s.point.rotor_speed, s.point.pitch);
-        let m = AeroelasticModel::new(&b, op, CouplingParams::reference(wake), StructureParams::REFERENCE).unwrap();
+        let m = AeroelasticModel::new(
+            &b,
+            op,
+            CouplingParams::reference(wake),
+            StructureParams::REFERENCE,
+        )
+        .unwrap();
         let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
         let exact = linearize(&m, &st).unwrap();
-        let ex: Vec<_> = exact.modes.iter().filter(|m| m.eigenvalue.1 != 0.0).take(5).collect();
-        println!("U = {u} m/s ({:?}): exact {}", wake, ex.iter().map(|m| format!("{} {:.4} Hz ζ {:.4}", m.label, m.frequency_hz, m.damping_ratio)).collect::<Vec<_>>().join("; "));
+        let ex: Vec<_> = exact
+            .modes
+            .iter()
+            .filter(|m| m.eigenvalue.1 != 0.0)
+            .take(5)
+            .collect();
+        println!(
+            "U = {u} m/s ({:?}): exact {}",
+            wake,
+            ex.iter()
+                .map(|m| format!(
+                    "{} {:.4} Hz ζ {:.4}",
+                    m.label, m.frequency_hz, m.damping_ratio
+                ))
+                .collect::<Vec<_>>()
+                .join("; ")
+        );
         for scale in [0.01, 1.0, 4.0, 16.0] {
             let p = DecayParams::reference(scale);
             let run = free_decay(&m, &st, &p).unwrap();
@@ -42,7 +63,8 @@ fn main() {
             let names: Vec<&str> = states.iter().map(String::as_str).collect();
             let mut ip = IdentParams::standard(1e14);
             ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
-            let id = match isolated(|| identify(&Experiments::new(vec![rec]).unwrap(), &names, &ip)) {
+            let id = match isolated(|| identify(&Experiments::new(vec![rec]).unwrap(), &names, &ip))
+            {
                 Ok(x) => x,
                 Err(e) => {
                     println!("  scale {scale}: identification failed: {e}");
@@ -51,7 +73,16 @@ fn main() {
             };
             let mut line = format!("  scale {scale:>5}: cond {:.1e};", id.lsq.condition_number);
             for e in &ex {
-                let best = id.modal.modes.iter().min_by(|x, y| (x.frequency_hz - e.frequency_hz).abs().total_cmp(&(y.frequency_hz - e.frequency_hz).abs())).unwrap();
+                let best = id
+                    .modal
+                    .modes
+                    .iter()
+                    .min_by(|x, y| {
+                        (x.frequency_hz - e.frequency_hz)
+                            .abs()
+                            .total_cmp(&(y.frequency_hz - e.frequency_hz).abs())
+                    })
+                    .unwrap();
                 line.push_str(&format!(
                     " {} Δf {:+.2}% ζ {:.4} (Δ {:+.1}%);",
                     e.label,
@@ -61,7 +92,13 @@ fn main() {
                 ));
             }
             println!("{line}");
-            let vaf: Vec<String> = id.fit.vaf_percent.iter().take(n).map(|v| format!("{v:.2}")).collect();
+            let vaf: Vec<String> = id
+                .fit
+                .vaf_percent
+                .iter()
+                .take(n)
+                .map(|v| format!("{v:.2}"))
+                .collect();
             println!("    VAF q1..q{n} [%]: {}", vaf.join(" "));
             if dynamic {
                 println!("    VAF a [%]: {:.2}", id.fit.vaf_percent[n]);
