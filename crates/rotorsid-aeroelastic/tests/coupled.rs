@@ -349,15 +349,22 @@ fn vaf(y: &[f64], e: &[f64]) -> f64 {
 }
 
 /// The exact linearization predicts the small-amplitude non-linear decay:
-/// VAF of every hinge > 99.99 % over 4 s, frozen wake and dynamic inflow.
+/// VAF of every hinge > 99.99 % over 4 s, for every wake model and both
+/// induction layouts.
 #[test]
 fn linearization_reproduces_small_amplitude_decay() {
     let b = blade::nm80().unwrap();
-    for wake in [
-        Wake::Frozen,
-        Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters),
+    let dynamic =
+        Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters);
+    for (wake, induction) in [
+        (Wake::Frozen, Induction::Uniform),
+        (dynamic, Induction::Uniform),
+        (Wake::QuasiSteady, Induction::Uniform),
+        (dynamic, Induction::Annular),
     ] {
-        let m = model(&b, 7.0, wake);
+        let mut c = CouplingParams::reference(wake);
+        c.induction = induction;
+        let m = AeroelasticModel::new(&b, nm80_op(&b, 7.0), c, StructureParams::REFERENCE).unwrap();
         let s = steady_state(&m, &SteadyParams::TIGHT).unwrap();
         let lin = linearize(&m, &s).unwrap();
         let mut p = DecayParams::reference(0.01);
@@ -373,7 +380,7 @@ fn linearization_reproduces_small_amplitude_decay() {
             let v = vaf(&y, &e);
             // the residual non-linearity at scale 0.01 is ~1e-2 of the scale-1
             // one (a few %), so the VAF is above 99.99 %
-            assert!(v > 99.99, "{wake:?} q{}: VAF {v}", i + 1);
+            assert!(v > 99.99, "{wake:?} {induction:?} q{}: VAF {v}", i + 1);
         }
     }
 }
