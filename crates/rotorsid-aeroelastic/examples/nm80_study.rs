@@ -11,7 +11,7 @@ use rotorsid_aeroelastic::linear::{isolated, linearize};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
 use rotorsid_capture::Experiments;
-use rotorsid_ident::{IdentParams, identify};
+use rotorsid_ident::{C64, IdentParams, identify, mac};
 
 fn main() {
     let dynamic = std::env::args().nth(1).as_deref() == Some("dynamic");
@@ -73,14 +73,19 @@ fn main() {
             };
             let mut line = format!("  scale {scale:>5}: cond {:.1e};", id.lsq.condition_number);
             for e in &ex {
+                // pair by MAC of the hinge shapes, then frequency (the strongly
+                // damped 1st flap is easily mistaken for the 1st lag by frequency alone)
+                let phi: Vec<C64> = e.shape.iter().map(|&(r, i)| C64::new(r, i)).collect();
                 let best = id
                     .modal
                     .modes
                     .iter()
-                    .min_by(|x, y| {
-                        (x.frequency_hz - e.frequency_hz)
-                            .abs()
-                            .total_cmp(&(y.frequency_hz - e.frequency_hz).abs())
+                    .max_by(|x, y| {
+                        let score = |m: &rotorsid_ident::Mode| {
+                            mac(&phi, &m.shape[..n])
+                                - 0.5 * (m.frequency_hz / e.frequency_hz - 1.0).abs()
+                        };
+                        score(x).total_cmp(&score(y))
                     })
                     .unwrap();
                 line.push_str(&format!(
