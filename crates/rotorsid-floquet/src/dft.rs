@@ -24,6 +24,8 @@ pub(crate) struct Dft {
     chirp_hat: Vec<c64>,
     /// Scratch of length `m`.
     work: Vec<c64>,
+    /// Forward twiddles `e^{−2πi k/m}`, `k < m/2`, of the power-of-two FFT.
+    twiddles: Vec<c64>,
 }
 
 impl Dft {
@@ -37,9 +39,11 @@ impl Dft {
                 chirp: Vec::new(),
                 chirp_hat: Vec::new(),
                 work: vec![c64::new(0.0, 0.0); n],
+                twiddles: twiddles(n),
             };
         }
         let m = (2 * n - 1).next_power_of_two();
+        let tw = twiddles(m);
         // k² mod 2n keeps the chirp's argument small (exact for large k).
         let chirp: Vec<c64> = (0..n)
             .map(|k| {
@@ -54,13 +58,14 @@ impl Dft {
             chirp_hat[k] = chirp[k].conj();
             chirp_hat[m - k] = chirp[k].conj();
         }
-        fft_pow2(&mut chirp_hat, false);
+        fft_pow2(&mut chirp_hat, &tw, false);
         Self {
             n,
             m,
             chirp,
             chirp_hat,
             work: vec![c64::new(0.0, 0.0); m],
+            twiddles: tw,
         }
     }
 
@@ -68,7 +73,7 @@ impl Dft {
     pub(crate) fn forward(&mut self, data: &mut [c64]) {
         assert_eq!(data.len(), self.n, "Dft::forward: wrong length");
         if self.chirp.is_empty() {
-            fft_pow2(data, false);
+            fft_pow2(data, &self.twiddles, false);
             return;
         }
         let zero = c64::new(0.0, 0.0);
@@ -79,11 +84,11 @@ impl Dft {
                 zero
             };
         }
-        fft_pow2(&mut self.work, false);
+        fft_pow2(&mut self.work, &self.twiddles, false);
         for (w, h) in self.work.iter_mut().zip(&self.chirp_hat) {
             *w *= *h;
         }
-        fft_pow2(&mut self.work, true);
+        fft_pow2(&mut self.work, &self.twiddles, true);
         let scale = 1.0 / self.m as f64;
         for k in 0..self.n {
             data[k] = self.work[k] * self.chirp[k] * scale;
@@ -91,8 +96,19 @@ impl Dft {
     }
 }
 
-/// In-place iterative radix-2 FFT (unnormalized); `inverse` flips the sign of the exponent.
-fn fft_pow2(a: &mut [c64], inverse: bool) {
+/// Forward twiddles `e^{−2πi k/m}` for `k < m/2`, each computed directly (no recurrence).
+fn twiddles(m: usize) -> Vec<c64> {
+    (0..m / 2)
+        .map(|k| {
+            let a = -2.0 * PI * k as f64 / m as f64;
+            c64::new(a.cos(), a.sin())
+        })
+        .collect()
+}
+
+/// In-place iterative radix-2 FFT (unnormalized) with the twiddle table of
+/// `twiddles(a.len())`; `inverse` flips the sign of the exponent.
+fn fft_pow2(a: &mut [c64], tw: &[c64], inverse: bool) {
     let n = a.len();
     debug_assert!(n.is_power_of_two());
     let mut j = 0usize;
@@ -107,15 +123,17 @@ fn fft_pow2(a: &mut [c64], inverse: bool) {
             a.swap(i, j);
         }
     }
-    let sign = if inverse { 1.0 } else { -1.0 };
     let mut len = 2;
     while len <= n {
         let half = len / 2;
+        let stride = n / len;
         for start in (0..n).step_by(len) {
             for k in 0..half {
-                // Twiddles computed directly (no recurrence): no accumulated round-off.
-                let ang = sign * 2.0 * PI * k as f64 / len as f64;
-                let w = c64::new(ang.cos(), ang.sin());
+                let w = if inverse {
+                    tw[k * stride].conj()
+                } else {
+                    tw[k * stride]
+                };
                 let u = a[start + k];
                 let v = a[start + k + half] * w;
                 a[start + k] = u + v;
