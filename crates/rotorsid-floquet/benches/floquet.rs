@@ -39,6 +39,8 @@ fn identify_periodic_bench(c: &mut Criterion) {
         states: states.clone(),
         columns: vec![0; n_per],
         condition_numbers: vec![1.0; n_per],
+        min_singular_values: vec![1.0; n_per],
+        routes: vec![rotorsid_ident::SolveRoute::Householder; n_per],
     };
     // Four experiments of 25 periods each: 100 periods, 100 columns per A_k.
     let initial = [

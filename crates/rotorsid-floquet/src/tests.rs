@@ -200,7 +200,7 @@ fn identify<S: PeriodicLinearSystem + Clone>(
         &names,
         &PeriodicParams {
             period_samples: n_per,
-            max_condition: 1e10,
+            lsq: rotorsid_ident::LsqParams::qr(1e10),
         },
     )
     .unwrap();

@@ -9,8 +9,10 @@
 //! Ȳ_k = A_k X̄_k    ⇒    A_k = Ȳ_k X̄_kᵀ (X̄_k X̄_kᵀ)⁻¹      (least squares)
 //! ```
 //!
-//! solved stably: `X̄_kᵀ A_kᵀ = Ȳ_kᵀ` by a Householder QR of `X̄_kᵀ` (never the
-//! explicit inverse of `X̄_k X̄_kᵀ`). Each `A_k` needs at least as many
+//! solved stably by the workspace's one least-squares kernel
+//! ([`crate::least_squares_segments`]: a QR of the data `X̄_kᵀ`, never the
+//! explicit inverse of `X̄_k X̄_kᵀ`), on strided views of the records (no
+//! copy of the data). Each `A_k` needs at least as many
 //! independent columns as there are states; too little data is an error that
 //! says how many periods per record, or how many records, are needed.
 //! Records need not start at azimuth step 0 ([`PeriodicSeries::first_azimuth_step`],
@@ -18,6 +20,8 @@
 //! `(x(k), x(k+1))` pair spans two records.
 
 use faer::{Mat, MatRef};
+
+use crate::{LeastSquares, LsqParams, SolveRoute, least_squares_segments};
 
 /// One record (experiment) of state samples for periodic identification.
 #[derive(Debug, Clone, Copy)]
@@ -33,9 +37,9 @@ pub struct PeriodicSeries<'a> {
 pub struct PeriodicParams {
     /// Samples per period `N`.
     pub period_samples: usize,
-    /// Largest acceptable condition number `σ_max/σ_min` of any `X̄_k`; above
-    /// it the data are called near-singular ([`PeriodicError::NearSingular`]).
-    pub max_condition: f64,
+    /// The least-squares solve of every `A_k` (method, the largest acceptable
+    /// condition number of `X̄_k`, an optional truncated-SVD rank).
+    pub lsq: LsqParams,
 }
 
 /// An identified discrete periodic model `x(k+1) = A_k x(k)`.
@@ -49,6 +53,10 @@ pub struct PeriodicModel {
     pub columns: Vec<usize>,
     /// Condition number of each `X̄_k`.
     pub condition_numbers: Vec<f64>,
+    /// Smallest singular value of each `X̄_k`.
+    pub min_singular_values: Vec<f64>,
+    /// The solve route taken for each `A_k`.
+    pub routes: Vec<SolveRoute>,
 }
 
 impl PeriodicModel {
@@ -80,7 +88,7 @@ pub struct AzimuthPeriod {
 }
 
 /// Errors of the periodic identification.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum PeriodicError {
     /// No states or no records.
     #[error("periodic identification needs at least one state and one record")]
@@ -136,35 +144,17 @@ pub enum PeriodicError {
         /// The sentence that says it.
         advice: String,
     },
-    /// The columns for some `A_k` are (nearly) dependent.
-    #[error(
-        "near-singular data at azimuth step {azimuth_step}: condition number {condition:e} > \
-         {max_condition:e} ({columns} columns); states most involved: {involved}; add records \
-         with different initial conditions"
-    )]
-    NearSingular {
+    /// The least-squares solve of some `A_k` failed (near-singular data, naming the states).
+    #[error("azimuth step {azimuth_step}: {source}; add records with different initial conditions")]
+    LeastSquares {
         /// The azimuth step.
         azimuth_step: usize,
-        /// Condition number of `X̄_k`.
-        condition: f64,
-        /// The caller's limit.
-        max_condition: f64,
-        /// Column count.
-        columns: usize,
-        /// The states with the largest weights in the smallest right singular vector.
-        involved: String,
+        /// The kernel's error.
+        source: crate::Error,
     },
     /// The azimuth channel does not give a usable period.
     #[error("azimuth channel: {0}")]
     Azimuth(String),
-    /// A linear-algebra failure (SVD did not converge).
-    #[error("linear algebra failed at azimuth step {azimuth_step}: {reason}")]
-    LinearAlgebra {
-        /// The azimuth step.
-        azimuth_step: usize,
-        /// faer's reason.
-        reason: String,
-    },
 }
 
 /// Indices `s` (sample of the pair `(s, s+1)`) of one record that belong to azimuth step `k`.
@@ -199,14 +189,8 @@ pub fn identify_periodic(
             "period_samples must be >= 1".into(),
         ));
     }
-    if !(params.max_condition > 1.0) {
-        return Err(PeriodicError::InvalidParams(format!(
-            "max_condition = {} must be > 1",
-            params.max_condition
-        )));
-    }
     for (r, s) in series.iter().enumerate() {
-        if s.samples.len() % n != 0 {
+        if !s.samples.len().is_multiple_of(n) {
             return Err(PeriodicError::RaggedRecord {
                 record: r,
                 len: s.samples.len(),
@@ -276,82 +260,56 @@ pub fn identify_periodic(
 
     let mut a = Vec::with_capacity(n_per);
     let mut condition_numbers = Vec::with_capacity(n_per);
+    let mut min_singular_values = Vec::with_capacity(n_per);
+    let mut routes = Vec::with_capacity(n_per);
+    let mut segments = Vec::with_capacity(series.len());
     for k in 0..n_per {
-        let c = columns[k];
-        // Regressor X̄_kᵀ (c × n) and target Ȳ_kᵀ (c × n), one row per column pair.
-        let mut xt = Mat::<f64>::zeros(c, n);
-        let mut yt = Mat::<f64>::zeros(c, n);
-        let mut row = 0;
+        // X̄_k and Ȳ_k of each record as strided views (n × c_r, column stride N·n).
+        segments.clear();
         for (s, &len) in series.iter().zip(&lens) {
-            for idx in pair_indices(len, s.first_azimuth_step, n_per, k) {
-                for i in 0..n {
-                    xt[(row, i)] = s.samples[idx * n + i];
-                    yt[(row, i)] = s.samples[(idx + 1) * n + i];
-                }
-                row += 1;
+            let mut idx = pair_indices(len, s.first_azimuth_step, n_per, k);
+            let Some(s0) = idx.next() else { continue };
+            let c = 1 + idx.count();
+            let span = (c - 1) * n_per * n + n;
+            let x = MatRef::from_column_major_slice_with_stride(
+                &s.samples[s0 * n..s0 * n + span],
+                n,
+                c,
+                n_per * n,
+            );
+            let y = MatRef::from_column_major_slice_with_stride(
+                &s.samples[(s0 + 1) * n..(s0 + 1) * n + span],
+                n,
+                c,
+                n_per * n,
+            );
+            segments.push((x, y));
+        }
+        let LeastSquares {
+            matrix,
+            singular_values,
+            condition_number,
+            route,
+            ..
+        } = least_squares_segments(&segments, &params.lsq).map_err(|e| {
+            PeriodicError::LeastSquares {
+                azimuth_step: k,
+                source: e.with_state_names(states),
             }
-        }
-        let sv = xt
-            .singular_values()
-            .map_err(|e| PeriodicError::LinearAlgebra {
-                azimuth_step: k,
-                reason: format!("{e:?}"),
-            })?;
-        let smax = sv[0];
-        let smin = sv[n - 1];
-        let condition = if smin > 0.0 {
-            smax / smin
-        } else {
-            f64::INFINITY
-        };
-        if !(condition <= params.max_condition) {
-            return Err(PeriodicError::NearSingular {
-                azimuth_step: k,
-                condition,
-                max_condition: params.max_condition,
-                columns: c,
-                involved: involved_states(xt.as_ref(), states),
-            });
-        }
-        condition_numbers.push(condition);
-        let at = solve_lstsq_qr(xt.as_ref(), yt.as_ref());
-        a.push(at.transpose().to_owned());
+        })?;
+        a.push(matrix);
+        condition_numbers.push(condition_number);
+        min_singular_values.push(singular_values.last().copied().unwrap_or(0.0));
+        routes.push(route);
     }
     Ok(PeriodicModel {
         a,
         states: states.to_vec(),
         columns,
         condition_numbers,
+        min_singular_values,
+        routes,
     })
-}
-
-/// Stable least squares `min ‖X B − Y‖` by Householder QR of `X` (`c × n`, `c ≥ n`).
-fn solve_lstsq_qr(x: MatRef<'_, f64>, y: MatRef<'_, f64>) -> Mat<f64> {
-    use faer::linalg::solvers::SolveLstsq;
-    x.qr().solve_lstsq(y)
-}
-
-/// The states carrying the smallest right singular vector of `x` (weight ≥ 20 % of the largest).
-fn involved_states(x: MatRef<'_, f64>, states: &[String]) -> String {
-    let Ok(svd) = x.thin_svd() else {
-        return "(SVD failed)".into();
-    };
-    let v = svd.V();
-    let last = v.ncols() - 1;
-    let w: Vec<f64> = (0..v.nrows()).map(|i| v[(i, last)].abs()).collect();
-    let wmax = w.iter().fold(0.0f64, |m, &x| m.max(x));
-    let mut picked: Vec<(usize, f64)> = w
-        .iter()
-        .enumerate()
-        .filter(|&(_, &x)| x >= 0.2 * wmax)
-        .map(|(i, &x)| (i, x))
-        .collect();
-    picked.sort_by(|a, b| b.1.total_cmp(&a.1));
-    picked
-        .iter()
-        .map(|&(i, x)| format!("{} ({x:.2})", states[i]))
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 /// Propagate `x(s+1) = A_{(k0+s) mod N} x(s)` from `x0` (azimuth step `k0`)
@@ -394,9 +352,8 @@ pub fn simulate_periodic(
 }
 
 /// Variance accounted for per channel, `VAF = 100 (1 − var(y − ŷ)/var(y))` [%],
-/// of sample-major `measured` and `estimated` with `n` channels. A channel
-/// with zero variance gets 100 when reproduced exactly, else −∞ is avoided by
-/// returning 0.
+/// of sample-major `measured` and `estimated` with `n` channels (the
+/// workspace's [`crate::vaf_percent`] applied to each channel).
 pub fn vaf_per_channel(measured: &[f64], estimated: &[f64], n: usize) -> Vec<f64> {
     assert_eq!(
         measured.len(),
@@ -407,22 +364,11 @@ pub fn vaf_per_channel(measured: &[f64], estimated: &[f64], n: usize) -> Vec<f64
         n > 0 && measured.len().is_multiple_of(n),
         "vaf_per_channel: ragged data"
     );
-    let m = measured.len() / n;
     (0..n)
         .map(|i| {
-            let var = |f: &dyn Fn(usize) -> f64| {
-                let mean = (0..m).map(f).sum::<f64>() / m as f64;
-                (0..m).map(|s| (f(s) - mean).powi(2)).sum::<f64>() / m as f64
-            };
-            let vy = var(&|s| measured[s * n + i]);
-            let ve = var(&|s| measured[s * n + i] - estimated[s * n + i]);
-            if vy > 0.0 {
-                100.0 * (1.0 - ve / vy)
-            } else if ve == 0.0 {
-                100.0
-            } else {
-                0.0
-            }
+            let y: Vec<f64> = measured.iter().skip(i).step_by(n).copied().collect();
+            let e: Vec<f64> = estimated.iter().skip(i).step_by(n).copied().collect();
+            crate::vaf_percent(&y, &e)
         })
         .collect()
 }
@@ -555,6 +501,8 @@ mod tests {
             states: names(x0.len()),
             columns: vec![0; phi.len()],
             condition_numbers: vec![1.0; phi.len()],
+            min_singular_values: vec![1.0; phi.len()],
+            routes: vec![SolveRoute::Householder; phi.len()],
         };
         simulate_periodic(&model, x0, k0, len)
     }
@@ -593,7 +541,7 @@ mod tests {
             .collect();
         let params = PeriodicParams {
             period_samples: n_per,
-            max_condition: 1e8,
+            lsq: LsqParams::qr(1e8),
         };
         let model = identify_periodic(&series, &names(n), &params).unwrap();
         assert_eq!(model.period_samples(), n_per);
@@ -622,7 +570,7 @@ mod tests {
         }];
         let params = PeriodicParams {
             period_samples: n_per,
-            max_condition: 1e8,
+            lsq: LsqParams::qr(1e8),
         };
         let err = identify_periodic(&series, &names(n), &params).unwrap_err();
         match &err {
@@ -700,13 +648,14 @@ mod tests {
         let states = vec!["a".to_string(), "b".to_string(), "a_copy".to_string()];
         let params = PeriodicParams {
             period_samples: n_per,
-            max_condition: 1e8,
+            lsq: LsqParams::qr(1e8),
         };
         let err = identify_periodic(&series, &states, &params).unwrap_err();
         let msg = err.to_string();
-        assert!(matches!(err, PeriodicError::NearSingular { .. }), "{msg}");
+        assert!(matches!(err, PeriodicError::LeastSquares { .. }), "{msg}");
+        // The near-singular direction is a − a_copy: half its weight on each.
         assert!(
-            msg.contains("a (0.71)") && msg.contains("a_copy (0.71)"),
+            msg.contains("a (0.50)") && msg.contains("a_copy (0.50)"),
             "{msg}"
         );
         assert!(!msg.contains(" b ("), "{msg}");
@@ -739,7 +688,7 @@ mod tests {
         let states = names(2);
         let params = PeriodicParams {
             period_samples: 2,
-            max_condition: 1e8,
+            lsq: LsqParams::qr(1e8),
         };
         let d = [1.0, 2.0, 3.0];
         let err = identify_periodic(
