@@ -62,7 +62,7 @@ fn identify_periodic_bench(c: &mut Criterion) {
         .collect();
     let params = PeriodicParams {
         period_samples: n_per,
-        max_condition: 1e10,
+        lsq: rotorsid_ident::LsqParams::qr(1e10),
     };
     c.bench_function("floquet/identify_periodic/n=4,N=400,periods=100", |b| {
         b.iter(|| identify_periodic(black_box(&series), &states, &params).unwrap())
