@@ -66,6 +66,10 @@
 //! assert!((fl.modes[0].frequency_hz - 0.25 / std::f64::consts::PI).abs() < 1e-9);
 //! ```
 
+/// The `faer` this crate's public API uses (`Mat<f64>`, `c64`), re-exported so
+/// that callers build matrices of the same version without a direct dependency.
+pub use faer;
+
 mod analysis;
 mod dft;
 mod monodromy;
