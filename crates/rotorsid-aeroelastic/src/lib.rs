@@ -2,3 +2,5 @@
 //!
 //! Not built yet: see the project's issues. This crate's place in the layers
 //! is fixed in `docs/architecture.md`.
+
+pub mod flaplag;
