@@ -14,6 +14,7 @@ pub use zoh::*;
 
 mod periodic;
 pub use periodic::{
-    AzimuthPeriod, PeriodicError, PeriodicModel, PeriodicParams, PeriodicSeries, identify_periodic,
-    period_from_azimuth, reconstruction_vaf, simulate_periodic, vaf_per_channel,
+    AzimuthPeriod, PeriodSource, PeriodicError, PeriodicModel, PeriodicParams, PeriodicRecords,
+    PeriodicSeries, identify_periodic, period_from_azimuth, prepare_periodic, reconstruction_vaf,
+    simulate_periodic, vaf_per_channel,
 };

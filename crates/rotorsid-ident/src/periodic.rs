@@ -21,6 +21,8 @@
 
 use faer::{Mat, MatRef};
 
+use rotorsid_capture::Record;
+
 use crate::{LeastSquares, LsqParams, SolveRoute, least_squares_segments};
 
 /// One record (experiment) of state samples for periodic identification.
@@ -155,6 +157,144 @@ pub enum PeriodicError {
     /// The azimuth channel does not give a usable period.
     #[error("azimuth channel: {0}")]
     Azimuth(String),
+    /// A record problem (unknown channel ...), with the file where known.
+    #[error(transparent)]
+    Capture(#[from] rotorsid_capture::Error),
+}
+
+/// Where the period of the records comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PeriodSource<'a> {
+    /// `N` samples per period, every record starting at azimuth step 0.
+    Samples(usize),
+    /// Found from an azimuth channel of each record (unit `deg`, `degree`,
+    /// `degrees` or `°` for degrees, otherwise radians), which also gives each
+    /// record's starting azimuth step; `N = 2π/Δψ` must be a whole number to
+    /// within `integer_tolerance` (relative).
+    Azimuth {
+        /// Name of the azimuth channel.
+        channel: &'a str,
+        /// Relative tolerance on the whole number of samples per revolution.
+        integer_tolerance: f64,
+    },
+}
+
+/// Records prepared for [`identify_periodic`]: the state channels selected,
+/// the period and each record's starting azimuth step.
+#[derive(Debug, Clone)]
+pub struct PeriodicRecords {
+    /// The records reduced to the state channels, in state order.
+    pub records: Vec<Record>,
+    /// Samples per period `N`.
+    pub period_samples: usize,
+    /// Azimuth step of each record's first sample.
+    pub first_azimuth_steps: Vec<usize>,
+    /// Sample interval shared by the records [s].
+    pub dt: f64,
+}
+
+impl PeriodicRecords {
+    /// The records as [`PeriodicSeries`] views.
+    pub fn series(&self) -> Vec<PeriodicSeries<'_>> {
+        self.records
+            .iter()
+            .zip(&self.first_azimuth_steps)
+            .map(|(r, &k0)| PeriodicSeries {
+                samples: r.as_slice(),
+                first_azimuth_step: k0,
+            })
+            .collect()
+    }
+}
+
+/// Select the state channels of every record and find the period.
+///
+/// Errors: an unknown channel (naming the file and the channels there are),
+/// records with different sample intervals, an azimuth channel without a
+/// whole number of samples per revolution, or records whose azimuth channels
+/// disagree on `N`.
+pub fn prepare_periodic(
+    records: &[Record],
+    states: &[&str],
+    source: PeriodSource<'_>,
+) -> Result<PeriodicRecords, PeriodicError> {
+    let first = records.first().ok_or(PeriodicError::Empty)?;
+    if states.is_empty() {
+        return Err(PeriodicError::Empty);
+    }
+    let dt = first.dt();
+    let name = |r: &Record| {
+        r.source()
+            .map_or_else(|| "<record>".to_string(), |p| p.display().to_string())
+    };
+    for r in records {
+        if ((r.dt() - dt) / dt).abs() > 1e-9 {
+            return Err(PeriodicError::InvalidParams(format!(
+                "{}: sample interval {} s differs from {} s of {}",
+                name(r),
+                r.dt(),
+                dt,
+                name(first)
+            )));
+        }
+    }
+    let (period_samples, first_azimuth_steps) = match source {
+        PeriodSource::Samples(n) => {
+            if n < 2 {
+                return Err(PeriodicError::InvalidParams(format!(
+                    "period_samples = {n} must be >= 2"
+                )));
+            }
+            (n, vec![0; records.len()])
+        }
+        PeriodSource::Azimuth {
+            channel,
+            integer_tolerance,
+        } => {
+            let mut n_per = None;
+            let mut steps = Vec::with_capacity(records.len());
+            for r in records {
+                let j = r.channel_index(channel)?;
+                let unit = r.channels()[j].unit.as_deref().unwrap_or("rad");
+                let scale = match unit.trim().to_ascii_lowercase().as_str() {
+                    "deg" | "degree" | "degrees" | "°" => std::f64::consts::PI / 180.0,
+                    _ => 1.0,
+                };
+                let psi: Vec<f64> = r.channel(channel)?.iter().map(|v| v * scale).collect();
+                let p = period_from_azimuth(&psi, integer_tolerance).map_err(|e| match e {
+                    PeriodicError::Azimuth(m) => {
+                        PeriodicError::Azimuth(format!("{} channel '{channel}': {m}", name(r)))
+                    }
+                    other => other,
+                })?;
+                match n_per {
+                    None => n_per = Some(p.period_samples),
+                    Some(n) if n != p.period_samples => {
+                        return Err(PeriodicError::Azimuth(format!(
+                            "{}: {} samples per revolution, but {} in {}",
+                            name(r),
+                            p.period_samples,
+                            n,
+                            name(first)
+                        )));
+                    }
+                    Some(_) => {}
+                }
+                steps.push(p.first_azimuth_step);
+            }
+            (n_per.expect("at least one record"), steps)
+        }
+    };
+    let selected = records
+        .iter()
+        .map(|r| r.select(states))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(PeriodicRecords {
+        records: selected,
+        period_samples,
+        first_azimuth_steps,
+        dt,
+    })
 }
 
 /// Indices `s` (sample of the pair `(s, s+1)`) of one record that belong to azimuth step `k`.
@@ -681,6 +821,53 @@ mod tests {
         // A non-finite sample is named.
         let err = period_from_azimuth(&[0.0, 0.1, f64::NAN], 1e-6).unwrap_err();
         assert!(err.to_string().contains("sample 2"), "{err}");
+    }
+
+    #[test]
+    fn records_with_an_azimuth_channel_in_degrees_give_period_and_phases() {
+        use rotorsid_capture::Channel;
+        let mut rng = Rng(99);
+        let (n, n_per) = (2, 36);
+        let phi: Vec<Mat<f64>> = (0..n_per).map(|_| random_map(&mut rng, n)).collect();
+        let make = |k0: usize, x0: [f64; 2]| {
+            let d = propagate(&phi, &x0, k0, 3 * n_per + 1);
+            let values: Vec<f64> = d
+                .chunks(2)
+                .enumerate()
+                .flat_map(|(s, c)| [c[0], c[1], ((k0 + s) % n_per) as f64 * 10.0])
+                .collect();
+            Record::from_sample_major(
+                vec![
+                    Channel::new("q", "rad"),
+                    Channel::new("dq", "rad/s"),
+                    Channel::new("azimuth", "deg"),
+                ],
+                0.01,
+                0.0,
+                values,
+            )
+            .unwrap()
+        };
+        let records = [make(0, [1.0, 0.0]), make(13, [0.0, 1.0])];
+        let source = PeriodSource::Azimuth {
+            channel: "azimuth",
+            integer_tolerance: 1e-6,
+        };
+        let prepared = prepare_periodic(&records, &["q", "dq"], source).unwrap();
+        assert_eq!(prepared.period_samples, n_per);
+        assert_eq!(prepared.first_azimuth_steps, vec![0, 13]);
+        let params = PeriodicParams {
+            period_samples: prepared.period_samples,
+            lsq: LsqParams::qr(1e8),
+        };
+        let model = identify_periodic(&prepared.series(), &names(n), &params).unwrap();
+        for k in 0..n_per {
+            assert!(max_diff(&model.a[k], &phi[k]) < 1e-9);
+        }
+        // An unknown channel is named with the channels there are.
+        let err =
+            prepare_periodic(&records, &["q", "nope"], PeriodSource::Samples(36)).unwrap_err();
+        assert!(err.to_string().contains("nope"), "{err}");
     }
 
     #[test]
