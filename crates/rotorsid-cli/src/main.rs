@@ -9,6 +9,10 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_info;
+// The periodic path of `identify`, called by cmd_identify (time-invariant
+// identification, another branch) when --period-samples/--azimuth-channel is given.
+#[allow(dead_code)]
+mod cmd_identify_periodic;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]

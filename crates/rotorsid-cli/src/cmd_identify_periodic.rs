@@ -1,0 +1,445 @@
+//! `rotorsid identify FILE.csv ... --period-samples N`: periodic identification and the Floquet table.
+//!
+//! The periodic path of `rotorsid identify`: when `--period-samples` or
+//! `--azimuth-channel` is given, `cmd_identify` hands its inputs to [`run`]
+//! (the options of this path are [`PeriodicOptions`], flattened into the
+//! `identify` arguments). One `A_k` per azimuth step is identified from all
+//! periods of all files, the monodromy is analysed (multipliers, principal
+//! frequencies by harmonic content, damping, stability) and a table is
+//! printed; `--json` writes the `"kind": "periodic"` document.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use rotorsid_capture::{CsvParams, Record, read_csv, write_atomic};
+use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
+use rotorsid_ident::{
+    LsqParams, PeriodSource, PeriodicParams, identify_periodic, prepare_periodic,
+    reconstruction_vaf,
+};
+use serde_json::{Value, json};
+
+/// The options of the periodic path of `rotorsid identify`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct PeriodicOptions {
+    /// Samples per rotor revolution N: identify one A_k per azimuth step
+    /// (periodic identification; every file starts at azimuth step 0).
+    #[arg(long, value_name = "N")]
+    pub period_samples: Option<usize>,
+    /// Find N and each file's starting azimuth step from this channel
+    /// (unit deg/degree/° for degrees, otherwise radians).
+    #[arg(long, value_name = "NAME")]
+    pub azimuth_channel: Option<String>,
+    /// Rotor frequency [Hz]: checked against N·dt (or gives N when neither
+    /// --period-samples nor --azimuth-channel is given).
+    #[arg(long, value_name = "F")]
+    pub rotor_frequency_hz: Option<f64>,
+    /// Harmonics −H..H listed in each mode's harmonic participation.
+    #[arg(long, value_name = "H", default_value_t = 2)]
+    pub harmonics: usize,
+}
+
+impl Default for PeriodicOptions {
+    /// No periodic option given; two harmonics listed (as on the command line).
+    fn default() -> Self {
+        Self {
+            period_samples: None,
+            azimuth_channel: None,
+            rotor_frequency_hz: None,
+            harmonics: 2,
+        }
+    }
+}
+
+impl PeriodicOptions {
+    /// Whether the periodic path was asked for.
+    pub fn is_periodic(&self) -> bool {
+        self.period_samples.is_some()
+            || self.azimuth_channel.is_some()
+            || self.rotor_frequency_hz.is_some()
+    }
+}
+
+/// The inputs `identify` shares with its periodic path.
+#[derive(Debug, Clone)]
+pub struct Inputs {
+    /// CSV files, one record (experiment) each.
+    pub files: Vec<PathBuf>,
+    /// State channels (default: every channel but `time` and the azimuth channel).
+    pub states: Option<Vec<String>>,
+    /// Subtract each channel's mean first.
+    pub remove_mean: bool,
+    /// Largest accepted condition number of any X̄_k.
+    pub max_condition: f64,
+    /// Truncated-SVD rank for every A_k (instead of failing on near-singular data).
+    pub rank: Option<usize>,
+    /// Write the JSON result here.
+    pub json: Option<PathBuf>,
+}
+
+/// Relative tolerance on a whole number of samples per revolution.
+const INTEGER_TOLERANCE: f64 = 1e-6;
+
+/// Run the periodic identification and print the Floquet table.
+pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
+    let (doc, table) = analyse(inputs, opts)?;
+    print!("{table}");
+    if let Some(path) = &inputs.json {
+        let text = serde_json::to_string_pretty(&doc)? + "\n";
+        write_atomic(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The JSON document and the printed table.
+fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, String)> {
+    if inputs.files.is_empty() {
+        bail!("no input files");
+    }
+    let records: Vec<Record> = inputs
+        .files
+        .iter()
+        .map(|f| read_csv(f, &CsvParams::default()))
+        .collect::<Result<_, _>>()?;
+    let dt = records[0].dt();
+    let states: Vec<String> = match &inputs.states {
+        Some(s) => s.clone(),
+        None => records[0]
+            .channel_names()
+            .into_iter()
+            .filter(|n| Some(*n) != opts.azimuth_channel.as_deref())
+            .map(String::from)
+            .collect(),
+    };
+    if let Some(az) = &opts.azimuth_channel
+        && states.iter().any(|s| s == az)
+    {
+        bail!("the azimuth channel '{az}' cannot also be a state");
+    }
+    let source = match (&opts.azimuth_channel, opts.period_samples) {
+        (Some(_), Some(_)) => bail!("give --period-samples or --azimuth-channel, not both"),
+        (Some(ch), None) => PeriodSource::Azimuth {
+            channel: ch,
+            integer_tolerance: INTEGER_TOLERANCE,
+        },
+        (None, Some(n)) => PeriodSource::Samples(n),
+        (None, None) => {
+            let f = opts.rotor_frequency_hz.expect("is_periodic");
+            PeriodSource::Samples(samples_from_frequency(f, dt)?)
+        }
+    };
+    let state_refs: Vec<&str> = states.iter().map(String::as_str).collect();
+    let mut prepared = prepare_periodic(&records, &state_refs, source)?;
+    if inputs.remove_mean {
+        for r in &mut prepared.records {
+            r.remove_mean();
+        }
+    }
+    let n_per = prepared.period_samples;
+    if let Some(f) = opts.rotor_frequency_hz {
+        let implied = samples_from_frequency(f, dt)?;
+        if implied != n_per {
+            bail!(
+                "--rotor-frequency-hz {f} with dt = {dt} s means {} samples per revolution, \
+                 not {n_per}",
+                1.0 / (f * dt)
+            );
+        }
+    }
+    let lsq = LsqParams {
+        rank: inputs.rank,
+        ..LsqParams::qr(inputs.max_condition)
+    };
+    let model = identify_periodic(
+        &prepared.series(),
+        &states,
+        &PeriodicParams {
+            period_samples: n_per,
+            lsq,
+        },
+    )?;
+    let vaf = reconstruction_vaf(&model, &prepared.series());
+    let fl = floquet_analysis(
+        &model.a,
+        dt,
+        &FloquetParams {
+            n_harmonics: opts.harmonics,
+            marginal_tolerance: 1e-6,
+            keep_periodic_shapes: false,
+        },
+    )?;
+    let doc = document(&fl, &states, &vaf, dt, model.max_condition_number());
+    let table = table(&fl, &states, &vaf, &inputs.files);
+    Ok((doc, table))
+}
+
+/// N = 1/(F dt), which must be a whole number.
+fn samples_from_frequency(f: f64, dt: f64) -> anyhow::Result<usize> {
+    if !(f.is_finite() && f > 0.0) {
+        bail!("--rotor-frequency-hz {f} must be finite and > 0");
+    }
+    let n = 1.0 / (f * dt);
+    let r = n.round();
+    if r < 2.0 || ((n - r) / r).abs() > INTEGER_TOLERANCE {
+        bail!(
+            "--rotor-frequency-hz {f} with dt = {dt} s gives {n} samples per revolution, not a \
+             whole number: resample the records or give --period-samples"
+        );
+    }
+    Ok(r as usize)
+}
+
+fn pair(c: rotorsid_floquet::faer::c64) -> Value {
+    json!([c.re, c.im])
+}
+
+/// The `"kind": "periodic"` JSON document.
+fn document(
+    fl: &FloquetAnalysis,
+    states: &[String],
+    vaf: &[f64],
+    dt: f64,
+    max_condition: f64,
+) -> Value {
+    let modes: Vec<Value> = fl
+        .modes
+        .iter()
+        .map(|m| {
+            json!({
+                "frequency_hz": m.frequency_hz,
+                "damping_ratio": m.damping_ratio,
+                "multiplier": pair(m.multiplier),
+                "multiplier_modulus": m.multiplier.norm(),
+                "exponent": pair(m.exponent),
+                "principal_exponent": pair(m.principal_exponent),
+                "dominant_harmonic": m.dominant_harmonic,
+                "harmonics": m.harmonics,
+                "harmonic_participation": m.harmonic_participation,
+                "is_pair": m.is_pair,
+                "shape": m.eigenvector.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let vaf_map: serde_json::Map<String, Value> = states
+        .iter()
+        .zip(vaf)
+        .map(|(s, v)| (s.clone(), json!(v)))
+        .collect();
+    json!({
+        "kind": "periodic",
+        "period_samples": fl.period_samples,
+        "dt": dt,
+        "rotor_frequency_hz": 1.0 / fl.period,
+        "states": states,
+        "max_condition_number": max_condition,
+        "floquet": {
+            "multipliers": fl.multipliers.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
+            "spectral_radius": fl.spectral_radius,
+            "margin": fl.margin,
+            "stable": fl.stable,
+            "verdict": fl.verdict,
+            "modes": modes,
+        },
+        "vaf_percent": vaf_map,
+    })
+}
+
+/// The printed Floquet table.
+fn table(fl: &FloquetAnalysis, states: &[String], vaf: &[f64], files: &[PathBuf]) -> String {
+    use std::fmt::Write;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "periodic identification: {} file(s), {} states, N = {} samples per revolution \
+         (rotor {:.6} Hz)",
+        files.len(),
+        states.len(),
+        fl.period_samples,
+        1.0 / fl.period
+    );
+    let _ = writeln!(
+        out,
+        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8} {:>7}",
+        "mode", "|mu|", "f [Hz]", "zeta [%]", "h*", "share", "stable"
+    );
+    for (i, m) in fl.modes.iter().enumerate() {
+        let _ = writeln!(
+            out,
+            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4} {:>7}",
+            i + 1,
+            m.multiplier.norm(),
+            m.frequency_hz,
+            100.0 * m.damping_ratio,
+            m.dominant_harmonic,
+            m.dominant_participation,
+            if m.multiplier.norm() < 1.0 {
+                "yes"
+            } else {
+                "no"
+            }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "spectral radius {:.6}, margin {:.3e}: {:?}",
+        fl.spectral_radius, fl.margin, fl.verdict
+    );
+    let v: Vec<String> = states
+        .iter()
+        .zip(vaf)
+        .map(|(s, v)| format!("{s} {v:.4}"))
+        .collect();
+    let _ = writeln!(out, "VAF [%]: {}", v.join(", "));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rotorsid_capture::{Channel, write_csv};
+    use rotorsid_floquet::{PeriodicLinearSystem, discretize_periodic, monodromy_discrete};
+    use rotorsid_ident::{PeriodicModel, SolveRoute, simulate_periodic};
+    use std::path::Path;
+
+    /// Damped Mathieu, T = 1 s (Ω = 2π rad/s): q̈ + c q̇ + (δ + ε cos Ωt) q = 0.
+    struct Mathieu;
+    impl PeriodicLinearSystem for Mathieu {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn period(&self) -> f64 {
+            1.0
+        }
+        fn state_matrix(&mut self, t: f64, a: &mut [f64]) {
+            let w = std::f64::consts::TAU;
+            a.copy_from_slice(&[0.0, 1.0, -(w * w * (1.7 + 0.1 * (w * t).cos())), -0.3]);
+        }
+    }
+
+    fn write_records(dir: &Path, n_per: usize, with_azimuth: bool) -> (Vec<PathBuf>, Vec<f64>) {
+        let a = discretize_periodic(&mut Mathieu, n_per, 8).unwrap();
+        let mut mu = monodromy_discrete(&a).unwrap().eigenvalues().unwrap();
+        mu.sort_by(|x, y| x.im.total_cmp(&y.im));
+        let model = PeriodicModel {
+            states: vec!["q".into(), "dq".into()],
+            columns: vec![0; n_per],
+            condition_numbers: vec![1.0; n_per],
+            min_singular_values: vec![1.0; n_per],
+            routes: vec![SolveRoute::Householder; n_per],
+            a,
+        };
+        let dt = 1.0 / n_per as f64;
+        let mut files = Vec::new();
+        for (r, x0) in [[1.0, 0.0], [0.0, 3.0]].iter().enumerate() {
+            let k0 = 7 * r;
+            let d = simulate_periodic(&model, x0, k0, 4 * n_per + 1);
+            let mut channels = vec![Channel::new("q", "rad"), Channel::new("dq", "rad/s")];
+            let values: Vec<f64> = if with_azimuth {
+                channels.push(Channel::new("psi", "deg"));
+                d.chunks(2)
+                    .enumerate()
+                    .flat_map(|(s, c)| {
+                        [c[0], c[1], ((k0 + s) % n_per) as f64 * 360.0 / n_per as f64]
+                    })
+                    .collect()
+            } else {
+                d
+            };
+            let rec = Record::from_sample_major(channels, dt, 0.0, values).unwrap();
+            let path = dir.join(format!("run{r}.csv"));
+            write_csv(&rec, &path).unwrap();
+            files.push(path);
+        }
+        (files, mu.iter().flat_map(|m| [m.re, m.im]).collect())
+    }
+
+    fn inputs(files: Vec<PathBuf>, json: Option<PathBuf>) -> Inputs {
+        Inputs {
+            files,
+            states: None,
+            remove_mean: false,
+            max_condition: 1e10,
+            rank: None,
+            json,
+        }
+    }
+
+    #[test]
+    fn periodic_identify_writes_the_floquet_json() {
+        let dir = tempfile::tempdir().unwrap();
+        let (files, mu) = write_records(dir.path(), 50, true);
+        let json_path = dir.path().join("out.json");
+        let opts = PeriodicOptions {
+            azimuth_channel: Some("psi".into()),
+            rotor_frequency_hz: Some(1.0),
+            ..Default::default()
+        };
+        run(&inputs(files, Some(json_path.clone())), &opts).unwrap();
+        let doc: Value =
+            serde_json::from_str(&std::fs::read_to_string(&json_path).unwrap()).unwrap();
+        assert_eq!(doc["kind"], "periodic");
+        assert_eq!(doc["period_samples"], 50);
+        assert_eq!(doc["states"], json!(["q", "dq"]));
+        let m = doc["floquet"]["multipliers"].as_array().unwrap();
+        let mut got: Vec<[f64; 2]> = m
+            .iter()
+            .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+            .collect();
+        got.sort_by(|x, y| x[1].total_cmp(&y[1]));
+        // Exact data of a known discrete periodic system (CSV round trip at full precision).
+        for (g, e) in got.iter().flatten().zip(&mu) {
+            assert!((g - e).abs() < 1e-9, "{g} vs {e}");
+        }
+        assert_eq!(doc["floquet"]["stable"], true);
+        let mode = &doc["floquet"]["modes"][0];
+        // √1.7 ≈ 1.30 rev⁻¹ resolved above Ω/2 (1 Hz rotor): harmonic 1.
+        assert_eq!(mode["dominant_harmonic"], 1);
+        let f = mode["frequency_hz"].as_f64().unwrap();
+        assert!((f - 1.7f64.sqrt()).abs() < 0.01, "{f}");
+        assert_eq!(mode["harmonic_participation"].as_array().unwrap().len(), 5);
+        assert!(doc["vaf_percent"]["q"].as_f64().unwrap() > 99.99);
+    }
+
+    #[test]
+    fn periodic_identify_errors_are_one_clear_sentence() {
+        let dir = tempfile::tempdir().unwrap();
+        let (files, _) = write_records(dir.path(), 50, false);
+        // Only the first file's first period and a bit: too little data.
+        let short = Record::from_sample_major(
+            vec![Channel::new("q", "rad"), Channel::new("dq", "rad/s")],
+            0.02,
+            0.0,
+            (0..60).map(|i| (i as f64 * 0.1).sin()).collect(),
+        )
+        .unwrap();
+        let short_path = dir.path().join("short.csv");
+        write_csv(&short, &short_path).unwrap();
+        let opts = PeriodicOptions {
+            period_samples: Some(25),
+            ..Default::default()
+        };
+        let err = analyse(&inputs(vec![short_path], None), &opts).unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(
+            msg.contains("too little data") && msg.contains("complete periods"),
+            "{msg}"
+        );
+        // A rotor frequency that does not match N·dt.
+        let opts = PeriodicOptions {
+            period_samples: Some(50),
+            rotor_frequency_hz: Some(1.1),
+            ..Default::default()
+        };
+        let err = analyse(&inputs(files.clone(), None), &opts).unwrap_err();
+        assert!(format!("{err:#}").contains("not a whole number"), "{err:#}");
+        // An unknown azimuth channel names the file.
+        let opts = PeriodicOptions {
+            azimuth_channel: Some("azimuth".into()),
+            ..Default::default()
+        };
+        let err = analyse(&inputs(files, None), &opts).unwrap_err();
+        let msg = format!("{err:#}");
+        assert!(msg.contains("azimuth") && msg.contains("run0.csv"), "{msg}");
+    }
+}
