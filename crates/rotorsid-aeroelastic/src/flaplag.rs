@@ -973,4 +973,57 @@ mod tests {
         // The issue asks for 1 %; identification is far better on noise-free data.
         assert!((ti - te).abs() < 1e-3 * te, "identified {ti} vs exact {te}");
     }
+
+    #[test]
+    fn gravity_sweep_through_the_first_lag_tongue_of_a_soft_in_plane_rotor() {
+        // A soft-in-plane rotor, ν_ζ ≈ 0.51/rev (K2 = 0.26): the gravity term of
+        // C0 = K2 + 2B cos ψ pumps the lag parametrically (a damped Mathieu
+        // equation, δ = K2, ε = 2B) and the lag goes unstable through the first
+        // tongue with real negative multipliers. First-order averaging: the
+        // boundary is where (1/2)√(ε²/4 − Δ²) = C_ζ/2, Δ = K2 − 1/4 (+ ε²/8).
+        let mut base = FlapLagParams::typical();
+        base.lag_stiffness = 0.26;
+        let with_gravity = |b: f64| FlapLagParams {
+            gravity: b,
+            ..base.clone()
+        };
+        let ex = ExperimentParams {
+            revolutions: 3,
+            ..experiment()
+        };
+        let exact_rho = |b: f64| {
+            let m = exact_monodromy(&with_gravity(b), 400, 1e-11, 4).unwrap();
+            sorted_multipliers(&m.monodromy)[0].norm() - 1.0
+        };
+        let identified_rho = |b: f64| {
+            let (_, id) = identify_flaplag(&with_gravity(b), &DELTAS, &ex, &fl_params()).unwrap();
+            id.floquet.spectral_radius - 1.0
+        };
+        let bisect = |f: &dyn Fn(f64) -> f64| {
+            let (mut lo, mut hi) = (0.0, 0.03);
+            assert!(f(lo) < 0.0 && f(hi) > 0.0);
+            for _ in 0..30 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid) < 0.0 { lo = mid } else { hi = mid }
+            }
+            0.5 * (lo + hi)
+        };
+        let be = bisect(&exact_rho);
+        let bi = bisect(&identified_rho);
+        let c_zeta = coefficients(&base, 0.0).c_zeta;
+        let first_order = ((0.26f64 - 0.25).powi(2) + c_zeta * c_zeta / 4.0).sqrt();
+        eprintln!("gravity boundary: first-order {first_order}, exact {be}, identified {bi}");
+        // The multipliers at the crossing are real, −1: period doubling.
+        let m = exact_monodromy(&with_gravity(be), 400, 1e-11, 4).unwrap();
+        let mu = sorted_multipliers(&m.monodromy)[0];
+        assert!(mu.re < -0.99 && mu.im.abs() < 1e-6, "{mu}");
+        // The issue asks for 1 %; noise-free identification carries only the
+        // ~1e-9 RK4 error of its records (observed 1e-7 relative).
+        assert!((bi - be).abs() < 1e-5 * be, "identified {bi} vs exact {be}");
+        // Averaging neglects O(ε²) shifts: within 10 % of the first-order estimate.
+        assert!(
+            (be - first_order).abs() < 0.1 * first_order,
+            "{be} vs {first_order}"
+        );
+    }
 }
