@@ -195,7 +195,7 @@ fn pair(c: rotorsid_floquet::faer::c64) -> Value {
 }
 
 /// The `"kind": "periodic"` JSON document.
-fn document(
+pub(crate) fn document(
     fl: &FloquetAnalysis,
     states: &[String],
     vaf: &[f64],

@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_floquet;
 mod cmd_info;
 // The periodic path of `identify`, called by cmd_identify (time-invariant
 // identification, another branch) when --period-samples/--azimuth-channel is given.
@@ -26,12 +27,15 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Floquet stability of a built-in periodic case, identified and exact.
+    Floquet(cmd_floquet::FloquetArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Floquet(args) => cmd_floquet::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
