@@ -9,11 +9,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_floquet;
-mod cmd_info;
-// The periodic path of `identify`, called by cmd_identify (time-invariant
-// identification, another branch) when --period-samples/--azimuth-channel is given.
-#[allow(dead_code)]
+mod cmd_identify;
 mod cmd_identify_periodic;
+mod cmd_info;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]
@@ -27,6 +25,8 @@ struct Cli {
 enum Command {
     /// Print the crates and their versions.
     Info,
+    /// Identify a linear model from CSV records and print its modes.
+    Identify(cmd_identify::IdentifyArgs),
     /// Floquet stability of a built-in periodic case, identified and exact.
     Floquet(cmd_floquet::FloquetArgs),
 }
@@ -35,6 +35,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Info => cmd_info::run(),
+        Command::Identify(args) => cmd_identify::run(&args),
         Command::Floquet(args) => cmd_floquet::run(&args),
     };
     match result {
