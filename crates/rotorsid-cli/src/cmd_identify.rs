@@ -58,6 +58,9 @@ pub struct IdentifyArgs {
     /// Write the model summary as JSON to this file (atomically).
     #[arg(long, value_name = "OUT.json")]
     pub json: Option<PathBuf>,
+    /// Periodic identification (one A_k per azimuth step) and Floquet analysis.
+    #[command(flatten)]
+    pub periodic: crate::cmd_identify_periodic::PeriodicOptions,
 }
 
 /// A map serialized in the given order.
@@ -402,6 +405,9 @@ pub fn to_table(outcome: &Outcome) -> String {
 
 /// Run `rotorsid identify`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
+    if args.periodic.is_periodic() {
+        return crate::cmd_identify_periodic::run_from(args);
+    }
     let outcome = compute(args)?;
     print!("{}", to_table(&outcome));
     if let Some(path) = &args.json {

@@ -1,7 +1,8 @@
 //! `rotorsid identify FILE.csv ... --period-samples N`: periodic identification and the Floquet table.
 //!
-//! The periodic path of `rotorsid identify`: when `--period-samples` or
-//! `--azimuth-channel` is given, `cmd_identify` hands its inputs to [`run`]
+//! The periodic path of `rotorsid identify`: when `--period-samples`,
+//! `--azimuth-channel` or `--rotor-frequency-hz` is given, `cmd_identify`
+//! hands its arguments to [`run_from`]
 //! (the options of this path are [`PeriodicOptions`], flattened into the
 //! `identify` arguments). One `A_k` per azimuth step is identified from all
 //! periods of all files, the monodromy is analysed (multipliers, principal
@@ -75,6 +76,34 @@ pub struct Inputs {
     pub rank: Option<usize>,
     /// Write the JSON result here.
     pub json: Option<PathBuf>,
+    /// Relative tolerance of the CSV time step.
+    pub time_tolerance: f64,
+}
+
+/// The periodic path of `rotorsid identify`, from its arguments.
+pub fn run_from(args: &crate::cmd_identify::IdentifyArgs) -> anyhow::Result<()> {
+    for (given, flag) in [
+        (!args.outputs.is_empty(), "--outputs"),
+        (!args.groups.is_empty(), "--groups"),
+        (!args.displacements.is_empty(), "--displacements"),
+        (args.bootstrap > 0, "--bootstrap"),
+    ] {
+        if given {
+            bail!(
+                "{flag} is not supported with periodic identification (--period-samples, --azimuth-channel, --rotor-frequency-hz)"
+            );
+        }
+    }
+    let inputs = Inputs {
+        files: args.files.clone(),
+        states: (!args.states.is_empty()).then(|| args.states.clone()),
+        remove_mean: args.remove_mean,
+        max_condition: args.max_condition,
+        rank: args.rank,
+        json: args.json.clone(),
+        time_tolerance: args.time_tolerance,
+    };
+    run(&inputs, &args.periodic)
 }
 
 /// Relative tolerance on a whole number of samples per revolution.
@@ -100,7 +129,14 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
     let records: Vec<Record> = inputs
         .files
         .iter()
-        .map(|f| read_csv(f, &CsvParams::default()))
+        .map(|f| {
+            read_csv(
+                f,
+                &CsvParams {
+                    time_tolerance: inputs.time_tolerance,
+                },
+            )
+        })
         .collect::<Result<_, _>>()?;
     let dt = records[0].dt();
     let states: Vec<String> = match &inputs.states {
@@ -332,7 +368,9 @@ mod tests {
         let dt = 1.0 / n_per as f64;
         let mut files = Vec::new();
         for (r, x0) in [[1.0, 0.0], [0.0, 3.0]].iter().enumerate() {
-            let k0 = 7 * r;
+            // With an azimuth channel the records may start anywhere; without
+            // one, --period-samples means every record starts at step 0.
+            let k0 = if with_azimuth { 7 * r } else { 0 };
             let d = simulate_periodic(&model, x0, k0, 4 * n_per + 1);
             let mut channels = vec![Channel::new("q", "rad"), Channel::new("dq", "rad/s")];
             let values: Vec<f64> = if with_azimuth {
@@ -362,6 +400,7 @@ mod tests {
             max_condition: 1e10,
             rank: None,
             json,
+            time_tolerance: 1e-3,
         }
     }
 
@@ -441,5 +480,55 @@ mod tests {
         let err = analyse(&inputs(files, None), &opts).unwrap_err();
         let msg = format!("{err:#}");
         assert!(msg.contains("azimuth") && msg.contains("run0.csv"), "{msg}");
+    }
+
+    #[test]
+    fn the_identify_command_line_takes_the_periodic_path() {
+        use clap::Parser;
+        #[derive(Parser)]
+        struct Line {
+            #[command(flatten)]
+            args: crate::cmd_identify::IdentifyArgs,
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let (files, mu) = write_records(dir.path(), 50, false);
+        let out = dir.path().join("p.json");
+        let mut argv: Vec<String> = vec!["identify".into()];
+        argv.extend(files.iter().map(|f| f.display().to_string()));
+        argv.extend(
+            [
+                "--period-samples",
+                "50",
+                "--rotor-frequency-hz",
+                "1",
+                "--json",
+            ]
+            .map(String::from),
+        );
+        argv.push(out.display().to_string());
+        let line = Line::try_parse_from(&argv).unwrap();
+        crate::cmd_identify::run(&line.args).unwrap();
+        let doc: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(doc["kind"], "periodic");
+        assert_eq!(doc["period_samples"], 50);
+        let mut pairs: Vec<[f64; 2]> = doc["floquet"]["multipliers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| [p[0].as_f64().unwrap(), p[1].as_f64().unwrap()])
+            .collect();
+        pairs.sort_by(|x, y| x[1].total_cmp(&y[1]));
+        for (g, e) in pairs.iter().flatten().zip(&mu) {
+            assert!((g - e).abs() < 1e-9, "{g} vs {e}");
+        }
+        // Unsupported combinations are refused in one sentence.
+        argv.push("--bootstrap".into());
+        argv.push("5".into());
+        let line = Line::try_parse_from(&argv).unwrap();
+        let err = crate::cmd_identify::run(&line.args).unwrap_err();
+        assert!(
+            format!("{err:#}").contains("--bootstrap is not supported"),
+            "{err:#}"
+        );
     }
 }
