@@ -8,10 +8,15 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_bem;
 mod cmd_floquet;
 mod cmd_identify;
 mod cmd_identify_periodic;
 mod cmd_info;
+#[allow(dead_code)] // used by `analyze` (its issue); tested here.
+mod plots;
+#[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
+mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]
@@ -29,6 +34,8 @@ enum Command {
     Identify(cmd_identify::IdentifyArgs),
     /// Floquet stability of a built-in periodic case, identified and exact.
     Floquet(cmd_floquet::FloquetArgs),
+    /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
+    Bem(cmd_bem::BemArgs),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +44,7 @@ fn main() -> ExitCode {
         Command::Info => cmd_info::run(),
         Command::Identify(args) => cmd_identify::run(&args),
         Command::Floquet(args) => cmd_floquet::run(&args),
+        Command::Bem(args) => cmd_bem::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
