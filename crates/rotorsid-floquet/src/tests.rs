@@ -585,3 +585,141 @@ fn bad_input_and_numerical_trouble_are_typed_errors() {
     let err = transition_continuous(&mut m, 0.0, 100.0, 100).unwrap_err();
     assert!(matches!(err, Error::NonFiniteTransition { .. }), "{err}");
 }
+
+/// An isotropic three-bladed rotor: blade flap q_b (rotating frame) at
+/// azimuth ψ_b = Ωt + 2πb/3, coupled to a lateral hub mode y (fixed frame)
+/// through sin ψ_b; state `[q1, q2, q3, q̇1, q̇2, q̇3, y, ẏ]`, `T = 2π/Ω`.
+#[derive(Clone)]
+struct ThreeBlades {
+    omega: f64,
+    wb: f64,
+    cb: f64,
+    wy: f64,
+    cy: f64,
+    g: f64,
+}
+
+impl ThreeBlades {
+    fn psi(&self, t: f64, b: usize) -> f64 {
+        self.omega * t + TAU * b as f64 / 3.0
+    }
+
+    /// Coleman transformation `x = T(t) z`, `z = [q0, qc, qs, q̇0, q̇c, q̇s, y, ẏ]`,
+    /// and its time derivative (row-major 8 × 8 each).
+    fn coleman(&self, t: f64) -> (Mat<f64>, Mat<f64>) {
+        let w = self.omega;
+        let mut tm = Mat::<f64>::zeros(8, 8);
+        let mut td = Mat::<f64>::zeros(8, 8);
+        for b in 0..3 {
+            let (s, c) = self.psi(t, b).sin_cos();
+            // q_b = q0 + qc cos ψ_b + qs sin ψ_b
+            tm[(b, 0)] = 1.0;
+            tm[(b, 1)] = c;
+            tm[(b, 2)] = s;
+            td[(b, 1)] = -w * s;
+            td[(b, 2)] = w * c;
+            // q̇_b = q̇0 + q̇c cos ψ_b + q̇s sin ψ_b + Ω(−qc sin ψ_b + qs cos ψ_b)
+            tm[(3 + b, 3)] = 1.0;
+            tm[(3 + b, 4)] = c;
+            tm[(3 + b, 5)] = s;
+            tm[(3 + b, 1)] = -w * s;
+            tm[(3 + b, 2)] = w * c;
+            td[(3 + b, 4)] = -w * s;
+            td[(3 + b, 5)] = w * c;
+            td[(3 + b, 1)] = -w * w * c;
+            td[(3 + b, 2)] = -w * w * s;
+        }
+        tm[(6, 6)] = 1.0;
+        tm[(7, 7)] = 1.0;
+        (tm, td)
+    }
+}
+
+impl PeriodicLinearSystem for ThreeBlades {
+    fn dim(&self) -> usize {
+        8
+    }
+    fn period(&self) -> f64 {
+        TAU / self.omega
+    }
+    fn state_matrix(&mut self, t: f64, a: &mut [f64]) {
+        a.iter_mut().for_each(|v| *v = 0.0);
+        let n = 8;
+        for b in 0..3 {
+            let s = self.psi(t, b).sin();
+            a[b * n + 3 + b] = 1.0;
+            a[(3 + b) * n + b] = -self.wb * self.wb;
+            a[(3 + b) * n + 3 + b] = -self.cb;
+            a[(3 + b) * n + 6] = -self.g * s;
+            a[7 * n + b] = -self.g * s;
+        }
+        a[6 * n + 7] = 1.0;
+        a[7 * n + 6] = -self.wy * self.wy;
+        a[7 * n + 7] = -self.cy;
+    }
+}
+
+#[test]
+fn isotropic_three_bladed_rotor_agrees_with_the_coleman_transformation() {
+    let mut rotor = ThreeBlades {
+        omega: 1.3,
+        wb: 2.1,
+        cb: 0.08,
+        wy: 1.7,
+        cy: 0.05,
+        g: 0.6,
+    };
+    // Coleman: A_z = T⁻¹ (A T − Ṫ) is constant for an isotropic rotor.
+    let a_of = |r: &mut ThreeBlades, t: f64| {
+        let mut a = vec![0.0; 64];
+        r.state_matrix(t, &mut a);
+        Mat::<f64>::from_fn(8, 8, |i, j| a[i * 8 + j])
+    };
+    let coleman_at = |r: &mut ThreeBlades, t: f64| {
+        let (tm, td) = r.coleman(t);
+        let a = a_of(r, t);
+        tm.partial_piv_lu().inverse() * (&a * &tm - &td)
+    };
+    let az = coleman_at(&mut rotor, 0.0);
+    for t in [0.37, 1.9, 4.0] {
+        let other = coleman_at(&mut rotor, t);
+        for i in 0..8 {
+            for j in 0..8 {
+                assert!(
+                    (az[(i, j)] - other[(i, j)]).abs() < 1e-12,
+                    "A_z not constant"
+                );
+            }
+        }
+    }
+    let lam = az.eigenvalues().unwrap();
+    let n_per = 120;
+    let period = rotor.period();
+    let a_k = discretize_periodic(&mut rotor, n_per, 16).unwrap();
+    let fl = floquet_analysis(&a_k, period / n_per as f64, &params()).unwrap();
+    // Every Coleman eigenvalue gives a multiplier e^{λT} (RK4 with h ≈ 3e-3: ~1e-10).
+    let mu_coleman: Vec<c64> = lam.iter().map(|l| (l * period).exp()).collect();
+    let d = multiplier_distance(&mu_coleman, &fl.multipliers);
+    assert!(d < 1e-9, "Coleman vs Floquet multipliers {d:e}");
+    // The principal exponents (chosen in the rotating-frame states) are Coleman
+    // eigenvalues up to a multiple of iΩ: whirl modes seen from the blades
+    // are shifted by ±Ω (Skjoldan & Hansen 2009).
+    let omega = rotor.omega;
+    for mode in &fl.modes {
+        let best = lam
+            .iter()
+            .map(|l| {
+                let m = ((mode.principal_exponent.im - l.im) / omega).round();
+                ((mode.principal_exponent - l).im - m * omega).abs()
+                    + (mode.principal_exponent.re - l.re).abs()
+                    + if m.abs() <= 1.0 { 0.0 } else { 1.0 }
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            best < 1e-9,
+            "{} is not a Coleman eigenvalue mod iΩ",
+            mode.principal_exponent
+        );
+    }
+    assert_eq!(fl.modes.len(), 4);
+}
