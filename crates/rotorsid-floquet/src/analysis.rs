@@ -230,9 +230,12 @@ pub fn floquet_analysis(
         } else {
             0.0
         };
+        // Each DFT bin is one harmonic (the Nyquist bin of an even N is +N/2);
+        // harmonics beyond the sampled range carry no energy.
         let share = |h: i64| -> f64 {
-            if total > 0.0 && h.unsigned_abs() as usize <= n_per / 2 {
-                energy[h.rem_euclid(n_per as i64) as usize] / total
+            let bin = h.rem_euclid(n_per as i64) as usize;
+            if total > 0.0 && harmonic_of(bin) == h {
+                energy[bin] / total
             } else {
                 0.0
             }

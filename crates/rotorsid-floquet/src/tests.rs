@@ -723,3 +723,60 @@ fn isotropic_three_bladed_rotor_agrees_with_the_coleman_transformation() {
     }
     assert_eq!(fl.modes.len(), 4);
 }
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A sequence of N well-conditioned maps I + 0.3 G/√n from flat entries in [−1, 1].
+    fn maps(n: usize, n_per: usize, g: &[f64]) -> Vec<Mat<f64>> {
+        let s = 0.3 / (n as f64).sqrt();
+        (0..n_per)
+            .map(|k| {
+                Mat::from_fn(n, n, |i, j| {
+                    (if i == j { 1.0 } else { 0.0 }) + s * g[(k * n + i) * n + j]
+                })
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// Starting the period at another azimuth step gives a similar
+        /// monodromy (Φ_k = Φ(k) Φ Φ(k)⁻¹): the same multipliers. Their product
+        /// is Π det A_k. Participations are fractions of one energy.
+        #[test]
+        fn multipliers_are_invariant_under_a_shift_of_the_starting_azimuth(
+            n in 2usize..6,
+            n_per in 3usize..20,
+            shift in 1usize..19,
+            g in proptest::collection::vec(-1.0f64..1.0, 6 * 6 * 20),
+        ) {
+            let shift = shift % n_per;
+            let a = maps(n, n_per, &g);
+            let mut b = a[shift..].to_vec();
+            b.extend_from_slice(&a[..shift]);
+            let p = FloquetParams { n_harmonics: 2, marginal_tolerance: 0.0, keep_periodic_shapes: false };
+            let fa = floquet_analysis(&a, 0.01, &p).unwrap();
+            let fb = floquet_analysis(&b, 0.01, &p).unwrap();
+            let scale = fa.spectral_radius.max(1.0);
+            // Round-off of N products and an eigensolve, relative to ρ; eigenvalue
+            // sensitivity of these non-normal maps stays below ~1e3.
+            let d = multiplier_distance(&fa.multipliers, &fb.multipliers);
+            prop_assert!(d < 1e-9 * scale, "shift {shift}: {d:e}");
+            let prod = fa.multipliers.iter().fold(c64::new(1.0, 0.0), |x, y| x * y);
+            let dets: f64 = a.iter().map(|m| m.determinant()).product();
+            prop_assert!((prod.re - dets).abs() < 1e-9 * dets.abs().max(1.0) && prod.im.abs() < 1e-9 * dets.abs().max(1.0));
+            for m in &fa.modes {
+                let sum: f64 = m.harmonic_participation.iter().sum();
+                prop_assert!(sum <= 1.0 + 1e-12);
+                prop_assert!(m.harmonic_participation.iter().all(|&x| x <= m.dominant_participation + 1e-12));
+                prop_assert!(!m.is_pair || m.frequency_hz > 0.0);
+            }
+            // Modes count each conjugate pair once.
+            let pairs = fa.modes.iter().filter(|m| m.is_pair).count();
+            prop_assert_eq!(2 * pairs + (fa.modes.len() - pairs), n);
+        }
+    }
+}
