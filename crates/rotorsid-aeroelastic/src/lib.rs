@@ -28,6 +28,7 @@
 //! assert!((mass - 17_740.0).abs() < 2.0);
 //! ```
 
+pub mod flaplag;
 pub mod nm80;
 pub mod structure;
 

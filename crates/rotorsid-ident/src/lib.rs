@@ -101,3 +101,10 @@ pub use zoh::{
     C64, Continuous, ZohDiagnostics, ZohParams, continuous_to_discrete, discrete_to_continuous,
     matrix_exp,
 };
+
+mod periodic;
+pub use periodic::{
+    AzimuthPeriod, PeriodSource, PeriodicError, PeriodicModel, PeriodicParams, PeriodicRecords,
+    PeriodicSeries, identify_periodic, period_from_azimuth, prepare_periodic, reconstruction_vaf,
+    simulate_periodic, vaf_per_channel,
+};
