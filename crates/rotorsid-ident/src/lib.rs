@@ -81,6 +81,7 @@ mod fit;
 mod identify;
 mod lsq;
 mod modal;
+mod tracking;
 mod zoh;
 
 pub use error::{Error, Involved};
@@ -97,6 +98,7 @@ pub use modal::{
     Group, ModalAnalysis, ModalParams, Mode, ModePair, PairParams, RealMode, hungarian, mac,
     mac_matrix, modal_analysis, modes_from_eigen, pair_modes,
 };
+pub use tracking::{TrackParams, track_modes};
 pub use zoh::{
     C64, Continuous, ZohDiagnostics, ZohParams, continuous_to_discrete, discrete_to_continuous,
     matrix_exp,
