@@ -21,12 +21,15 @@ pub struct TrackParams {
     pub min_mac: f64,
 }
 
+/// A track in the making: its member per set, and the (set, index) of its
+/// latest member.
+type Track = (Vec<Option<usize>>, (usize, usize));
+
 /// `tracks[t][s]`: the index of track `t`'s mode in set `s` (`None` where the
 /// track has no member), tracks ordered by frequency at first appearance.
 pub fn track_modes(sets: &[Vec<Mode>], params: &TrackParams) -> Vec<Vec<Option<usize>>> {
     let n_sets = sets.len();
-    // Each track: members per set, and the (set, index) of its latest member.
-    let mut tracks: Vec<(Vec<Option<usize>>, (usize, usize))> = Vec::new();
+    let mut tracks: Vec<Track> = Vec::new();
     for (s, set) in sets.iter().enumerate() {
         let mut taken = vec![false; set.len()];
         if !tracks.is_empty() && !set.is_empty() {
