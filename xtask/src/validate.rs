@@ -73,7 +73,9 @@ pub struct Options {
 
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
-    let checks = vec![rk4_order()];
+    let mut checks = vec![rk4_order()];
+    checks.extend(beam_checks());
+    checks.extend(flaplag_checks());
     Report {
         quick: opts.quick,
         checks,
@@ -117,6 +119,171 @@ fn rk4_order() -> Check {
     )
 }
 
+/// Check 14: the super-element beam benchmarks with the reference study's
+/// 3 elements (15 DOF): the non-rotating uniform cantilever against
+/// Euler–Bernoulli, and the rotating one against the published table.
+fn beam_checks() -> Vec<Check> {
+    use nalgebra::Vector3;
+    use rotorsid_multibody::superelement::{
+        SuperelementParams, superelement_beam, uniform_stations,
+    };
+    use rotorsid_multibody::{Data, Hub, LinearizeParams, StateForm, linearize, modes};
+
+    // Uniform unit beam (m = EI = GJ = L = 1), clamped at the hub centre; its
+    // flap frequencies [rad/s], from the flap block of the linearization
+    // (flap decouples from lag and torsion at the straight equilibrium).
+    let flap_frequencies = |speed: f64| -> Vec<f64> {
+        let st = uniform_stations(0.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1e-6, 1e-6);
+        let params = SuperelementParams {
+            root_radius: 0.0,
+            tip_radius: 1.0,
+            boundaries: None,
+            n_elements: 3,
+            dummy_mass_fraction: 1e-6,
+        };
+        let (model, layout) =
+            superelement_beam(Hub::spinning(speed), Vector3::zeros(), &st, &params, &[])
+                .expect("valid beam");
+        let n = model.n_dof();
+        let mut data = Data::new(&model);
+        let a = linearize(
+            &model,
+            &mut data,
+            0.0,
+            &vec![0.0; 2 * n],
+            &LinearizeParams {
+                form: StateForm::SecondOrder,
+                q_step: 1e-3,
+            },
+            |_, _| {},
+        );
+        let ix: Vec<usize> = layout
+            .flap
+            .iter()
+            .copied()
+            .chain(layout.flap.iter().map(|i| i + n))
+            .collect();
+        let sub: Vec<f64> = ix
+            .iter()
+            .flat_map(|&r| ix.iter().map(move |&c| (r, c)))
+            .map(|(r, c)| a[r * 2 * n + c])
+            .collect();
+        let k = ix.len();
+        modes(&sub, k, k / 2)
+            .expect("eigen-decomposition")
+            .iter()
+            .map(|m| 2.0 * std::f64::consts::PI * m.frequency_hz)
+            .collect()
+    };
+    let mut checks = Vec::new();
+    let f0 = flap_frequencies(0.0);
+    // βL of the Euler–Bernoulli cantilever; tolerances: the documented
+    // 3-element discretization errors (multibody beam tests).
+    for (k, (beta_l, tol)) in [
+        (1.875_104_07_f64, 1e-4),
+        (4.694_091_13, 4e-3),
+        (7.854_757_44, 6e-2),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let exact = beta_l * beta_l;
+        checks.push(Check::near(
+            &format!("beam/cantilever_flap_{}", k + 1),
+            &format!(
+                "3-element super-element cantilever, bending mode {}: ω/√(EI/mL⁴) (relative error)",
+                k + 1
+            ),
+            &format!("Euler–Bernoulli (βL)² = {exact:.4}"),
+            0.0,
+            (f0[k] - exact) / exact,
+            tol,
+        ));
+    }
+    // Wright, Smith, Thresher & Wang 1982, Table 1, first flap mode.
+    for (lambda, table) in [(6.0, 7.3604), (12.0, 13.1702)] {
+        let f = flap_frequencies(lambda)[0];
+        checks.push(Check::near(
+            &format!("beam/rotating_flap_1_lambda_{lambda}"),
+            &format!(
+                "rotating cantilever at λ = {lambda}: first flap ω/√(EI/mL⁴) (relative error)"
+            ),
+            &format!("Wright et al. 1982: {table}"),
+            0.0,
+            (f - table) / table,
+            2e-2,
+        ));
+    }
+    checks
+}
+
+/// Check 12: the periodic flap–lag rotor (reference equations): identified
+/// Floquet multipliers against the exact monodromy, and the reconstruction.
+fn flaplag_checks() -> Vec<Check> {
+    use rotorsid_aeroelastic::flaplag::{
+        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag,
+    };
+    use rotorsid_floquet::FloquetParams;
+
+    let p = FlapLagParams::typical();
+    let exact = exact_monodromy(&p, 400, 1e-12, 6).expect("exact monodromy converges");
+    let mut mu_exact = exact.monodromy.eigenvalues().expect("eigenvalues");
+    mu_exact.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
+    let ex = ExperimentParams {
+        samples_per_revolution: 200,
+        steps_per_sample: 2,
+        revolutions: 4,
+        settle_revolutions: 5,
+    };
+    let deltas = [
+        [1e-6, 0.0, 0.0, 0.0],
+        [0.0, 1e-6, 0.0, 0.0],
+        [0.0, 0.0, 1e-6, 0.0],
+        [0.0, 0.0, 0.0, 1e-6],
+    ];
+    let fp = FloquetParams {
+        n_harmonics: 2,
+        marginal_tolerance: 1e-6,
+        keep_periodic_shapes: false,
+    };
+    let (_, id) = identify_flaplag(&p, &deltas, &ex, &fp).expect("identification");
+    let distance = id
+        .floquet
+        .multipliers
+        .iter()
+        .map(|x| {
+            mu_exact
+                .iter()
+                .map(|y| (x - y).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max);
+    let min_vaf = id
+        .vaf_percent
+        .iter()
+        .take(2)
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    vec![
+        Check::near(
+            "flaplag/floquet_multipliers",
+            "periodic flap–lag rotor: identified Floquet multipliers equal the exact ones (max distance)",
+            "exact monodromy of the variational equations",
+            0.0,
+            distance,
+            1e-4,
+        ),
+        Check::near(
+            "flaplag/reconstruction_vaf",
+            "periodic flap–lag rotor: reconstructed β and ζ equal the simulation (lowest VAF [%])",
+            "reference study Figs. 14–15: no visible difference (VAF ≥ 99.9 %)",
+            100.0,
+            min_vaf,
+            0.1,
+        ),
+    ]
+}
+
 /// Write `report.json` atomically and regenerate `docs/validation.md`.
 pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
     let dir = root.join("target/validation");
@@ -136,6 +303,15 @@ fn write_atomic(path: &Path, text: &str) -> Result<()> {
     Ok(())
 }
 
+/// A number for the table: fixed point in [1e-3, 1e5), scientific otherwise.
+fn number(x: f64) -> String {
+    if x == 0.0 || (1e-3..1e5).contains(&x.abs()) {
+        format!("{x:.6}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
 /// The validation table as Markdown.
 pub fn render_markdown(report: &Report) -> String {
     let mut s = String::new();
@@ -153,11 +329,11 @@ pub fn render_markdown(report: &Report) -> String {
     for c in &report.checks {
         let _ = writeln!(
             s,
-            "| `{}` | {} | {} | {:.6} | {:.3e} | {} |",
+            "| `{}` | {} | {} | {} | {:.3e} | {} |",
             c.id,
             c.claim,
             c.reference,
-            c.measured,
+            number(c.measured),
             c.tolerance,
             if c.pass { "yes" } else { "**NO**" }
         );
