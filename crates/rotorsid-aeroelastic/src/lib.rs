@@ -21,7 +21,8 @@
 //!   built-in `nm80` and `nrel5mw` blades, the schedule rule, strip-centre sections;
 //! * [`file`]: the blade TOML file (docs/blade-file.md) with located errors;
 //! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
-//! * [`steady`], [`linear`], [`experiment`].
+//! * [`steady`], [`linear`], [`experiment`];
+//! * [`flaplag`]: the periodic rigid flap–lag rotor of the reference study's section 5.
 //!
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
@@ -50,6 +51,7 @@
 pub mod blade;
 pub mod experiment;
 pub mod file;
+pub mod flaplag;
 pub mod linear;
 pub mod nm80;
 pub mod steady;

@@ -10,7 +10,9 @@ use clap::{Parser, Subcommand};
 
 mod cmd_bem;
 mod cmd_blade;
+mod cmd_floquet;
 mod cmd_identify;
+mod cmd_identify_periodic;
 mod cmd_info;
 mod cmd_linearize;
 mod cmd_simulate;
@@ -39,6 +41,8 @@ enum Command {
     Simulate(cmd_simulate::SimulateArgs),
     /// Static equilibrium and exact modes of a multibody model file (modal JSON).
     Linearize(cmd_linearize::LinearizeArgs),
+    /// Floquet stability of a built-in periodic case, identified and exact.
+    Floquet(cmd_floquet::FloquetArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,6 +53,7 @@ fn main() -> ExitCode {
         Command::Bem(args) => cmd_bem::run(args),
         Command::Simulate(args) => cmd_simulate::run(args),
         Command::Linearize(args) => cmd_linearize::run(args),
+        Command::Floquet(args) => cmd_floquet::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
