@@ -1,6 +1,8 @@
 //! Times the reference run (40 s, RK4 at 0.5 ms, capture every step) of the
 //! 15-DOF super-element blade, reporting wall and CPU time (the machine may
-//! be shared): `cargo run --release -p rotorsid-multibody --example rk4_blade`.
+//! be shared): `cargo run --release -p rotorsid-multibody --example rk4_blade [runs] [steps]`
+//! (defaults 3 runs of 80000 steps; `1 8000` under `valgrind --tool=callgrind`
+//! counts the instructions per derivative independently of the machine load).
 
 use std::time::Instant;
 
@@ -59,14 +61,16 @@ fn main() {
     let mut p = vec![0.0; n];
     momentum(&model, &mut data, 0.0, &q, &qd, &mut p);
     let x0: Vec<f64> = q.into_iter().chain(p).collect();
-    let steps = 80_000;
+    let mut args = std::env::args().skip(1);
+    let runs: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
+    let steps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(80_000);
     let mut sys = Blade {
         model: &model,
         data,
     };
     let mut work = Rk4Work::new(2 * n);
     let mut record = vec![0.0; (steps + 1) * 2 * n];
-    for run in 0..3 {
+    for run in 0..runs {
         let mut x = x0.clone();
         let (w0, c0) = (Instant::now(), cpu_seconds());
         rk4_integrate(

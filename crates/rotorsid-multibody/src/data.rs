@@ -1,7 +1,7 @@
 //! [`Data`]: every intermediate of the algorithms, preallocated once per model,
 //! and read-only accessors for the kinematics it holds.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion};
@@ -71,6 +71,22 @@ pub struct Data {
     /// Cholesky factor (lower, row-major).
     pub(crate) chol: Vec<f64>,
     pub(crate) chol_ok: Option<(usize, f64)>,
+    /// Whether `chol` is the factor of the current `mass` (the Hamiltonian
+    /// path skips the factorization; [`crate::second_order_rates`] then forms it on demand).
+    pub(crate) chol_valid: bool,
+    /// Whether `mass` holds `M(q)` of the current configuration (the
+    /// Hamiltonian path does not need it).
+    pub(crate) mass_valid: bool,
+    /// Articulated-body inertias (6×6, `[ω; v] → [n; f]`, inertial frame about the origin).
+    pub(crate) art: Vec<Matrix6<f64>>,
+    /// Articulated-body bias momenta `[n; f]` [kg m²/s, kg m/s].
+    pub(crate) art_bias: Vec<Vector6<f64>>,
+    /// `U_i = I^A_i S_i`.
+    pub(crate) aba_u: Vec<Vector6<f64>>,
+    /// `1 / (S_i · U_i)` [1/(kg m²)].
+    pub(crate) aba_inv_d: Vec<f64>,
+    /// `p_i − S_i · p^A_i` [kg m²/s].
+    pub(crate) aba_r: Vec<f64>,
     /// Hub-induced generalized momentum `b(q, t)` (p = M q̇ + b) [kg m²/s].
     pub(crate) b: Vec<f64>,
     pub(crate) rhs: Vec<f64>,
@@ -110,6 +126,13 @@ impl Data {
             mass: vec![0.0; n * n],
             chol: vec![0.0; n * n],
             chol_ok: None,
+            chol_valid: false,
+            mass_valid: false,
+            art: vec![Matrix6::zeros(); n],
+            art_bias: vec![Vector6::zeros(); n],
+            aba_u: vec![Vector6::zeros(); n],
+            aba_inv_d: vec![0.0; n],
+            aba_r: vec![0.0; n],
             b: vec![0.0; n],
             rhs: vec![0.0; n],
             point_pos: vec![Vector3::zeros(); np],
@@ -140,9 +163,17 @@ impl Data {
         self.assert_stage(Stage::Velocity);
         &self.p
     }
-    /// Mass matrix `M(q)`, row-major n×n [kg m²].
+    /// Mass matrix `M(q)`, row-major n×n [kg m²], after
+    /// [`crate::update_configuration`] or the second-order kinematics. The
+    /// Hamiltonian kinematics ([`crate::kinematics_hamiltonian`]) solve for q̇
+    /// in O(n) without forming `M` (panics then: call `update_configuration`).
     pub fn mass_matrix(&self) -> &[f64] {
         self.assert_stage(Stage::Configuration);
+        assert!(
+            self.mass_valid,
+            "multibody Data: the Hamiltonian kinematics do not form the mass matrix; \
+             call update_configuration first"
+        );
         &self.mass
     }
     /// Hub-induced momentum `b(q, t) = ∂T/∂q̇ at q̇ = 0` [kg m²/s].
@@ -152,6 +183,8 @@ impl Data {
     }
     /// `Some((pivot, value))` when the mass matrix failed to factorize in the
     /// last evaluation (round-off on an extreme model); the derivative is then NaN.
+    /// In the Hamiltonian form the pivot is that of the articulated-body
+    /// solve (`S_i · I^A_i S_i`, body `i`); in the second-order form that of the Cholesky factor.
     pub fn mass_matrix_failure(&self) -> Option<(usize, f64)> {
         self.chol_ok
     }

@@ -2,7 +2,7 @@
 //! Hamilton's canonical equations, forward and inverse dynamics, loads,
 //! point Jacobians and energies.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 use crate::data::{Data, LoadFrame, Stage};
 use crate::model::Model;
@@ -22,6 +22,21 @@ fn assert_len(what: &str, got: usize, want: usize) {
 /// algorithm) and its Cholesky factor, and the hub-induced momentum `b(q, t)`.
 /// Clears the external loads and extra generalized forces.
 pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
+    configuration_without_factor(model, data, t, q, true);
+    data.chol_ok = cholesky(&data.mass, &mut data.chol, model.n_dof());
+    data.chol_valid = true;
+}
+
+/// [`update_configuration`] without the Cholesky factor and, unless
+/// `with_mass`, without the mass matrix (the Hamiltonian path solves for q̇
+/// by the articulated-body recursion instead).
+fn configuration_without_factor(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    q: &[f64],
+    with_mass: bool,
+) {
     let n = model.n_dof();
     assert_len("q", q.len(), n);
     assert_len("Data (made for another model)", data.n, n);
@@ -89,16 +104,11 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
         }
     }
     // Mass matrix (CRBA) and hub momentum b_k = S_k · (I^c_k V_0).
+    data.mass_valid = false;
+    if with_mass {
+        mass_matrix_crba(model, data);
+    }
     for k in 0..n {
-        let f = data.composite[k].mul_motion(&data.axis[k]);
-        data.mass[k * n + k] = data.axis[k].dot(&f);
-        let mut j = model.bodies[k].parent;
-        while let Some(jj) = j {
-            let v = data.axis[jj].dot(&f);
-            data.mass[jj * n + k] = v;
-            data.mass[k * n + jj] = v;
-            j = model.bodies[jj].parent;
-        }
         // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
         let ck = &data.composite[k];
         let w0 = &data.hub_twist.w;
@@ -106,7 +116,8 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
         data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
     }
     // Entries of bodies on different branches of a tree stay zero (never written).
-    data.chol_ok = cholesky(&data.mass, &mut data.chol, n);
+    data.chol_ok = None;
+    data.chol_valid = false;
     data.stage = Stage::Configuration;
 }
 
@@ -186,13 +197,39 @@ fn cholesky_solve(l: &[f64], x: &mut [f64], n: usize) {
     }
 }
 
-/// Solve `M x = rhs` with the factor of the last configuration; NaN if it failed.
-fn solve_mass(data: &mut Data, x: &mut [f64]) {
+/// Solve `M x = rhs` with the factor of the last configuration (formed
+/// here if the configuration stage skipped it); NaN if it failed.
+fn solve_mass(model: &Model, data: &mut Data, x: &mut [f64]) {
+    if !data.mass_valid {
+        mass_matrix_crba(model, data);
+    }
+    if !data.chol_valid {
+        data.chol_ok = cholesky(&data.mass, &mut data.chol, data.n);
+        data.chol_valid = true;
+    }
     if data.chol_ok.is_some() {
         x.iter_mut().for_each(|v| *v = f64::NAN);
         return;
     }
     cholesky_solve(&data.chol, x, data.n);
+}
+
+/// The mass matrix `M_jk = S_j · I^c_k S_k` (j an ancestor of k or k
+/// itself; composite-rigid-body algorithm) from the composite inertias.
+fn mass_matrix_crba(model: &Model, data: &mut Data) {
+    let n = model.n_dof();
+    for k in 0..n {
+        let f = data.composite[k].mul_motion(&data.axis[k]);
+        data.mass[k * n + k] = data.axis[k].dot(&f);
+        let mut j = model.bodies[k].parent;
+        while let Some(jj) = j {
+            let v = data.axis[jj].dot(&f);
+            data.mass[jj * n + k] = v;
+            data.mass[k * n + jj] = v;
+            j = model.bodies[jj].parent;
+        }
+    }
+    data.mass_valid = true;
 }
 
 /// Stage 1b: velocity-level kinematics from generalized velocities `qdot` [rad/s].
@@ -202,6 +239,9 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
     data.assert_stage(Stage::Configuration);
     data.qdot.copy_from_slice(qdot);
     velocities_from_qdot(model, data);
+    if !data.mass_valid {
+        mass_matrix_crba(model, data);
+    }
     // p = M q̇ + b
     for k in 0..n {
         let row = &data.mass[k * n..(k + 1) * n];
@@ -214,19 +254,91 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
 }
 
 /// Stage 1b (Hamiltonian): velocities from generalized momenta `p`
-/// [kg m²/s]: `q̇ = M⁻¹ (p − b)`.
+/// [kg m²/s]: `q̇ = M⁻¹ (p − b)`, solved in O(n) by the articulated-body
+/// recursion (no mass-matrix factor): with twists `V_i = V_λ(i) + S_i q̇_i`
+/// from the hub twist `V_0`, `p_k = S_k · Σ_subtree(k) I_i V_i`.
 pub fn update_velocities_from_momenta(model: &Model, data: &mut Data, p: &[f64]) {
     let n = model.n_dof();
     assert_len("p", p.len(), n);
     data.assert_stage(Stage::Configuration);
     data.p.copy_from_slice(p);
-    let mut qd = std::mem::take(&mut data.qdot);
-    for k in 0..n {
-        qd[k] = p[k] - data.b[k];
-    }
-    solve_mass(data, &mut qd);
-    data.qdot = qd;
+    articulated_velocities(model, data);
     velocities_from_qdot(model, data);
+}
+
+/// 6-vector `[ω; v]` of a motion.
+#[inline]
+fn motion6(m: &Motion) -> Vector6<f64> {
+    Vector6::new(m.w.x, m.w.y, m.w.z, m.v.x, m.v.y, m.v.z)
+}
+
+/// 6×6 matrix of a spatial inertia, `[ω; v] → [n; f] = [[I_O, [mc]×], [−[mc]×, m 1]]`.
+#[inline]
+fn inertia6(i: &Inertia) -> Matrix6<f64> {
+    let c = &i.mc;
+    let m = i.m;
+    let o = &i.io;
+    #[rustfmt::skip]
+    let a = Matrix6::new(
+        o[(0, 0)], o[(0, 1)], o[(0, 2)], 0.0, -c.z, c.y,
+        o[(1, 0)], o[(1, 1)], o[(1, 2)], c.z, 0.0, -c.x,
+        o[(2, 0)], o[(2, 1)], o[(2, 2)], -c.y, c.x, 0.0,
+        0.0, c.z, -c.y, m, 0.0, 0.0,
+        -c.z, 0.0, c.x, 0.0, m, 0.0,
+        c.y, -c.x, 0.0, 0.0, 0.0, m,
+    );
+    a
+}
+
+/// `q̇` from `p` by the articulated-body recursion (Featherstone's ABA with
+/// the momenta in place of the joint forces and the hub twist in place of the
+/// base acceleration; cf. Naudet, Lefeber et al. 2003). Backward sweep:
+/// `U_i = I^A_i S_i`, `D_i = S_i·U_i`, `r_i = p_i − S_i·p^A_i`,
+/// `I^A_λ += I^A_i − U_i U_iᵀ/D_i`, `p^A_λ += p^A_i + U_i r_i/D_i`; forward:
+/// `q̇_i = (r_i − U_i·V_λ(i))/D_i`. A pivot `D_i ≤ 0` gives NaN and is reported
+/// by [`Data::mass_matrix_failure`].
+fn articulated_velocities(model: &Model, data: &mut Data) {
+    let n = model.n_dof();
+    for i in 0..n {
+        data.art[i] = inertia6(&data.inertia[i]);
+        data.art_bias[i] = Vector6::zeros();
+    }
+    let mut fail = None;
+    for i in (0..n).rev() {
+        let s = motion6(&data.axis[i]);
+        let ia = data.art[i];
+        let u = ia * s;
+        let d = s.dot(&u);
+        if !(d > 0.0) && fail.is_none() {
+            fail = Some((i, d));
+        }
+        let inv_d = 1.0 / d;
+        let pa = data.art_bias[i];
+        let r = data.p[i] - s.dot(&pa);
+        data.aba_u[i] = u;
+        data.aba_inv_d[i] = inv_d;
+        data.aba_r[i] = r;
+        if let Some(par) = model.bodies[i].parent {
+            let target = &mut data.art[par];
+            *target += ia;
+            target.ger(-inv_d, &u, &u, 1.0);
+            data.art_bias[par] += pa + u * (r * inv_d);
+        }
+    }
+    data.chol_ok = fail;
+    if fail.is_some() {
+        data.qdot.iter_mut().for_each(|v| *v = f64::NAN);
+        return;
+    }
+    for i in 0..n {
+        let vp = match model.bodies[i].parent {
+            Some(j) => data.vel[j],
+            None => data.hub_twist,
+        };
+        let qd = (data.aba_r[i] - data.aba_u[i].dot(&motion6(&vp))) * data.aba_inv_d[i];
+        data.qdot[i] = qd;
+        data.vel[i] = vp.add_scaled(&data.axis[i], qd);
+    }
 }
 
 fn velocities_from_qdot(model: &Model, data: &mut Data) {
@@ -253,7 +365,7 @@ fn velocities_from_qdot(model: &Model, data: &mut Data) {
 pub fn kinematics_hamiltonian(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
     let n = model.n_dof();
     assert_len("x = [q, p]", x.len(), 2 * n);
-    update_configuration(model, data, t, &x[..n]);
+    configuration_without_factor(model, data, t, &x[..n], false);
     update_velocities_from_momenta(model, data, &x[n..]);
 }
 
@@ -418,7 +530,7 @@ pub fn second_order_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
             - data.rhs[i];
         qd[i] = data.qdot[i];
     }
-    solve_mass(data, qdd);
+    solve_mass(model, data, qdd);
 }
 
 /// The Hamiltonian state derivative at `(t, x = [q, p])` without external loads.
