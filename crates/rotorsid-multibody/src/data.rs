@@ -1,10 +1,10 @@
 //! [`Data`]: every intermediate of the algorithms, preallocated once per model,
 //! and read-only accessors for the kinematics it holds.
 
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
 
 /// Which kinematics stage last filled a [`Data`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -77,12 +77,12 @@ pub struct Data {
     /// Whether `mass` holds `M(q)` of the current configuration (the
     /// Hamiltonian path does not need it).
     pub(crate) mass_valid: bool,
-    /// Articulated-body inertias (6×6, `[ω; v] → [n; f]`, inertial frame about the origin).
-    pub(crate) art: Vec<Matrix6<f64>>,
+    /// Articulated-body inertias (inertial frame, about the origin).
+    pub(crate) art: Vec<ArticulatedInertia>,
     /// Articulated-body bias momenta `[n; f]` [kg m²/s, kg m/s].
-    pub(crate) art_bias: Vec<Vector6<f64>>,
+    pub(crate) art_bias: Vec<Force>,
     /// `U_i = I^A_i S_i`.
-    pub(crate) aba_u: Vec<Vector6<f64>>,
+    pub(crate) aba_u: Vec<Force>,
     /// `1 / (S_i · U_i)` [1/(kg m²)].
     pub(crate) aba_inv_d: Vec<f64>,
     /// `p_i − S_i · p^A_i` [kg m²/s].
@@ -128,9 +128,9 @@ impl Data {
             chol_ok: None,
             chol_valid: false,
             mass_valid: false,
-            art: vec![Matrix6::zeros(); n],
-            art_bias: vec![Vector6::zeros(); n],
-            aba_u: vec![Vector6::zeros(); n],
+            art: vec![ArticulatedInertia::default(); n],
+            art_bias: vec![Force::zero(); n],
+            aba_u: vec![Force::zero(); n],
             aba_inv_d: vec![0.0; n],
             aba_r: vec![0.0; n],
             b: vec![0.0; n],
@@ -177,8 +177,14 @@ impl Data {
         &self.mass
     }
     /// Hub-induced momentum `b(q, t) = ∂T/∂q̇ at q̇ = 0` [kg m²/s].
+    /// Formed with the mass matrix (see [`Data::mass_matrix`]).
     pub fn hub_momentum(&self) -> &[f64] {
         self.assert_stage(Stage::Configuration);
+        assert!(
+            self.mass_valid,
+            "multibody Data: the Hamiltonian kinematics do not form the hub momentum; \
+             call update_configuration first"
+        );
         &self.b
     }
     /// `Some((pivot, value))` when the mass matrix failed to factorize in the

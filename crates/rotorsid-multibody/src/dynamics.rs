@@ -2,11 +2,11 @@
 //! Hamilton's canonical equations, forward and inverse dynamics, loads,
 //! point Jacobians and energies.
 
-use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Vector3};
 
 use crate::data::{Data, LoadFrame, Stage};
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
 
 fn assert_len(what: &str, got: usize, want: usize) {
     assert_eq!(
@@ -95,27 +95,10 @@ fn configuration_without_factor(
             None => data.root_rot * pt.position,
         };
     }
-    // Composite inertias (children have larger indices than parents).
-    data.composite.copy_from_slice(&data.inertia);
-    for i in (0..n).rev() {
-        if let Some(p) = model.bodies[i].parent {
-            let ci = data.composite[i];
-            data.composite[p] += ci;
-        }
-    }
-    // Mass matrix (CRBA) and hub momentum b_k = S_k · (I^c_k V_0).
     data.mass_valid = false;
     if with_mass {
         mass_matrix_crba(model, data);
     }
-    for k in 0..n {
-        // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
-        let ck = &data.composite[k];
-        let w0 = &data.hub_twist.w;
-        let s = &data.axis[k];
-        data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
-    }
-    // Entries of bodies on different branches of a tree stay zero (never written).
     data.chol_ok = None;
     data.chol_valid = false;
     data.stage = Stage::Configuration;
@@ -214,10 +197,27 @@ fn solve_mass(model: &Model, data: &mut Data, x: &mut [f64]) {
     cholesky_solve(&data.chol, x, data.n);
 }
 
-/// The mass matrix `M_jk = S_j · I^c_k S_k` (j an ancestor of k or k
-/// itself; composite-rigid-body algorithm) from the composite inertias.
+/// Composite inertias `I^c_k`, the mass matrix `M_jk = S_j · I^c_k S_k`
+/// (j an ancestor of k or k itself; composite-rigid-body algorithm) and the
+/// hub momentum `b_k = S_k · (I^c_k V_0)`.
 fn mass_matrix_crba(model: &Model, data: &mut Data) {
     let n = model.n_dof();
+    // Composite inertias (children have larger indices than parents).
+    data.composite.copy_from_slice(&data.inertia);
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let ci = data.composite[i];
+            data.composite[p] += ci;
+        }
+    }
+    for k in 0..n {
+        // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
+        let ck = &data.composite[k];
+        let w0 = &data.hub_twist.w;
+        let s = &data.axis[k];
+        data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
+    }
+    // Entries of bodies on different branches of a tree stay zero (never written).
     for k in 0..n {
         let f = data.composite[k].mul_motion(&data.axis[k]);
         data.mass[k * n + k] = data.axis[k].dot(&f);
@@ -266,30 +266,6 @@ pub fn update_velocities_from_momenta(model: &Model, data: &mut Data, p: &[f64])
     velocities_from_qdot(model, data);
 }
 
-/// 6-vector `[ω; v]` of a motion.
-#[inline]
-fn motion6(m: &Motion) -> Vector6<f64> {
-    Vector6::new(m.w.x, m.w.y, m.w.z, m.v.x, m.v.y, m.v.z)
-}
-
-/// 6×6 matrix of a spatial inertia, `[ω; v] → [n; f] = [[I_O, [mc]×], [−[mc]×, m 1]]`.
-#[inline]
-fn inertia6(i: &Inertia) -> Matrix6<f64> {
-    let c = &i.mc;
-    let m = i.m;
-    let o = &i.io;
-    #[rustfmt::skip]
-    let a = Matrix6::new(
-        o[(0, 0)], o[(0, 1)], o[(0, 2)], 0.0, -c.z, c.y,
-        o[(1, 0)], o[(1, 1)], o[(1, 2)], c.z, 0.0, -c.x,
-        o[(2, 0)], o[(2, 1)], o[(2, 2)], -c.y, c.x, 0.0,
-        0.0, c.z, -c.y, m, 0.0, 0.0,
-        -c.z, 0.0, c.x, 0.0, m, 0.0,
-        c.y, -c.x, 0.0, 0.0, 0.0, m,
-    );
-    a
-}
-
 /// `q̇` from `p` by the articulated-body recursion (Featherstone's ABA with
 /// the momenta in place of the joint forces and the hub twist in place of the
 /// base acceleration; cf. Naudet, Lefeber et al. 2003). Backward sweep:
@@ -300,14 +276,14 @@ fn inertia6(i: &Inertia) -> Matrix6<f64> {
 fn articulated_velocities(model: &Model, data: &mut Data) {
     let n = model.n_dof();
     for i in 0..n {
-        data.art[i] = inertia6(&data.inertia[i]);
-        data.art_bias[i] = Vector6::zeros();
+        data.art[i] = ArticulatedInertia::from_rigid(&data.inertia[i]);
+        data.art_bias[i] = Force::zero();
     }
     let mut fail = None;
     for i in (0..n).rev() {
-        let s = motion6(&data.axis[i]);
+        let s = data.axis[i];
         let ia = data.art[i];
-        let u = ia * s;
+        let u = ia.mul_motion(&s);
         let d = s.dot(&u);
         if !(d > 0.0) && fail.is_none() {
             fail = Some((i, d));
@@ -319,10 +295,12 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
         data.aba_inv_d[i] = inv_d;
         data.aba_r[i] = r;
         if let Some(par) = model.bodies[i].parent {
-            let target = &mut data.art[par];
-            *target += ia;
-            target.ger(-inv_d, &u, &u, 1.0);
-            data.art_bias[par] += pa + u * (r * inv_d);
+            data.art[par].add_minus_rank1(&ia, &u, inv_d);
+            let k = r * inv_d;
+            data.art_bias[par] += Force {
+                n: pa.n + u.n * k,
+                f: pa.f + u.f * k,
+            };
         }
     }
     data.chol_ok = fail;
@@ -335,7 +313,7 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
             Some(j) => data.vel[j],
             None => data.hub_twist,
         };
-        let qd = (data.aba_r[i] - data.aba_u[i].dot(&motion6(&vp))) * data.aba_inv_d[i];
+        let qd = (data.aba_r[i] - vp.dot(&data.aba_u[i])) * data.aba_inv_d[i];
         data.qdot[i] = qd;
         data.vel[i] = vp.add_scaled(&data.axis[i], qd);
     }

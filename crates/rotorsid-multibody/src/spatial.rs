@@ -143,6 +143,48 @@ impl Inertia {
     }
 }
 
+/// Articulated-body inertia `[[A, B], [Bᵀ, C]]` (`[ω; v] → [n; f]`, about
+/// the inertial origin, inertial frame): not a rigid-body inertia once a
+/// hinge has been articulated out, so stored as three 3×3 blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct ArticulatedInertia {
+    /// Angular–angular block (symmetric) [kg m²].
+    pub(crate) a: Matrix3<f64>,
+    /// Angular–linear block [kg m].
+    pub(crate) b: Matrix3<f64>,
+    /// Linear–linear block (symmetric) [kg].
+    pub(crate) c: Matrix3<f64>,
+}
+
+impl ArticulatedInertia {
+    /// The rigid-body inertia `i`: `A = I_O`, `B = [mc]×`, `C = m 1`.
+    #[inline]
+    pub(crate) fn from_rigid(i: &Inertia) -> Self {
+        Self {
+            a: i.io,
+            b: i.mc.cross_matrix(),
+            c: Matrix3::from_diagonal_element(i.m),
+        }
+    }
+    /// `I V`.
+    #[inline]
+    pub(crate) fn mul_motion(&self, v: &Motion) -> Force {
+        Force {
+            n: self.a * v.w + self.b * v.v,
+            f: self.b.tr_mul(&v.w) + self.c * v.v,
+        }
+    }
+    /// `self += o − s u uᵀ` (the articulated inertia of a child seen through its hinge).
+    #[inline]
+    pub(crate) fn add_minus_rank1(&mut self, o: &Self, u: &Force, s: f64) {
+        let un = u.n * s;
+        let uf = u.f * s;
+        self.a += o.a - un * u.n.transpose();
+        self.b += o.b - un * u.f.transpose();
+        self.c += o.c - uf * u.f.transpose();
+    }
+}
+
 impl std::ops::AddAssign for Inertia {
     #[inline]
     fn add_assign(&mut self, o: Inertia) {
