@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::Model;
+use crate::model::{Hub, Model};
 use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
 
 /// Which kinematics stage last filled a [`Data`].
@@ -41,6 +41,10 @@ pub struct Data {
     /// Time of the current evaluation [s].
     pub(crate) t: f64,
     pub(crate) hub_rot: Matrix3<f64>,
+    /// The hub the constant rotations below were computed for, the yaw–tilt
+    /// rotation `R_z(yaw0) R_y(tilt)` (constant without yaw rate) and the root
+    /// frame in the hub frame.
+    pub(crate) hub_cache: Option<(Hub, Matrix3<f64>, Matrix3<f64>)>,
     pub(crate) root_rot: Matrix3<f64>,
     pub(crate) hub_twist: Motion,
     pub(crate) hub_acc: Motion,
@@ -104,6 +108,7 @@ impl Data {
             stage: Stage::Empty,
             t: 0.0,
             hub_rot: Matrix3::identity(),
+            hub_cache: None,
             root_rot: Matrix3::identity(),
             hub_twist: Motion::zero(),
             hub_acc: Motion::zero(),

@@ -42,14 +42,25 @@ fn configuration_without_factor(
     assert_len("Data (made for another model)", data.n, n);
     let hub = &model.hub;
     data.t = t;
-    data.hub_rot = hub.hub_rotation(t);
-    data.root_rot = data.hub_rot * hub.root_in_hub();
+    // The yaw–tilt rotation and the root frame in the hub are constant
+    // without yaw rate: computed once per hub.
+    let (yt, root_in_hub) = match &data.hub_cache {
+        Some((h, yt, rh)) if h == hub && hub.yaw_rate == 0.0 => (*yt, *rh),
+        _ => {
+            let c = (hub.yaw_tilt(t), hub.root_in_hub());
+            data.hub_cache = Some((*hub, c.0, c.1));
+            c
+        }
+    };
+    data.hub_rot = hub.hub_rotation_from(&yt, t);
+    data.root_rot = data.hub_rot * root_in_hub;
+    let (w, wdot) = hub.rates_from(&yt);
     data.hub_twist = Motion {
-        w: hub.angular_velocity(t),
+        w,
         v: Vector3::zeros(),
     };
     data.hub_acc = Motion {
-        w: hub.angular_acceleration(t),
+        w: wdot,
         v: Vector3::zeros(),
     };
     data.q.copy_from_slice(q);
@@ -263,7 +274,7 @@ pub fn update_velocities_from_momenta(model: &Model, data: &mut Data, p: &[f64])
     data.assert_stage(Stage::Configuration);
     data.p.copy_from_slice(p);
     articulated_velocities(model, data);
-    velocities_from_qdot(model, data);
+    momenta_and_point_velocities(model, data);
 }
 
 /// `q̇` from `p` by the articulated-body recursion (Featherstone's ABA with
@@ -306,6 +317,13 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
     data.chol_ok = fail;
     if fail.is_some() {
         data.qdot.iter_mut().for_each(|v| *v = f64::NAN);
+        for i in 0..n {
+            let vp = match model.bodies[i].parent {
+                Some(j) => data.vel[j],
+                None => data.hub_twist,
+            };
+            data.vel[i] = vp.add_scaled(&data.axis[i], f64::NAN);
+        }
         return;
     }
     for i in 0..n {
@@ -325,9 +343,15 @@ fn velocities_from_qdot(model: &Model, data: &mut Data) {
             Some(j) => data.vel[j],
             None => data.hub_twist,
         };
-        let v = vp.add_scaled(&data.axis[i], data.qdot[i]);
-        data.vel[i] = v;
-        data.mom[i] = data.inertia[i].mul_motion(&v);
+        data.vel[i] = vp.add_scaled(&data.axis[i], data.qdot[i]);
+    }
+    momenta_and_point_velocities(model, data);
+}
+
+/// Body momenta `I_i V_i` and point velocities from the twists.
+fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
+    for i in 0..model.n_dof() {
+        data.mom[i] = data.inertia[i].mul_motion(&data.vel[i]);
     }
     for (k, pt) in model.points.iter().enumerate() {
         let v = match pt.body {

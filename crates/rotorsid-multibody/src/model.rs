@@ -223,9 +223,31 @@ impl Hub {
 
     /// Orientation of the rotating hub frame in the inertial frame at time `t` [s].
     pub fn hub_rotation(&self, t: f64) -> Matrix3<f64> {
+        self.hub_rotation_from(&self.yaw_tilt(t), t)
+    }
+
+    /// The yaw–tilt part `R_z(ψ_yaw(t)) R_y(tilt)` of [`Hub::hub_rotation`].
+    pub(crate) fn yaw_tilt(&self, t: f64) -> Matrix3<f64> {
         let yaw = self.yaw0 + self.yaw_rate * t;
+        rot_z(yaw) * rot_y(self.tilt)
+    }
+
+    /// [`Hub::hub_rotation`] from its yaw–tilt part `yt`.
+    #[inline]
+    pub(crate) fn hub_rotation_from(&self, yt: &Matrix3<f64>, t: f64) -> Matrix3<f64> {
         let psi = self.azimuth0 + self.speed * t;
-        rot_z(yaw) * rot_y(self.tilt) * rot_x(psi)
+        yt * rot_x(psi)
+    }
+
+    /// Angular velocity and acceleration (as [`Hub::angular_velocity`] and
+    /// [`Hub::angular_acceleration`]) from the yaw–tilt part `yt`.
+    #[inline]
+    pub(crate) fn rates_from(&self, yt: &Matrix3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let shaft = yt * Vector3::x();
+        (
+            Vector3::z() * self.yaw_rate + shaft * self.speed,
+            Vector3::z().cross(&shaft) * (self.yaw_rate * self.speed),
+        )
     }
 
     /// Constant orientation of the chain's root frame in the hub frame (cone, then pitch).
