@@ -34,7 +34,13 @@ fn main() {
     let mut dx = vec![0.0; 2 * n];
     let mut acc = 0.0;
     for k in 0..reps {
-        hamiltonian_derivative(&model, &mut data, 0.1 + 1e-6 * k as f64, black_box(&x), &mut dx);
+        hamiltonian_derivative(
+            &model,
+            &mut data,
+            0.1 + 1e-6 * k as f64,
+            black_box(&x),
+            &mut dx,
+        );
         acc += dx[n];
     }
     println!("n_dof = {n}: {reps} derivatives, checksum {acc:e}");

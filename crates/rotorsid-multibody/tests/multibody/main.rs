@@ -4,4 +4,5 @@ mod beam;
 mod common;
 mod file;
 mod forms;
+mod ident;
 mod time;
