@@ -76,16 +76,27 @@ fn configuration_without_factor(
         } else {
             r_par * j.axis
         };
-        let p = p_par + r_par * j.position;
+        // Constant zero offsets (coincident hinges, point-mass dummies) skip
+        // their products: the same values.
+        let p = if model.zero_position[i] {
+            p_par
+        } else {
+            p_par + r_par * j.position
+        };
         let r = rotate_about(&r_par, kind, &j.axis, q[i]);
-        let c = p + r * body.com;
+        let c = if model.zero_com[i] {
+            p
+        } else {
+            p + r * body.com
+        };
         let ic = if model.diagonal_inertia[i] {
-            // Σ_k I_kk r_k r_kᵀ over the columns r_k of R
+            // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
             let d = &body.inertia;
             let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-            Matrix3::from_fn(|a, b| {
-                d[(0, 0)] * c0[a] * c0[b] + d[(1, 1)] * c1[a] * c1[b] + d[(2, 2)] * c2[a] * c2[b]
-            })
+            let (d0, d1, d2) = (c0 * d[(0, 0)], c1 * d[(1, 1)], c2 * d[(2, 2)]);
+            let e = |a: usize, b: usize| d0[a] * c0[b] + d1[a] * c1[b] + d2[a] * c2[b];
+            let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+            Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
         } else {
             r * body.inertia * r.transpose()
         };
@@ -119,7 +130,7 @@ fn configuration_without_factor(
 /// (`kind` 0, 1, 2: only two columns of `r_par` mix).
 #[inline]
 fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = hinge_sin_cos(angle);
     let (a, b) = match kind {
         0 => (1, 2),
         1 => (2, 0),
@@ -135,10 +146,36 @@ fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64)
     r
 }
 
+/// `(sin x, cos x)`: for the small hinge angles |x| ≤ 1/2 by their Taylor
+/// series (to x¹³ and x¹⁴: truncation below 5e-17, so within an ulp or two of
+/// `f64::sin_cos`, tested; a third of its cost), else by `f64::sin_cos`.
+#[inline]
+fn hinge_sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() <= 0.5) {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let s = x + x
+        * x2
+        * (-1.0 / 6.0
+            + x2 * (1.0 / 120.0
+                + x2 * (-1.0 / 5040.0
+                    + x2 * (1.0 / 362_880.0
+                        + x2 * (-1.0 / 39_916_800.0 + x2 * (1.0 / 6_227_020_800.0))))));
+    let c = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0
+                    + x2 * (1.0 / 40_320.0
+                        + x2 * (-1.0 / 3_628_800.0
+                            + x2 * (1.0 / 479_001_600.0 + x2 * (-1.0 / 87_178_291_200.0)))))));
+    (s, c)
+}
+
 /// Rotation by `angle` about the unit `axis` (Rodrigues).
 #[inline]
 fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = hinge_sin_cos(angle);
     let (x, y, z) = (axis.x, axis.y, axis.z);
     let t = 1.0 - c;
     Matrix3::new(
@@ -293,7 +330,8 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
     let mut fail = None;
     for i in (0..n).rev() {
         let s = data.axis[i];
-        let ia = data.art[i];
+        let (art_lo, art_hi) = data.art.split_at_mut(i);
+        let ia = &art_hi[0];
         let u = ia.mul_motion(&s);
         let d = s.dot(&u);
         if !(d > 0.0) && fail.is_none() {
@@ -306,7 +344,7 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
         data.aba_inv_d[i] = inv_d;
         data.aba_r[i] = r;
         if let Some(par) = model.bodies[i].parent {
-            data.art[par].add_minus_rank1(&ia, &u, inv_d);
+            art_lo[par].add_minus_rank1(ia, &u, inv_d);
             let k = r * inv_d;
             data.art_bias[par] += Force {
                 n: pa.n + u.n * k,
@@ -449,13 +487,18 @@ pub fn hamiltonian_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
     assert_len("dxdt", dxdt.len(), 2 * n);
     data.assert_stage(Stage::Velocity);
     let g = model.gravity;
+    let has_gravity = g != Vector3::zeros();
     for i in 0..n {
         data.sum_a[i] = data.mom[i];
         let inn = &data.inertia[i];
-        data.sum_b[i] = Force {
-            n: inn.mc.cross(&g),
-            f: g * inn.m,
-        } + data.ext[i];
+        data.sum_b[i] = if has_gravity {
+            Force {
+                n: inn.mc.cross(&g),
+                f: g * inn.m,
+            } + data.ext[i]
+        } else {
+            data.ext[i]
+        };
     }
     let (qd, pd) = dxdt.split_at_mut(n);
     for i in (0..n).rev() {
@@ -695,4 +738,31 @@ pub fn potential_energy(model: &Model, data: &Data) -> f64 {
 pub fn jacobi_integral(model: &Model, data: &Data) -> f64 {
     let pq: f64 = data.p.iter().zip(data.qdot()).map(|(p, v)| p * v).sum();
     pq - kinetic_energy(data) + potential_energy(model, data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hinge_sin_cos;
+
+    /// The series agree with the library `sin_cos` to 2.3e-16 absolute
+    /// (|sin|, |cos| ≤ 1 there: about one ulp of each, round-off of the
+    /// Horner sums; truncation < 5e-17) over the whole series range, and
+    /// the library is used outside it.
+    #[test]
+    fn hinge_sin_cos_matches_the_library() {
+        let mut worst: f64 = 0.0;
+        for k in 0..=200_000 {
+            let x = -0.5 + k as f64 * 5e-6;
+            let (s, c) = hinge_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst <= 2.3e-16, "worst {worst:e}");
+        for x in [0.500_000_1, -0.7, 3.0, 1e3] {
+            assert_eq!(hinge_sin_cos(x), x.sin_cos());
+        }
+        assert!(hinge_sin_cos(f64::NAN).0.is_nan());
+        assert_eq!(hinge_sin_cos(0.0), (0.0, 1.0));
+        eprintln!("hinge_sin_cos vs sin_cos: worst {worst:e}");
+    }
 }

@@ -406,6 +406,10 @@ pub struct Model {
     pub(crate) axis_kind: Vec<u8>,
     /// Per body: whether the inertia tensor is diagonal in the body frame.
     pub(crate) diagonal_inertia: Vec<bool>,
+    /// Per body: whether the hinge sits at the parent frame's origin.
+    pub(crate) zero_position: Vec<bool>,
+    /// Per body: whether the centre of mass is at the body frame's origin.
+    pub(crate) zero_com: Vec<bool>,
 }
 
 impl Model {
@@ -638,6 +642,11 @@ impl ModelBuilder {
                 i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0
             })
             .collect();
+        let zero_position = bodies
+            .iter()
+            .map(|b| b.joint.position == Vector3::zeros())
+            .collect();
+        let zero_com = bodies.iter().map(|b| b.com == Vector3::zeros()).collect();
         Ok(Model {
             bodies,
             points,
@@ -645,6 +654,8 @@ impl ModelBuilder {
             gravity: self.gravity,
             axis_kind,
             diagonal_inertia,
+            zero_position,
+            zero_com,
         })
     }
 }
