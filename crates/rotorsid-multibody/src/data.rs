@@ -68,6 +68,8 @@ pub struct Data {
     pub(crate) sum_b: Vec<Force>,
     /// External wrenches accumulated per body (about the origin, inertial) [N, N m].
     pub(crate) ext: Vec<Force>,
+    /// Whether a load was added since the last configuration (else `ext` is zero).
+    pub(crate) ext_loaded: bool,
     /// Extra generalized forces added by the caller [N m].
     pub(crate) gen_force: Vec<f64>,
     /// Mass matrix, row-major n×n [kg m²].
@@ -127,6 +129,7 @@ impl Data {
             sum_a: vec![Force::zero(); n],
             sum_b: vec![Force::zero(); n],
             ext: vec![Force::zero(); n],
+            ext_loaded: false,
             gen_force: vec![0.0; n],
             mass: vec![0.0; n * n],
             chol: vec![0.0; n * n],

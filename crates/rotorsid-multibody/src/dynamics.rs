@@ -64,6 +64,10 @@ fn configuration_without_factor(
         v: Vector3::zeros(),
     };
     data.q.copy_from_slice(q);
+    if data.ext_loaded {
+        data.ext.iter_mut().for_each(|w| *w = Force::zero());
+        data.ext_loaded = false;
+    }
     for (i, body) in model.bodies.iter().enumerate() {
         let (r_par, p_par) = match body.parent {
             Some(j) => (data.rot[j], data.pos[j]),
@@ -108,7 +112,6 @@ fn configuration_without_factor(
         };
         data.com[i] = c;
         data.inertia[i] = Inertia::from_body(body.mass, &c, &ic);
-        data.ext[i] = Force::zero();
         data.gen_force[i] = 0.0;
     }
     for (k, pt) in model.points.iter().enumerate() {
@@ -447,6 +450,7 @@ pub fn add_point_load(
     let f = r * force;
     let m = r * moment;
     data.ext[i] += Force::at_point(&data.point_pos[point], &f, &m);
+    data.ext_loaded = true;
 }
 
 /// Stage 2: add a wrench to body `i` (force [N] at the inertial point `x` [m],
@@ -460,6 +464,7 @@ pub fn add_body_load(
 ) {
     data.assert_stage(Stage::Configuration);
     data.ext[i] += Force::at_point(x, force, moment);
+    data.ext_loaded = true;
 }
 
 /// Generalized forces `Q = Σ Jᵀ F` [N m] of the loads accumulated so far
@@ -488,36 +493,44 @@ pub fn hamiltonian_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
     data.assert_stage(Stage::Velocity);
     let g = model.gravity;
     let has_gravity = g != Vector3::zeros();
+    // Without gravity and external loads the wrench terms vanish identically.
+    let with_wrench = has_gravity || data.ext_loaded;
     for i in 0..n {
         data.sum_a[i] = data.mom[i];
-        let inn = &data.inertia[i];
-        data.sum_b[i] = if has_gravity {
-            Force {
-                n: inn.mc.cross(&g),
-                f: g * inn.m,
-            } + data.ext[i]
-        } else {
-            data.ext[i]
-        };
+        if with_wrench {
+            let inn = &data.inertia[i];
+            data.sum_b[i] = if has_gravity {
+                Force {
+                    n: inn.mc.cross(&g),
+                    f: g * inn.m,
+                } + data.ext[i]
+            } else {
+                data.ext[i]
+            };
+        }
     }
     let (qd, pd) = dxdt.split_at_mut(n);
     for i in (0..n).rev() {
         let body = &model.bodies[i];
         let vp = match body.parent {
             Some(p) => {
-                let (a, b) = (data.sum_a[i], data.sum_b[i]);
+                let a = data.sum_a[i];
                 data.sum_a[p] += a;
-                data.sum_b[p] += b;
+                if with_wrench {
+                    let b = data.sum_b[i];
+                    data.sum_b[p] += b;
+                }
                 data.vel[p]
             }
             None => data.hub_twist,
         };
         let s = &data.axis[i];
         let j = &body.joint;
-        let dtdq = vp.cross_motion(s).dot(&data.sum_a[i]);
-        pd[i] = dtdq + s.dot(&data.sum_b[i])
-            - j.stiffness * (data.q[i] - j.neutral)
-            - j.damping * data.qdot[i]
+        let mut rate = vp.cross_motion(s).dot(&data.sum_a[i]);
+        if with_wrench {
+            rate += s.dot(&data.sum_b[i]);
+        }
+        pd[i] = rate - j.stiffness * (data.q[i] - j.neutral) - j.damping * data.qdot[i]
             + data.gen_force[i];
         qd[i] = data.qdot[i];
     }
