@@ -404,7 +404,9 @@ fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
     data.stage = Stage::Velocity;
 }
 
-/// Stage 1 of the Hamiltonian form: all kinematics at `(t, x)`, `x = [q, p]`.
+/// Stage 1 of the Hamiltonian form: all kinematics at `(t, x)`, `x = [q, p]`
+/// (q̇ by the O(n) articulated-body solve; the mass matrix, its factor and
+/// the hub momentum are not formed: [`update_configuration`] does).
 pub fn kinematics_hamiltonian(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
     let n = model.n_dof();
     assert_len("x = [q, p]", x.len(), 2 * n);

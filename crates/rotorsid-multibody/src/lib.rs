@@ -15,12 +15,15 @@
 //! ∂T/∂q_k = (V_λ(k) ×ₘ S_k) · H_k              H_k: momentum of the subtree of k
 //! ```
 //!
-//! computed recursively and exactly (world-frame spatial algebra: composite
-//! rigid-body mass matrix with a Cholesky factor, O(n) momentum and
-//! wrench sweeps): no symbolic derivation per model, no numerical
-//! differentiation in the derivative. The second-order form `[q, q̇]` uses
-//! forward dynamics `M q̈ = τ − c(q, q̇, t)` with the recursive Newton–Euler
-//! bias; the two forms agree to round-off (tested to 1e-12 relative).
+//! computed recursively and exactly (world-frame spatial algebra): q̇ from p
+//! by the O(n) articulated-body recursion (no mass matrix is formed), then
+//! O(n) momentum and wrench sweeps, so the Hamiltonian derivative costs O(n)
+//! (≈ 19k instructions for the 15-DOF super-element blade, 1.2k per extra
+//! DOF); no symbolic derivation per model, no numerical differentiation in
+//! the derivative. The second-order form `[q, q̇]` uses forward dynamics
+//! `M q̈ = τ − c(q, q̇, t)` with the composite-rigid-body mass matrix, its
+//! Cholesky factor and the recursive Newton–Euler bias; the two forms agree
+//! to round-off (tested to 1e-12 relative).
 //! Derivations in `docs/theory.md`, section "Multibody dynamics".
 //!
 //! # State layouts
@@ -35,6 +38,9 @@
 //!    fill [`Data`] with body and point positions, orientations and
 //!    velocities, readable in the inertial and the hub frame
 //!    ([`Data::point_velocity_hub`], [`Data::point_relative_velocity_hub`], …);
+//!    the mass matrix and hub momentum ([`Data::mass_matrix`],
+//!    [`Data::hub_momentum`]) after [`update_configuration`] or the
+//!    second-order kinematics only (the Hamiltonian path does not need them);
 //! 2. loads from them: [`add_point_load`] (inertial, hub or body components),
 //!    or generalized forces through [`Data::generalized_force_mut`];
 //! 3. generalized forces `Q = Jᵀ F` are formed by one backward sweep in stage 4
