@@ -3,8 +3,8 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::model::{Hub, Model};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
 
 /// Which kinematics stage last filled a [`Data`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -41,6 +41,10 @@ pub struct Data {
     /// Time of the current evaluation [s].
     pub(crate) t: f64,
     pub(crate) hub_rot: Matrix3<f64>,
+    /// The hub the constant rotations below were computed for, the yaw–tilt
+    /// rotation `R_z(yaw0) R_y(tilt)` (constant without yaw rate) and the root
+    /// frame in the hub frame.
+    pub(crate) hub_cache: Option<(Hub, Matrix3<f64>, Matrix3<f64>)>,
     pub(crate) root_rot: Matrix3<f64>,
     pub(crate) hub_twist: Motion,
     pub(crate) hub_acc: Motion,
@@ -64,6 +68,8 @@ pub struct Data {
     pub(crate) sum_b: Vec<Force>,
     /// External wrenches accumulated per body (about the origin, inertial) [N, N m].
     pub(crate) ext: Vec<Force>,
+    /// Whether a load was added since the last configuration (else `ext` is zero).
+    pub(crate) ext_loaded: bool,
     /// Extra generalized forces added by the caller [N m].
     pub(crate) gen_force: Vec<f64>,
     /// Mass matrix, row-major n×n [kg m²].
@@ -71,6 +77,22 @@ pub struct Data {
     /// Cholesky factor (lower, row-major).
     pub(crate) chol: Vec<f64>,
     pub(crate) chol_ok: Option<(usize, f64)>,
+    /// Whether `chol` is the factor of the current `mass` (the Hamiltonian
+    /// path skips the factorization; [`crate::second_order_rates`] then forms it on demand).
+    pub(crate) chol_valid: bool,
+    /// Whether `mass` holds `M(q)` of the current configuration (the
+    /// Hamiltonian path does not need it).
+    pub(crate) mass_valid: bool,
+    /// Articulated-body inertias (inertial frame, about the origin).
+    pub(crate) art: Vec<ArticulatedInertia>,
+    /// Articulated-body bias momenta `[n; f]` [kg m²/s, kg m/s].
+    pub(crate) art_bias: Vec<Force>,
+    /// `U_i = I^A_i S_i`.
+    pub(crate) aba_u: Vec<Force>,
+    /// `1 / (S_i · U_i)` [1/(kg m²)].
+    pub(crate) aba_inv_d: Vec<f64>,
+    /// `p_i − S_i · p^A_i` [kg m²/s].
+    pub(crate) aba_r: Vec<f64>,
     /// Hub-induced generalized momentum `b(q, t)` (p = M q̇ + b) [kg m²/s].
     pub(crate) b: Vec<f64>,
     pub(crate) rhs: Vec<f64>,
@@ -88,6 +110,7 @@ impl Data {
             stage: Stage::Empty,
             t: 0.0,
             hub_rot: Matrix3::identity(),
+            hub_cache: None,
             root_rot: Matrix3::identity(),
             hub_twist: Motion::zero(),
             hub_acc: Motion::zero(),
@@ -106,10 +129,18 @@ impl Data {
             sum_a: vec![Force::zero(); n],
             sum_b: vec![Force::zero(); n],
             ext: vec![Force::zero(); n],
+            ext_loaded: false,
             gen_force: vec![0.0; n],
             mass: vec![0.0; n * n],
             chol: vec![0.0; n * n],
             chol_ok: None,
+            chol_valid: false,
+            mass_valid: false,
+            art: vec![ArticulatedInertia::default(); n],
+            art_bias: vec![Force::zero(); n],
+            aba_u: vec![Force::zero(); n],
+            aba_inv_d: vec![0.0; n],
+            aba_r: vec![0.0; n],
             b: vec![0.0; n],
             rhs: vec![0.0; n],
             point_pos: vec![Vector3::zeros(); np],
@@ -140,18 +171,34 @@ impl Data {
         self.assert_stage(Stage::Velocity);
         &self.p
     }
-    /// Mass matrix `M(q)`, row-major n×n [kg m²].
+    /// Mass matrix `M(q)`, row-major n×n [kg m²], after
+    /// [`crate::update_configuration`] or the second-order kinematics. The
+    /// Hamiltonian kinematics ([`crate::kinematics_hamiltonian`]) solve for q̇
+    /// in O(n) without forming `M` (panics then: call `update_configuration`).
     pub fn mass_matrix(&self) -> &[f64] {
         self.assert_stage(Stage::Configuration);
+        assert!(
+            self.mass_valid,
+            "multibody Data: the Hamiltonian kinematics do not form the mass matrix; \
+             call update_configuration first"
+        );
         &self.mass
     }
     /// Hub-induced momentum `b(q, t) = ∂T/∂q̇ at q̇ = 0` [kg m²/s].
+    /// Formed with the mass matrix (see [`Data::mass_matrix`]).
     pub fn hub_momentum(&self) -> &[f64] {
         self.assert_stage(Stage::Configuration);
+        assert!(
+            self.mass_valid,
+            "multibody Data: the Hamiltonian kinematics do not form the hub momentum; \
+             call update_configuration first"
+        );
         &self.b
     }
     /// `Some((pivot, value))` when the mass matrix failed to factorize in the
     /// last evaluation (round-off on an extreme model); the derivative is then NaN.
+    /// In the Hamiltonian form the pivot is that of the articulated-body
+    /// solve (`S_i · I^A_i S_i`, body `i`); in the second-order form that of the Cholesky factor.
     pub fn mass_matrix_failure(&self) -> Option<(usize, f64)> {
         self.chol_ok
     }

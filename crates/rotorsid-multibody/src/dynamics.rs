@@ -6,7 +6,7 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::data::{Data, LoadFrame, Stage};
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
 
 fn assert_len(what: &str, got: usize, want: usize) {
     assert_eq!(
@@ -22,22 +22,52 @@ fn assert_len(what: &str, got: usize, want: usize) {
 /// algorithm) and its Cholesky factor, and the hub-induced momentum `b(q, t)`.
 /// Clears the external loads and extra generalized forces.
 pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
+    configuration_without_factor(model, data, t, q, true);
+    data.chol_ok = cholesky(&data.mass, &mut data.chol, model.n_dof());
+    data.chol_valid = true;
+}
+
+/// [`update_configuration`] without the Cholesky factor and, unless
+/// `with_mass`, without the mass matrix (the Hamiltonian path solves for q̇
+/// by the articulated-body recursion instead).
+fn configuration_without_factor(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    q: &[f64],
+    with_mass: bool,
+) {
     let n = model.n_dof();
     assert_len("q", q.len(), n);
     assert_len("Data (made for another model)", data.n, n);
     let hub = &model.hub;
     data.t = t;
-    data.hub_rot = hub.hub_rotation(t);
-    data.root_rot = data.hub_rot * hub.root_in_hub();
+    // The yaw–tilt rotation and the root frame in the hub are constant
+    // without yaw rate: computed once per hub.
+    let (yt, root_in_hub) = match &data.hub_cache {
+        Some((h, yt, rh)) if h == hub && hub.yaw_rate == 0.0 => (*yt, *rh),
+        _ => {
+            let c = (hub.yaw_tilt(t), hub.root_in_hub());
+            data.hub_cache = Some((*hub, c.0, c.1));
+            c
+        }
+    };
+    data.hub_rot = hub.hub_rotation_from(&yt, t);
+    data.root_rot = data.hub_rot * root_in_hub;
+    let (w, wdot) = hub.rates_from(&yt);
     data.hub_twist = Motion {
-        w: hub.angular_velocity(t),
+        w,
         v: Vector3::zeros(),
     };
     data.hub_acc = Motion {
-        w: hub.angular_acceleration(t),
+        w: wdot,
         v: Vector3::zeros(),
     };
     data.q.copy_from_slice(q);
+    if data.ext_loaded {
+        data.ext.iter_mut().for_each(|w| *w = Force::zero());
+        data.ext_loaded = false;
+    }
     for (i, body) in model.bodies.iter().enumerate() {
         let (r_par, p_par) = match body.parent {
             Some(j) => (data.rot[j], data.pos[j]),
@@ -50,16 +80,27 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
         } else {
             r_par * j.axis
         };
-        let p = p_par + r_par * j.position;
+        // Constant zero offsets (coincident hinges, point-mass dummies) skip
+        // their products: the same values.
+        let p = if model.zero_position[i] {
+            p_par
+        } else {
+            p_par + r_par * j.position
+        };
         let r = rotate_about(&r_par, kind, &j.axis, q[i]);
-        let c = p + r * body.com;
+        let c = if model.zero_com[i] {
+            p
+        } else {
+            p + r * body.com
+        };
         let ic = if model.diagonal_inertia[i] {
-            // Σ_k I_kk r_k r_kᵀ over the columns r_k of R
+            // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
             let d = &body.inertia;
             let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-            Matrix3::from_fn(|a, b| {
-                d[(0, 0)] * c0[a] * c0[b] + d[(1, 1)] * c1[a] * c1[b] + d[(2, 2)] * c2[a] * c2[b]
-            })
+            let (d0, d1, d2) = (c0 * d[(0, 0)], c1 * d[(1, 1)], c2 * d[(2, 2)]);
+            let e = |a: usize, b: usize| d0[a] * c0[b] + d1[a] * c1[b] + d2[a] * c2[b];
+            let (xx, xy, xz, yy, yz, zz) = (e(0, 0), e(0, 1), e(0, 2), e(1, 1), e(1, 2), e(2, 2));
+            Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
         } else {
             r * body.inertia * r.transpose()
         };
@@ -71,7 +112,6 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
         };
         data.com[i] = c;
         data.inertia[i] = Inertia::from_body(body.mass, &c, &ic);
-        data.ext[i] = Force::zero();
         data.gen_force[i] = 0.0;
     }
     for (k, pt) in model.points.iter().enumerate() {
@@ -80,33 +120,12 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
             None => data.root_rot * pt.position,
         };
     }
-    // Composite inertias (children have larger indices than parents).
-    data.composite.copy_from_slice(&data.inertia);
-    for i in (0..n).rev() {
-        if let Some(p) = model.bodies[i].parent {
-            let ci = data.composite[i];
-            data.composite[p] += ci;
-        }
+    data.mass_valid = false;
+    if with_mass {
+        mass_matrix_crba(model, data);
     }
-    // Mass matrix (CRBA) and hub momentum b_k = S_k · (I^c_k V_0).
-    for k in 0..n {
-        let f = data.composite[k].mul_motion(&data.axis[k]);
-        data.mass[k * n + k] = data.axis[k].dot(&f);
-        let mut j = model.bodies[k].parent;
-        while let Some(jj) = j {
-            let v = data.axis[jj].dot(&f);
-            data.mass[jj * n + k] = v;
-            data.mass[k * n + jj] = v;
-            j = model.bodies[jj].parent;
-        }
-        // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
-        let ck = &data.composite[k];
-        let w0 = &data.hub_twist.w;
-        let s = &data.axis[k];
-        data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
-    }
-    // Entries of bodies on different branches of a tree stay zero (never written).
-    data.chol_ok = cholesky(&data.mass, &mut data.chol, n);
+    data.chol_ok = None;
+    data.chol_valid = false;
     data.stage = Stage::Configuration;
 }
 
@@ -114,7 +133,7 @@ pub fn update_configuration(model: &Model, data: &mut Data, t: f64, q: &[f64]) {
 /// (`kind` 0, 1, 2: only two columns of `r_par` mix).
 #[inline]
 fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = hinge_sin_cos(angle);
     let (a, b) = match kind {
         0 => (1, 2),
         1 => (2, 0),
@@ -130,10 +149,36 @@ fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64)
     r
 }
 
+/// `(sin x, cos x)`: for the small hinge angles |x| ≤ 1/2 by their Taylor
+/// series (to x¹³ and x¹⁴: truncation below 5e-17, so within an ulp or two of
+/// `f64::sin_cos`, tested; a third of its cost), else by `f64::sin_cos`.
+#[inline]
+fn hinge_sin_cos(x: f64) -> (f64, f64) {
+    if !(x.abs() <= 0.5) {
+        return x.sin_cos();
+    }
+    let x2 = x * x;
+    let s = x + x
+        * x2
+        * (-1.0 / 6.0
+            + x2 * (1.0 / 120.0
+                + x2 * (-1.0 / 5040.0
+                    + x2 * (1.0 / 362_880.0
+                        + x2 * (-1.0 / 39_916_800.0 + x2 * (1.0 / 6_227_020_800.0))))));
+    let c = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0
+                    + x2 * (1.0 / 40_320.0
+                        + x2 * (-1.0 / 3_628_800.0
+                            + x2 * (1.0 / 479_001_600.0 + x2 * (-1.0 / 87_178_291_200.0)))))));
+    (s, c)
+}
+
 /// Rotation by `angle` about the unit `axis` (Rodrigues).
 #[inline]
 fn axis_rotation(axis: &Vector3<f64>, angle: f64) -> Matrix3<f64> {
-    let (s, c) = angle.sin_cos();
+    let (s, c) = hinge_sin_cos(angle);
     let (x, y, z) = (axis.x, axis.y, axis.z);
     let t = 1.0 - c;
     Matrix3::new(
@@ -186,13 +231,56 @@ fn cholesky_solve(l: &[f64], x: &mut [f64], n: usize) {
     }
 }
 
-/// Solve `M x = rhs` with the factor of the last configuration; NaN if it failed.
-fn solve_mass(data: &mut Data, x: &mut [f64]) {
+/// Solve `M x = rhs` with the factor of the last configuration (formed
+/// here if the configuration stage skipped it); NaN if it failed.
+fn solve_mass(model: &Model, data: &mut Data, x: &mut [f64]) {
+    if !data.mass_valid {
+        mass_matrix_crba(model, data);
+    }
+    if !data.chol_valid {
+        data.chol_ok = cholesky(&data.mass, &mut data.chol, data.n);
+        data.chol_valid = true;
+    }
     if data.chol_ok.is_some() {
         x.iter_mut().for_each(|v| *v = f64::NAN);
         return;
     }
     cholesky_solve(&data.chol, x, data.n);
+}
+
+/// Composite inertias `I^c_k`, the mass matrix `M_jk = S_j · I^c_k S_k`
+/// (j an ancestor of k or k itself; composite-rigid-body algorithm) and the
+/// hub momentum `b_k = S_k · (I^c_k V_0)`.
+fn mass_matrix_crba(model: &Model, data: &mut Data) {
+    let n = model.n_dof();
+    // Composite inertias (children have larger indices than parents).
+    data.composite.copy_from_slice(&data.inertia);
+    for i in (0..n).rev() {
+        if let Some(p) = model.bodies[i].parent {
+            let ci = data.composite[i];
+            data.composite[p] += ci;
+        }
+    }
+    for k in 0..n {
+        // I^c V_0 with V_0 = [ω_0; 0]: [io ω_0; −mc × ω_0]
+        let ck = &data.composite[k];
+        let w0 = &data.hub_twist.w;
+        let s = &data.axis[k];
+        data.b[k] = s.w.dot(&(ck.io * w0)) - s.v.dot(&ck.mc.cross(w0));
+    }
+    // Entries of bodies on different branches of a tree stay zero (never written).
+    for k in 0..n {
+        let f = data.composite[k].mul_motion(&data.axis[k]);
+        data.mass[k * n + k] = data.axis[k].dot(&f);
+        let mut j = model.bodies[k].parent;
+        while let Some(jj) = j {
+            let v = data.axis[jj].dot(&f);
+            data.mass[jj * n + k] = v;
+            data.mass[k * n + jj] = v;
+            j = model.bodies[jj].parent;
+        }
+    }
+    data.mass_valid = true;
 }
 
 /// Stage 1b: velocity-level kinematics from generalized velocities `qdot` [rad/s].
@@ -202,6 +290,9 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
     data.assert_stage(Stage::Configuration);
     data.qdot.copy_from_slice(qdot);
     velocities_from_qdot(model, data);
+    if !data.mass_valid {
+        mass_matrix_crba(model, data);
+    }
     // p = M q̇ + b
     for k in 0..n {
         let row = &data.mass[k * n..(k + 1) * n];
@@ -214,19 +305,77 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
 }
 
 /// Stage 1b (Hamiltonian): velocities from generalized momenta `p`
-/// [kg m²/s]: `q̇ = M⁻¹ (p − b)`.
+/// [kg m²/s]: `q̇ = M⁻¹ (p − b)`, solved in O(n) by the articulated-body
+/// recursion (no mass-matrix factor): with twists `V_i = V_λ(i) + S_i q̇_i`
+/// from the hub twist `V_0`, `p_k = S_k · Σ_subtree(k) I_i V_i`.
 pub fn update_velocities_from_momenta(model: &Model, data: &mut Data, p: &[f64]) {
     let n = model.n_dof();
     assert_len("p", p.len(), n);
     data.assert_stage(Stage::Configuration);
     data.p.copy_from_slice(p);
-    let mut qd = std::mem::take(&mut data.qdot);
-    for k in 0..n {
-        qd[k] = p[k] - data.b[k];
+    articulated_velocities(model, data);
+    momenta_and_point_velocities(model, data);
+}
+
+/// `q̇` from `p` by the articulated-body recursion (Featherstone's ABA with
+/// the momenta in place of the joint forces and the hub twist in place of the
+/// base acceleration; cf. Naudet, Lefeber et al. 2003). Backward sweep:
+/// `U_i = I^A_i S_i`, `D_i = S_i·U_i`, `r_i = p_i − S_i·p^A_i`,
+/// `I^A_λ += I^A_i − U_i U_iᵀ/D_i`, `p^A_λ += p^A_i + U_i r_i/D_i`; forward:
+/// `q̇_i = (r_i − U_i·V_λ(i))/D_i`. A pivot `D_i ≤ 0` gives NaN and is reported
+/// by [`Data::mass_matrix_failure`].
+fn articulated_velocities(model: &Model, data: &mut Data) {
+    let n = model.n_dof();
+    for i in 0..n {
+        data.art[i] = ArticulatedInertia::from_rigid(&data.inertia[i]);
+        data.art_bias[i] = Force::zero();
     }
-    solve_mass(data, &mut qd);
-    data.qdot = qd;
-    velocities_from_qdot(model, data);
+    let mut fail = None;
+    for i in (0..n).rev() {
+        let s = data.axis[i];
+        let (art_lo, art_hi) = data.art.split_at_mut(i);
+        let ia = &art_hi[0];
+        let u = ia.mul_motion(&s);
+        let d = s.dot(&u);
+        if !(d > 0.0) && fail.is_none() {
+            fail = Some((i, d));
+        }
+        let inv_d = 1.0 / d;
+        let pa = data.art_bias[i];
+        let r = data.p[i] - s.dot(&pa);
+        data.aba_u[i] = u;
+        data.aba_inv_d[i] = inv_d;
+        data.aba_r[i] = r;
+        if let Some(par) = model.bodies[i].parent {
+            art_lo[par].add_minus_rank1(ia, &u, inv_d);
+            let k = r * inv_d;
+            data.art_bias[par] += Force {
+                n: pa.n + u.n * k,
+                f: pa.f + u.f * k,
+            };
+        }
+    }
+    data.chol_ok = fail;
+    if fail.is_some() {
+        data.qdot.iter_mut().for_each(|v| *v = f64::NAN);
+        for i in 0..n {
+            let vp = match model.bodies[i].parent {
+                Some(j) => data.vel[j],
+                None => data.hub_twist,
+            };
+            data.vel[i] = vp.add_scaled(&data.axis[i], f64::NAN);
+        }
+        return;
+    }
+    for i in 0..n {
+        let vp = match model.bodies[i].parent {
+            Some(j) => data.vel[j],
+            None => data.hub_twist,
+        };
+        let qd = (data.aba_r[i] - vp.dot(&data.aba_u[i])) * data.aba_inv_d[i];
+        data.qdot[i] = qd;
+        data.vel[i] = vp.add_scaled(&data.axis[i], qd);
+    }
 }
 
 fn velocities_from_qdot(model: &Model, data: &mut Data) {
@@ -235,9 +384,15 @@ fn velocities_from_qdot(model: &Model, data: &mut Data) {
             Some(j) => data.vel[j],
             None => data.hub_twist,
         };
-        let v = vp.add_scaled(&data.axis[i], data.qdot[i]);
-        data.vel[i] = v;
-        data.mom[i] = data.inertia[i].mul_motion(&v);
+        data.vel[i] = vp.add_scaled(&data.axis[i], data.qdot[i]);
+    }
+    momenta_and_point_velocities(model, data);
+}
+
+/// Body momenta `I_i V_i` and point velocities from the twists.
+fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
+    for i in 0..model.n_dof() {
+        data.mom[i] = data.inertia[i].mul_motion(&data.vel[i]);
     }
     for (k, pt) in model.points.iter().enumerate() {
         let v = match pt.body {
@@ -249,11 +404,13 @@ fn velocities_from_qdot(model: &Model, data: &mut Data) {
     data.stage = Stage::Velocity;
 }
 
-/// Stage 1 of the Hamiltonian form: all kinematics at `(t, x)`, `x = [q, p]`.
+/// Stage 1 of the Hamiltonian form: all kinematics at `(t, x)`, `x = [q, p]`
+/// (q̇ by the O(n) articulated-body solve; the mass matrix, its factor and
+/// the hub momentum are not formed: [`update_configuration`] does).
 pub fn kinematics_hamiltonian(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
     let n = model.n_dof();
     assert_len("x = [q, p]", x.len(), 2 * n);
-    update_configuration(model, data, t, &x[..n]);
+    configuration_without_factor(model, data, t, &x[..n], false);
     update_velocities_from_momenta(model, data, &x[n..]);
 }
 
@@ -295,6 +452,7 @@ pub fn add_point_load(
     let f = r * force;
     let m = r * moment;
     data.ext[i] += Force::at_point(&data.point_pos[point], &f, &m);
+    data.ext_loaded = true;
 }
 
 /// Stage 2: add a wrench to body `i` (force [N] at the inertial point `x` [m],
@@ -308,6 +466,7 @@ pub fn add_body_load(
 ) {
     data.assert_stage(Stage::Configuration);
     data.ext[i] += Force::at_point(x, force, moment);
+    data.ext_loaded = true;
 }
 
 /// Generalized forces `Q = Σ Jᵀ F` [N m] of the loads accumulated so far
@@ -335,32 +494,45 @@ pub fn hamiltonian_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
     assert_len("dxdt", dxdt.len(), 2 * n);
     data.assert_stage(Stage::Velocity);
     let g = model.gravity;
+    let has_gravity = g != Vector3::zeros();
+    // Without gravity and external loads the wrench terms vanish identically.
+    let with_wrench = has_gravity || data.ext_loaded;
     for i in 0..n {
         data.sum_a[i] = data.mom[i];
-        let inn = &data.inertia[i];
-        data.sum_b[i] = Force {
-            n: inn.mc.cross(&g),
-            f: g * inn.m,
-        } + data.ext[i];
+        if with_wrench {
+            let inn = &data.inertia[i];
+            data.sum_b[i] = if has_gravity {
+                Force {
+                    n: inn.mc.cross(&g),
+                    f: g * inn.m,
+                } + data.ext[i]
+            } else {
+                data.ext[i]
+            };
+        }
     }
     let (qd, pd) = dxdt.split_at_mut(n);
     for i in (0..n).rev() {
         let body = &model.bodies[i];
         let vp = match body.parent {
             Some(p) => {
-                let (a, b) = (data.sum_a[i], data.sum_b[i]);
+                let a = data.sum_a[i];
                 data.sum_a[p] += a;
-                data.sum_b[p] += b;
+                if with_wrench {
+                    let b = data.sum_b[i];
+                    data.sum_b[p] += b;
+                }
                 data.vel[p]
             }
             None => data.hub_twist,
         };
         let s = &data.axis[i];
         let j = &body.joint;
-        let dtdq = vp.cross_motion(s).dot(&data.sum_a[i]);
-        pd[i] = dtdq + s.dot(&data.sum_b[i])
-            - j.stiffness * (data.q[i] - j.neutral)
-            - j.damping * data.qdot[i]
+        let mut rate = vp.cross_motion(s).dot(&data.sum_a[i]);
+        if with_wrench {
+            rate += s.dot(&data.sum_b[i]);
+        }
+        pd[i] = rate - j.stiffness * (data.q[i] - j.neutral) - j.damping * data.qdot[i]
             + data.gen_force[i];
         qd[i] = data.qdot[i];
     }
@@ -418,7 +590,7 @@ pub fn second_order_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
             - data.rhs[i];
         qd[i] = data.qdot[i];
     }
-    solve_mass(data, qdd);
+    solve_mass(model, data, qdd);
 }
 
 /// The Hamiltonian state derivative at `(t, x = [q, p])` without external loads.
@@ -581,4 +753,31 @@ pub fn potential_energy(model: &Model, data: &Data) -> f64 {
 pub fn jacobi_integral(model: &Model, data: &Data) -> f64 {
     let pq: f64 = data.p.iter().zip(data.qdot()).map(|(p, v)| p * v).sum();
     pq - kinetic_energy(data) + potential_energy(model, data)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::hinge_sin_cos;
+
+    /// The series agree with the library `sin_cos` to 2.3e-16 absolute
+    /// (|sin|, |cos| ≤ 1 there: about one ulp of each, round-off of the
+    /// Horner sums; truncation < 5e-17) over the whole series range, and
+    /// the library is used outside it.
+    #[test]
+    fn hinge_sin_cos_matches_the_library() {
+        let mut worst: f64 = 0.0;
+        for k in 0..=200_000 {
+            let x = -0.5 + k as f64 * 5e-6;
+            let (s, c) = hinge_sin_cos(x);
+            let (s0, c0) = x.sin_cos();
+            worst = worst.max((s - s0).abs()).max((c - c0).abs());
+        }
+        assert!(worst <= 2.3e-16, "worst {worst:e}");
+        for x in [0.500_000_1, -0.7, 3.0, 1e3] {
+            assert_eq!(hinge_sin_cos(x), x.sin_cos());
+        }
+        assert!(hinge_sin_cos(f64::NAN).0.is_nan());
+        assert_eq!(hinge_sin_cos(0.0), (0.0, 1.0));
+        eprintln!("hinge_sin_cos vs sin_cos: worst {worst:e}");
+    }
 }

@@ -223,9 +223,31 @@ impl Hub {
 
     /// Orientation of the rotating hub frame in the inertial frame at time `t` [s].
     pub fn hub_rotation(&self, t: f64) -> Matrix3<f64> {
+        self.hub_rotation_from(&self.yaw_tilt(t), t)
+    }
+
+    /// The yaw–tilt part `R_z(ψ_yaw(t)) R_y(tilt)` of [`Hub::hub_rotation`].
+    pub(crate) fn yaw_tilt(&self, t: f64) -> Matrix3<f64> {
         let yaw = self.yaw0 + self.yaw_rate * t;
+        rot_z(yaw) * rot_y(self.tilt)
+    }
+
+    /// [`Hub::hub_rotation`] from its yaw–tilt part `yt`.
+    #[inline]
+    pub(crate) fn hub_rotation_from(&self, yt: &Matrix3<f64>, t: f64) -> Matrix3<f64> {
         let psi = self.azimuth0 + self.speed * t;
-        rot_z(yaw) * rot_y(self.tilt) * rot_x(psi)
+        yt * rot_x(psi)
+    }
+
+    /// Angular velocity and acceleration (as [`Hub::angular_velocity`] and
+    /// [`Hub::angular_acceleration`]) from the yaw–tilt part `yt`.
+    #[inline]
+    pub(crate) fn rates_from(&self, yt: &Matrix3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+        let shaft = yt * Vector3::x();
+        (
+            Vector3::z() * self.yaw_rate + shaft * self.speed,
+            Vector3::z().cross(&shaft) * (self.yaw_rate * self.speed),
+        )
     }
 
     /// Constant orientation of the chain's root frame in the hub frame (cone, then pitch).
@@ -384,6 +406,10 @@ pub struct Model {
     pub(crate) axis_kind: Vec<u8>,
     /// Per body: whether the inertia tensor is diagonal in the body frame.
     pub(crate) diagonal_inertia: Vec<bool>,
+    /// Per body: whether the hinge sits at the parent frame's origin.
+    pub(crate) zero_position: Vec<bool>,
+    /// Per body: whether the centre of mass is at the body frame's origin.
+    pub(crate) zero_com: Vec<bool>,
 }
 
 impl Model {
@@ -616,6 +642,11 @@ impl ModelBuilder {
                 i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0
             })
             .collect();
+        let zero_position = bodies
+            .iter()
+            .map(|b| b.joint.position == Vector3::zeros())
+            .collect();
+        let zero_com = bodies.iter().map(|b| b.com == Vector3::zeros()).collect();
         Ok(Model {
             bodies,
             points,
@@ -623,6 +654,8 @@ impl ModelBuilder {
             gravity: self.gravity,
             axis_kind,
             diagonal_inertia,
+            zero_position,
+            zero_com,
         })
     }
 }
