@@ -165,13 +165,11 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
         .collect();
     let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
 
-    let states: Vec<String> = STATE_NAMES.iter().map(|s| s.to_string()).collect();
     let mut doc = crate::cmd_identify_periodic::document(
         &id.floquet,
-        &states,
+        &id.model,
         &id.vaf_percent,
         TAU / args.samples_per_rev as f64,
-        id.model.max_condition_number(),
     );
     if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
         for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {

@@ -15,7 +15,7 @@ use anyhow::{Context, bail};
 use rotorsid_capture::{CsvParams, Record, read_csv, write_atomic};
 use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
 use rotorsid_ident::{
-    LsqParams, PeriodSource, PeriodicParams, identify_periodic, prepare_periodic,
+    LsqParams, PeriodSource, PeriodicModel, PeriodicParams, identify_periodic, prepare_periodic,
     reconstruction_vaf,
 };
 use serde_json::{Value, json};
@@ -205,7 +205,7 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
             keep_periodic_shapes: false,
         },
     )?;
-    let doc = document(&fl, &states, &vaf, dt, model.max_condition_number());
+    let doc = document(&fl, &model, &vaf, dt);
     let table = table(&fl, &states, &vaf, &inputs.files);
     Ok((doc, table))
 }
@@ -231,13 +231,13 @@ fn pair(c: rotorsid_floquet::faer::c64) -> Value {
 }
 
 /// The `"kind": "periodic"` JSON document.
-pub(crate) fn document(
-    fl: &FloquetAnalysis,
-    states: &[String],
-    vaf: &[f64],
-    dt: f64,
-    max_condition: f64,
-) -> Value {
+///
+/// Besides the Floquet results it carries the time-invariant fields that make
+/// sense per azimuth step: for each `A_k` the condition number and smallest
+/// singular value of its data `X̄_k`, the number of columns used and the
+/// solve route, and their worst case (`max_condition_number`).
+pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64], dt: f64) -> Value {
+    let states = &model.states;
     let modes: Vec<Value> = fl
         .modes
         .iter()
@@ -268,7 +268,13 @@ pub(crate) fn document(
         "dt": dt,
         "rotor_frequency_hz": 1.0 / fl.period,
         "states": states,
-        "max_condition_number": max_condition,
+        "max_condition_number": model.max_condition_number(),
+        "azimuth_steps": {
+            "condition_numbers": model.condition_numbers,
+            "min_singular_values": model.min_singular_values,
+            "columns": model.columns,
+            "routes": model.routes.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>(),
+        },
         "floquet": {
             "multipliers": fl.multipliers.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
             "spectral_radius": fl.spectral_radius,
@@ -335,7 +341,7 @@ mod tests {
     use super::*;
     use rotorsid_capture::{Channel, write_csv};
     use rotorsid_floquet::{PeriodicLinearSystem, discretize_periodic, monodromy_discrete};
-    use rotorsid_ident::{PeriodicModel, SolveRoute, simulate_periodic};
+    use rotorsid_ident::{SolveRoute, simulate_periodic};
     use std::path::Path;
 
     /// Damped Mathieu, T = 1 s (Ω = 2π rad/s): q̈ + c q̇ + (δ + ε cos Ωt) q = 0.
@@ -438,6 +444,36 @@ mod tests {
         assert!((f - 1.7f64.sqrt()).abs() < 0.01, "{f}");
         assert_eq!(mode["harmonic_participation"].as_array().unwrap().len(), 5);
         assert!(doc["vaf_percent"]["q"].as_f64().unwrap() > 99.99);
+        // Per-azimuth diagnostics: one entry per A_k, each a usable solve
+        // (κ ≥ 1 by definition, below the --max-condition limit 1e10 of `inputs`),
+        // and the worst case is their maximum.
+        let kappa: Vec<f64> = doc["azimuth_steps"]["condition_numbers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(kappa.len(), 50);
+        assert!(kappa.iter().all(|&c| (1.0..1e10).contains(&c)), "{kappa:?}");
+        let worst = kappa.iter().fold(0.0f64, |m, &c| m.max(c));
+        assert_eq!(doc["max_condition_number"].as_f64().unwrap(), worst);
+        let sigma_min = doc["azimuth_steps"]["min_singular_values"]
+            .as_array()
+            .unwrap();
+        assert_eq!(sigma_min.len(), 50);
+        assert!(sigma_min.iter().all(|v| v.as_f64().unwrap() > 0.0));
+        // Two records of 4 periods, the first starting at step 0 and the
+        // second at step 7: every step k has 8 pairs, except those the
+        // shifted record's partial periods miss or add (7 or 9), summing
+        // to all 2 · 4 · 50 = 400 pairs.
+        let columns: Vec<u64> = doc["azimuth_steps"]["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(columns.iter().sum::<u64>(), 400, "{columns:?}");
+        assert!(columns.iter().all(|&c| (7..=9).contains(&c)), "{columns:?}");
     }
 
     #[test]
