@@ -53,15 +53,15 @@ pub fn sidecar_path(csv_path: &Path) -> PathBuf {
 /// Read a record from a CSV file, and its metadata from the JSON sidecar
 /// beside it when that exists.
 pub fn read_csv(path: &Path, params: &CsvParams) -> Result<Record, Error> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+    let bytes = std::fs::read(path).map_err(|error| Error::Io {
         file: path.to_path_buf(),
-        source,
+        error,
     })?;
     let side = sidecar_path(path);
     let sidecar = if side != path && side.is_file() {
-        let text = std::fs::read(&side).map_err(|source| Error::Io {
+        let text = std::fs::read(&side).map_err(|error| Error::Io {
             file: side.clone(),
-            source,
+            error,
         })?;
         let sc: Sidecar = serde_json::from_slice(&text).map_err(|e| Error::Metadata {
             file: side.clone(),
@@ -117,6 +117,14 @@ fn parse_csv_with(
     params: &CsvParams,
     fallback_dt: Option<f64>,
 ) -> Result<Record, Error> {
+    if !(params.time_tolerance.is_finite() && params.time_tolerance >= 0.0) {
+        return Err(Error::InvalidParams {
+            reason: format!(
+                "time_tolerance = {} must be finite and >= 0",
+                params.time_tolerance
+            ),
+        });
+    }
     let file_buf = file.map(Path::to_path_buf);
     let at = |line: usize, column: usize| Location {
         file: file_buf.clone(),
@@ -317,9 +325,9 @@ pub fn to_csv_string(record: &Record) -> String {
 /// directory, flushed to disk, then renamed over `path`. On failure no
 /// partial file is left.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let io = |source| Error::Io {
+    let io = |error| Error::Io {
         file: path.to_path_buf(),
-        source,
+        error,
     };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),

@@ -42,12 +42,21 @@ fn file_str(file: &Option<PathBuf>) -> String {
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// Reading or writing a file failed.
-    #[error("{}: {source}", .file.display())]
+    ///
+    /// The message already contains the operating-system error, so it is
+    /// not also chained as a `source` (an `anyhow` chain would repeat it).
+    #[error("{}: {error}", .file.display())]
     Io {
         /// The file.
         file: PathBuf,
         /// The operating-system error.
-        source: std::io::Error,
+        error: std::io::Error,
+    },
+    /// Reading parameters that cannot be used (e.g. a negative time tolerance).
+    #[error("invalid parameters: {reason}")]
+    InvalidParams {
+        /// Why.
+        reason: String,
     },
     /// The file has no header line at all.
     #[error("{}:1: empty file (expected a header `time,<name> [unit],...`)", file_str(.file))]

@@ -391,3 +391,25 @@ proptest! {
         prop_assert!((back.dt() - dt).abs() <= 1e-9 * dt);
     }
 }
+
+#[test]
+fn unusable_time_tolerance_and_missing_file_are_clear_errors() {
+    for tol in [-1.0, f64::NAN, f64::INFINITY] {
+        let e = parse_csv(
+            b"time,a\n0,1\n0.1,2\n",
+            None,
+            &CsvParams {
+                time_tolerance: tol,
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(e, Error::InvalidParams { .. }), "{tol}: {e}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let e = read_csv(&dir.path().join("none.csv"), &CsvParams::default()).unwrap_err();
+    assert!(matches!(e, Error::Io { .. }), "{e}");
+    assert!(e.to_string().contains("none.csv: "), "{e}");
+    // The operating-system error is in the message and not chained again as
+    // a source (an `anyhow` `{:#}` chain would print it twice).
+    assert!(std::error::Error::source(&e).is_none());
+}

@@ -174,6 +174,14 @@ pub fn least_squares_segments(
             "rank {k} must be between 1 and {n}"
         )));
     }
+    // A condition number is ≥ 1 by definition: a smaller (or NaN) limit
+    // would reject every data set with a misleading near-singularity error.
+    if !(params.max_condition >= 1.0) {
+        return Err(Error::Invalid(format!(
+            "max_condition {} must be >= 1 (a condition number is never below 1)",
+            params.max_condition
+        )));
+    }
     if n_samples < n {
         return Err(Error::TooFewSamples {
             samples: n_samples,

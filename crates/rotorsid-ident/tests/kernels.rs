@@ -616,3 +616,19 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn a_condition_limit_below_one_is_an_invalid_request() {
+    // Well-conditioned data (a rotation): any limit >= 1 that is above κ works;
+    // a limit below 1 or NaN can never be met and is refused as a request.
+    let x = Mat::<f64>::from_fn(2, 20, |i, k| ((k as f64) * 0.3 + i as f64 * 1.1).sin());
+    let y = Mat::<f64>::from_fn(2, 20, |i, k| x[(1 - i, k)]);
+    assert!(least_squares(x.as_ref(), y.as_ref(), &LsqParams::qr(1e8)).is_ok());
+    for limit in [0.5, 0.0, -1.0, f64::NAN] {
+        let err = least_squares(x.as_ref(), y.as_ref(), &LsqParams::qr(limit)).unwrap_err();
+        assert!(
+            matches!(err, Error::Invalid(_)) && err.to_string().contains("max_condition"),
+            "{limit}: {err}"
+        );
+    }
+}
