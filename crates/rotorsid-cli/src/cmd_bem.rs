@@ -132,7 +132,7 @@ struct SectionEntry {
 fn load_rotor_file(path: &Path) -> anyhow::Result<Model> {
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("{}: cannot read", path.display()))?;
-    let f: RotorFile = toml::from_str(&text).with_context(|| format!("{}", path.display()))?;
+    let f: RotorFile = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
     let interpolation = match f.interpolation.as_str() {
         "linear" => Interpolation::Linear,
         "smooth" => Interpolation::Smooth,
@@ -181,24 +181,19 @@ fn load_rotor_file(path: &Path) -> anyhow::Result<Model> {
     b.build().with_context(|| format!("{}", path.display()))
 }
 
-fn write_atomically(path: &Path, text: &str) -> anyhow::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .context("--json needs a file name")?
-        .to_string_lossy();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    {
-        let mut f = std::fs::File::create(&tmp)
-            .with_context(|| format!("{}: cannot create", tmp.display()))?;
-        f.write_all(text.as_bytes())?;
-        f.sync_all()?;
+/// A TOML error as one line, `file:line:column: message` (the toml crate's
+/// own display is a multi-line snippet).
+fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> anyhow::Error {
+    let message = e.message().trim();
+    match e.span() {
+        Some(span) => {
+            let before = &text.as_bytes()[..span.start.min(text.len())];
+            let line = 1 + before.iter().filter(|&&b| b == b'\n').count();
+            let column = 1 + before.iter().rev().take_while(|&&b| b != b'\n').count();
+            anyhow::anyhow!("{}:{line}:{column}: {message}", path.display())
+        }
+        None => anyhow::anyhow!("{}: {message}", path.display()),
     }
-    std::fs::rename(&tmp, path).with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
 }
 
 /// Run `rotorsid bem`.
@@ -306,7 +301,8 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
         r => r?,
     }
     if let Some(path) = &args.json {
-        write_atomically(path, &serde_json::to_string_pretty(&out)?)?;
+        let text = serde_json::to_string_pretty(&out)? + "\n";
+        rotorsid_capture::write_atomic(path, text.as_bytes())?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
@@ -373,5 +369,20 @@ mod tests {
         })
         .unwrap_err();
         assert!(format!("{e:#}").contains("r.toml"), "{e:#}");
+        // a TOML syntax error is one line naming file, line and column
+        std::fs::write(&rotor, "n_blades = 3\nhub_radius_m 1.0\n").unwrap();
+        let e = run(BemArgs {
+            blade: rotor.display().to_string(),
+            wind: 8.0,
+            rpm: 60.0,
+            pitch: 0.0,
+            induction: Induction::Annular,
+            no_losses: false,
+            json: None,
+        })
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(!msg.contains('\n'), "{msg}");
+        assert!(msg.contains("r.toml:2:14: "), "{msg}");
     }
 }
