@@ -375,13 +375,13 @@ pub fn to_table(outcome: &Outcome) -> String {
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "{:<12}  {:>10}  {:>10}",
-        "channel", "VAF [%]", "NRMSE [%]"
+        "{:<12}  {:>10}  {:>14}",
+        "channel", "VAF [%]", "NRMSE fit [%]"
     );
     for (i, name) in m.states.iter().enumerate() {
         let _ = writeln!(
             s,
-            "{:<12}  {:>10.4}  {:>10.4}",
+            "{:<12}  {:>10.4}  {:>14.4}",
             name, m.fit.vaf_percent[i], m.fit.nrmse_fit_percent[i]
         );
     }
