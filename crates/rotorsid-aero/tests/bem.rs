@@ -6,9 +6,27 @@ use std::f64::consts::PI;
 use rotorsid_aero::momentum::thrust_coefficient;
 use rotorsid_aero::{
     AxialInduction, BladeInput, Data, Error, InductionModel, Interpolation, LoadFrame, LoadParams,
-    Model, OperatingPoint, Polar, RotorBuilder, RotorSpec, SectionAirfoil, SectionSpec,
-    SolveParams, bem_solve, blade_frame, blade_loads, builtin,
+    Model, OperatingPoint, Polar, RotorBuilder, RotorSpec, RotorSummary, SectionAirfoil,
+    SectionSpec, SolveParams, bem_solve, blade_frame, blade_loads, builtin,
 };
+
+/// The steady solve with tight tolerances, Prandtl tip and hub losses both on
+/// or both off; these rotors always converge (an error fails the test).
+fn solve(
+    model: &Model,
+    data: &mut Data,
+    op: &OperatingPoint,
+    induction: InductionModel,
+    losses: bool,
+) -> RotorSummary {
+    bem_solve(
+        model,
+        data,
+        op,
+        &SolveParams::tight(induction, losses, losses),
+    )
+    .unwrap()
+}
 
 /// A thin airfoil without drag: cl = π sin 2α (2πα for small α), cd = cm = 0, on a 1° grid.
 fn inviscid_polar() -> Polar {
@@ -88,13 +106,7 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         let model = ideal_rotor(tsr, n);
         let mut data = Data::new(&model);
         let op = op_tsr(&model, 10.0, tsr, 0.0);
-        let s = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Annular, false, false),
-        )
-        .unwrap();
+        let s = solve(&model, &mut data, &op, InductionModel::Annular, false);
         for (i, st) in data.sections.iter().enumerate() {
             // the design is an exact BEM solution: a = 1/3 to the φ tolerance
             assert!(
@@ -119,13 +131,7 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         last_gap = gap;
         // uniform induction on the same rotor: the rotor balance gives the same a,
         // short only by the hub hole (r_hub/R)² = 4e-4 in C_T
-        let su = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Uniform, false, false),
-        )
-        .unwrap();
+        let su = solve(&model, &mut data, &op, InductionModel::Uniform, false);
         assert!(
             (su.axial_induction - 1.0 / 3.0).abs() < 1e-3,
             "uniform a = {}",
@@ -182,13 +188,7 @@ fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade
         (18.0, 4.2, 14.0),
     ] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Annular, true, true),
-        )
-        .unwrap();
+        let s = solve(&model, &mut data, &op, InductionModel::Annular, true);
         assert_eq!(s.sections_without_root, 0);
         let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
         let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
@@ -240,13 +240,7 @@ fn every_uniform_solution_satisfies_the_rotor_momentum_balance() {
     let mut data = Data::new(&model);
     for (wind, tsr, pitch) in [(8.0, 7.55, 0.0), (11.4, 7.0, 0.0), (18.0, 4.2, 14.0)] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Uniform, false, false),
-        )
-        .unwrap();
+        let s = solve(&model, &mut data, &op, InductionModel::Uniform, false);
         assert!(
             (s.ct - thrust_coefficient(s.axial_induction, 1.0)).abs() < 1e-8,
             "C_T {} vs 4a(1-a) at a = {}",
@@ -352,20 +346,8 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         // same momentum theory both ways (no losses): the means differ only
         // because mean(4a(1 − a)) ≠ 4ā(1 − ā) (≈ var(a)/(1 − 2ā) in a) and a′
         // enters differently; measured ≤ 1.2 %. Tolerance 3 % of a.
-        let u = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Uniform, false, false),
-        )
-        .unwrap();
-        let an = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Annular, false, false),
-        )
-        .unwrap();
+        let u = solve(&model, &mut data, &op, InductionModel::Uniform, false);
+        let an = solve(&model, &mut data, &op, InductionModel::Annular, false);
         assert!(
             (u.axial_induction - an.axial_induction).abs() < 0.03 * an.axial_induction,
             "λ {tsr}: uniform {} vs annular mean {}",
@@ -374,13 +356,7 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         );
         // with Prandtl losses the annular a (at the blade) rises outboard; the
         // annulus mean of a·F matches the uniform a (measured 0.3 % at λ = 7.55; tolerance 3 %)
-        let an = bem_solve(
-            &model,
-            &mut data,
-            &op,
-            &SolveParams::tight(InductionModel::Annular, true, true),
-        )
-        .unwrap();
+        let an = solve(&model, &mut data, &op, InductionModel::Annular, true);
         let (mut num, mut den) = (0.0, 0.0);
         for (sec, st) in model.sections().iter().zip(&data.sections) {
             num += st.a * st.loss_factor * sec.radius * sec.span_weight;
@@ -528,13 +504,7 @@ fn section_motion_downwind_is_damped_in_attached_flow() {
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(8.0, 7.55 * 8.0 / 63.0, 0.0);
-    bem_solve(
-        &model,
-        &mut data,
-        &op,
-        &SolveParams::tight(InductionModel::Annular, true, true),
-    )
-    .unwrap();
+    solve(&model, &mut data, &op, InductionModel::Annular, true);
     let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
     let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
     let params = LoadParams {
@@ -581,8 +551,7 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
             InductionModel::Frozen,
         ] {
             let op = OperatingPoint::axial(wind, omega, 0.0);
-            let s =
-                bem_solve(&model, &mut data, &op, &SolveParams::tight(ind, true, true)).unwrap();
+            let s = solve(&model, &mut data, &op, ind, true);
             for x in [s.thrust, s.torque, s.power, s.cp, s.ct, s.axial_induction] {
                 assert!(x.is_finite(), "{wind} m/s, {omega} rad/s, {ind:?}: {s:?}");
             }
@@ -718,13 +687,7 @@ fn nm80_built_in_rotor_is_near_the_estimated_schedule() {
     assert_eq!(model.n_sections(), 23);
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(10.0, 17.24 * PI / 30.0, 0.1f64.to_radians());
-    let s = bem_solve(
-        &model,
-        &mut data,
-        &op,
-        &SolveParams::tight(InductionModel::Annular, true, true),
-    )
-    .unwrap();
+    let s = solve(&model, &mut data, &op, InductionModel::Annular, true);
     assert!(
         (s.power / 1.55e6 - 1.0).abs() < 0.2,
         "P = {} MW",
