@@ -29,6 +29,15 @@
 //! * [`identify`] (the time-invariant pipeline over
 //!   [`rotorsid_capture::Experiments`]), [`identify_outputs`] (`y = C x`),
 //!   [`bootstrap`] (standard deviations of f and ζ).
+//! * [`identify_periodic`] (periodic data, reference study eqs. 3–5): one
+//!   `A_k` per azimuth step `k = 0..N−1` from the columns
+//!   `X̄_k = [x(k), x(k+N), …]`, `Ȳ_k = [x(k+1), x(k+1+N), …]` of every
+//!   period of every record, each solved by the same kernel on strided views;
+//!   [`prepare_periodic`] / [`period_from_azimuth`] (N and each record's
+//!   starting step from an azimuth channel), [`simulate_periodic`] and
+//!   [`reconstruction_vaf`]. Too little data is a [`PeriodicError`] saying how
+//!   many periods or records are needed. `rotorsid-floquet` analyses the
+//!   resulting [`PeriodicModel`].
 //!
 //! Matrices in the API are faer `Mat<f64>` / `MatRef<'_, f64>` (complex:
 //! `Mat<C64>`); data matrices hold one sample per **column**, so a
