@@ -309,7 +309,7 @@ pub enum BootstrapUnit {
 /// Knobs of the bootstrap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BootstrapParams {
-    /// Number of resamples.
+    /// Number of resamples (at least 2).
     pub n_resamples: usize,
     /// What is resampled.
     pub unit: BootstrapUnit,
@@ -395,6 +395,12 @@ pub fn bootstrap(
     params: &IdentParams,
     boot: &BootstrapParams,
 ) -> Result<Bootstrap, Error> {
+    if boot.n_resamples < 2 {
+        return Err(Error::Invalid(format!(
+            "bootstrap with {} resample(s): a standard deviation needs at least 2",
+            boot.n_resamples
+        )));
+    }
     let states: Vec<&str> = model.states.iter().map(String::as_str).collect();
     let modal_params = modal_params(&model.states, params)?;
     let data = experiments

@@ -151,4 +151,18 @@ fn bootstrap_is_deterministic_for_a_seed() {
     assert_eq!(a, b);
     let c = bootstrap(&ex, &model, &params, &BootstrapParams { seed: 10, ..boot }).unwrap();
     assert_ne!(a, c);
+    // One resample gives no standard deviation: refused, not a silent `None`.
+    for n_resamples in [0, 1] {
+        let err = bootstrap(
+            &ex,
+            &model,
+            &params,
+            &BootstrapParams {
+                n_resamples,
+                ..boot
+            },
+        )
+        .unwrap_err();
+        assert!(matches!(err, rotorsid_ident::Error::Invalid(_)), "{err}");
+    }
 }
