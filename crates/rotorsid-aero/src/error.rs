@@ -9,12 +9,15 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be read.
-    #[error("{path}: cannot read: {source}")]
+    ///
+    /// The operating-system error is part of the message, so it is not also
+    /// chained as a `source` (an `anyhow` chain would repeat it).
+    #[error("{path}: cannot read: {error}")]
     Io {
         /// The file.
         path: PathBuf,
         /// The operating-system error.
-        source: std::io::Error,
+        error: std::io::Error,
     },
     /// A value could not be parsed as a number (or an integer where one is needed).
     #[error("{source_name}:{line}: field `{field}`: cannot parse {text:?} as a number")]

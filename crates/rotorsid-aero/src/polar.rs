@@ -208,9 +208,9 @@ impl Polar {
 
     /// Read a polar file: `.dat` is read as AeroDyn v15, anything else as CSV.
     pub fn read_file(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| Error::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         })?;
         let label = path.display().to_string();
         let is_dat = path

@@ -109,6 +109,10 @@ pub fn run_from(args: &crate::cmd_identify::IdentifyArgs) -> anyhow::Result<()> 
 /// Relative tolerance on a whole number of samples per revolution.
 const INTEGER_TOLERANCE: f64 = 1e-6;
 
+/// A multiplier modulus within this of 1 is marginal (neither decaying nor
+/// growing at the precision of an identified monodromy).
+const MARGINAL_TOLERANCE: f64 = 1e-6;
+
 /// Run the periodic identification and print the Floquet table.
 pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
     let (doc, table) = analyse(inputs, opts)?;
@@ -201,7 +205,7 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
         dt,
         &FloquetParams {
             n_harmonics: opts.harmonics,
-            marginal_tolerance: 1e-6,
+            marginal_tolerance: MARGINAL_TOLERANCE,
             keep_periodic_shapes: false,
         },
     )?;
@@ -287,6 +291,17 @@ pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64],
     })
 }
 
+/// The per-mode column of the Floquet table, with the verdict's tolerance.
+fn mode_stability(modulus: f64) -> &'static str {
+    if (modulus - 1.0).abs() <= MARGINAL_TOLERANCE {
+        "marginal"
+    } else if modulus < 1.0 {
+        "yes"
+    } else {
+        "no"
+    }
+}
+
 /// The printed Floquet table.
 fn table(fl: &FloquetAnalysis, states: &[String], vaf: &[f64], files: &[PathBuf]) -> String {
     use std::fmt::Write;
@@ -302,24 +317,20 @@ fn table(fl: &FloquetAnalysis, states: &[String], vaf: &[f64], files: &[PathBuf]
     );
     let _ = writeln!(
         out,
-        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8} {:>7}",
+        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8} {:>8}",
         "mode", "|mu|", "f [Hz]", "zeta [%]", "h*", "share", "stable"
     );
     for (i, m) in fl.modes.iter().enumerate() {
         let _ = writeln!(
             out,
-            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4} {:>7}",
+            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4} {:>8}",
             i + 1,
             m.multiplier.norm(),
             m.frequency_hz,
             100.0 * m.damping_ratio,
             m.dominant_harmonic,
             m.dominant_participation,
-            if m.multiplier.norm() < 1.0 {
-                "yes"
-            } else {
-                "no"
-            }
+            mode_stability(m.multiplier.norm())
         );
     }
     let _ = writeln!(
@@ -474,6 +485,16 @@ mod tests {
             .collect();
         assert_eq!(columns.iter().sum::<u64>(), 400, "{columns:?}");
         assert!(columns.iter().all(|&c| (7..=9).contains(&c)), "{columns:?}");
+    }
+
+    #[test]
+    fn a_mode_on_the_unit_circle_is_marginal_in_the_table() {
+        // The tolerance is the verdict's: |μ| − 1 within 1e-6 is marginal.
+        assert_eq!(mode_stability(1.0), "marginal");
+        assert_eq!(mode_stability(1.0 - 1e-9), "marginal");
+        assert_eq!(mode_stability(1.0 + 1e-9), "marginal");
+        assert_eq!(mode_stability(0.99), "yes");
+        assert_eq!(mode_stability(1.01), "no");
     }
 
     #[test]

@@ -147,12 +147,15 @@ pub enum PeriodicError {
         advice: String,
     },
     /// The least-squares solve of some `A_k` failed (near-singular data, naming the states).
-    #[error("azimuth step {azimuth_step}: {source}; add records with different initial conditions")]
+    ///
+    /// The kernel's message is part of this one, so it is not also chained
+    /// as a `source` (an `anyhow` chain would repeat it).
+    #[error("azimuth step {azimuth_step}: {error}; add records with different initial conditions")]
     LeastSquares {
         /// The azimuth step.
         azimuth_step: usize,
         /// The kernel's error.
-        source: crate::Error,
+        error: crate::Error,
     },
     /// The azimuth channel does not give a usable period.
     #[error("azimuth channel: {0}")]
@@ -434,7 +437,7 @@ pub fn identify_periodic(
         } = least_squares_segments(&segments, &params.lsq).map_err(|e| {
             PeriodicError::LeastSquares {
                 azimuth_step: k,
-                source: e.with_state_names(states),
+                error: e.with_state_names(states),
             }
         })?;
         a.push(matrix);
