@@ -81,19 +81,30 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 #[derive(Serialize)]
-struct JsonMode {
+struct JsonMode<'a> {
     frequency_hz: f64,
     damping_ratio: f64,
+    /// Continuous-time eigenvalue [re, im] [1/s].
     eigenvalue: [f64; 2],
+    /// Damped frequency ω_d/2π [Hz].
+    damped_frequency_hz: f64,
+    /// Discrete-time eigenvalue exp(λ dt) [re, im] (of the identified A_d).
+    discrete_eigenvalue: [f64; 2],
     label: String,
+    /// Participation fraction of each group (or state), summing to 1.
+    participation: Ordered<'a>,
     shape: Vec<[f64; 2]>,
     std_frequency_hz: Option<f64>,
     std_damping_ratio: Option<f64>,
 }
 
 #[derive(Serialize)]
-struct JsonRealMode {
+struct JsonRealMode<'a> {
     eigenvalue: f64,
+    /// Discrete-time eigenvalue exp(λ dt).
+    discrete_eigenvalue: f64,
+    label: String,
+    participation: Ordered<'a>,
 }
 
 #[derive(Serialize)]
@@ -111,9 +122,10 @@ struct JsonModel<'a> {
     states: &'a [String],
     singular_values: &'a [f64],
     condition_number: Option<f64>,
-    modes: Vec<JsonMode>,
-    real_modes: Vec<JsonRealMode>,
+    modes: Vec<JsonMode<'a>>,
+    real_modes: Vec<JsonRealMode<'a>>,
     vaf_percent: Ordered<'a>,
+    nrmse_fit_percent: Ordered<'a>,
     #[serde(skip_serializing_if = "Option::is_none")]
     outputs: Option<JsonOutputs<'a>>,
 }
@@ -242,6 +254,12 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
         .cloned()
         .zip(m.fit.vaf_percent.iter().copied())
         .collect();
+    let nrmse: Vec<(String, f64)> = m
+        .states
+        .iter()
+        .cloned()
+        .zip(m.fit.nrmse_fit_percent.iter().copied())
+        .collect();
     type Named = Vec<(String, f64)>;
     let (out_vaf, out_vaf_sim): (Named, Named) = match &outcome.outputs {
         Some(o) => (
@@ -271,11 +289,15 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
             .enumerate()
             .map(|(i, mode)| {
                 let s = outcome.spread.as_ref().map(|s| s[i]);
+                let mu = (mode.eigenvalue * m.dt).exp();
                 JsonMode {
                     frequency_hz: mode.frequency_hz,
                     damping_ratio: mode.damping_ratio,
                     eigenvalue: [mode.eigenvalue.re, mode.eigenvalue.im],
+                    damped_frequency_hz: mode.damped_frequency_hz,
+                    discrete_eigenvalue: [mu.re, mu.im],
                     label: mode.label.clone(),
+                    participation: Ordered(&mode.participation),
                     shape: mode.shape.iter().map(|c| [c.re, c.im]).collect(),
                     std_frequency_hz: s.and_then(|s| s.std_frequency_hz),
                     std_damping_ratio: s.and_then(|s| s.std_damping_ratio),
@@ -288,9 +310,13 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
             .iter()
             .map(|r| JsonRealMode {
                 eigenvalue: r.eigenvalue,
+                discrete_eigenvalue: (r.eigenvalue * m.dt).exp(),
+                label: r.label.clone(),
+                participation: Ordered(&r.participation),
             })
             .collect(),
         vaf_percent: Ordered(&vaf),
+        nrmse_fit_percent: Ordered(&nrmse),
         outputs: outcome.outputs.as_ref().map(|o| JsonOutputs {
             names: &o.outputs,
             c: (0..o.c.nrows())

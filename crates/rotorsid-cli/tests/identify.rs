@@ -71,12 +71,41 @@ fn identify_the_example_record_and_write_json() {
             shape.iter().take(3).any(|c| c[0] == 1.0 && c[1] == 0.0),
             "{shape:?}"
         );
+        // The discrete eigenvalue is exp(λ dt) of the continuous one
+        // (round-off of one complex exponential); the damped frequency is
+        // Im λ / 2π; the group participations are fractions summing to 1.
+        let mu = m["discrete_eigenvalue"].as_array().unwrap();
+        let (mr, mi) = (mu[0].as_f64().unwrap(), mu[1].as_f64().unwrap());
+        let dt = 0.005;
+        let (er, ei) = (
+            (re * dt).exp() * (im * dt).cos(),
+            (re * dt).exp() * (im * dt).sin(),
+        );
+        assert!((mr - er).abs() < 1e-14 && (mi - ei).abs() < 1e-14, "{mu:?}");
+        let fd = m["damped_frequency_hz"].as_f64().unwrap();
+        assert!((fd - im / std::f64::consts::TAU).abs() < 1e-12 * fd, "{fd}");
+        let part = m["participation"].as_object().unwrap();
+        assert_eq!(part.len(), 3, "{part:?}");
+        let total: f64 = part.values().map(|v| v.as_f64().unwrap()).sum();
+        assert!((total - 1.0).abs() < 1e-12, "{part:?}");
+        let label = m["label"].as_str().unwrap();
+        assert!(
+            part.values()
+                .all(|v| v.as_f64().unwrap() <= part[label].as_f64().unwrap())
+        );
         assert!(m["std_frequency_hz"].as_f64().unwrap() > 0.0);
         assert!(m["std_damping_ratio"].as_f64().unwrap() > 0.0);
     }
     let vaf = json["vaf_percent"].as_object().unwrap();
     assert_eq!(vaf.len(), 6);
     assert!(vaf.values().all(|v| v.as_f64().unwrap() > 99.99));
+    // NRMSE fit 100 (1 − ‖e‖/‖y − ȳ‖) ≤ VAF 100 (1 − ‖e‖²/‖y − ȳ‖²) for a fit better than 0.
+    let nrmse = json["nrmse_fit_percent"].as_object().unwrap();
+    assert_eq!(nrmse.len(), 6);
+    for (k, v) in nrmse {
+        let v = v.as_f64().unwrap();
+        assert!(v > 90.0 && v <= vaf[k].as_f64().unwrap(), "{k}: {v}");
+    }
 }
 
 fn run_err(args: &[&str]) -> (i32, String) {
