@@ -118,29 +118,14 @@ pub enum Error {
 
 impl Error {
     /// Attach state names to a [`Error::NearSingular`] (other errors unchanged).
-    pub fn with_state_names<S: AsRef<str>>(self, names: &[S]) -> Self {
-        match self {
-            Error::NearSingular {
-                condition_number,
-                limit,
-                n_small,
-                n_states,
-                mut involved,
-            } => {
-                for i in &mut involved {
-                    if let Some(n) = names.get(i.index) {
-                        i.name = Some(n.as_ref().to_string());
-                    }
-                }
-                Error::NearSingular {
-                    condition_number,
-                    limit,
-                    n_small,
-                    n_states,
-                    involved,
+    pub fn with_state_names<S: AsRef<str>>(mut self, names: &[S]) -> Self {
+        if let Error::NearSingular { involved, .. } = &mut self {
+            for i in involved {
+                if let Some(n) = names.get(i.index) {
+                    i.name = Some(n.as_ref().to_string());
                 }
             }
-            other => other,
         }
+        self
     }
 }
