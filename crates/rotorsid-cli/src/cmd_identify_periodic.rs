@@ -38,6 +38,10 @@ pub struct PeriodicOptions {
     /// Harmonics −H..H listed in each mode's harmonic participation.
     #[arg(long, value_name = "H", default_value_t = 2)]
     pub harmonics: usize,
+    /// Also write each mode's periodic shape p(k) at every azimuth step
+    /// (`periodic_shape` in the JSON, for plotting).
+    #[arg(long)]
+    pub periodic_shapes: bool,
 }
 
 impl Default for PeriodicOptions {
@@ -48,6 +52,7 @@ impl Default for PeriodicOptions {
             azimuth_channel: None,
             rotor_frequency_hz: None,
             harmonics: 2,
+            periodic_shapes: false,
         }
     }
 }
@@ -206,7 +211,7 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
         &FloquetParams {
             n_harmonics: opts.harmonics,
             marginal_tolerance: MARGINAL_TOLERANCE,
-            keep_periodic_shapes: false,
+            keep_periodic_shapes: opts.periodic_shapes,
         },
     )?;
     let doc = document(&fl, &model, &vaf, dt);
@@ -242,11 +247,12 @@ fn pair(c: rotorsid_floquet::faer::c64) -> Value {
 /// solve route, and their worst case (`max_condition_number`).
 pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64], dt: f64) -> Value {
     let states = &model.states;
+    let n_states = model.states.len();
     let modes: Vec<Value> = fl
         .modes
         .iter()
         .map(|m| {
-            json!({
+            let mut mode = json!({
                 "frequency_hz": m.frequency_hz,
                 "damping_ratio": m.damping_ratio,
                 "multiplier": pair(m.multiplier),
@@ -258,7 +264,17 @@ pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64],
                 "harmonic_participation": m.harmonic_participation,
                 "is_pair": m.is_pair,
                 "shape": m.eigenvector.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
-            })
+            });
+            if !m.periodic_shape.is_empty() {
+                // p(k) for k = 0..N, one row of [re, im] per state.
+                mode["periodic_shape"] = m
+                    .periodic_shape
+                    .chunks(n_states)
+                    .map(|row| row.iter().map(|c| pair(*c)).collect::<Vec<_>>())
+                    .collect::<Vec<_>>()
+                    .into();
+            }
+            mode
         })
         .collect();
     let vaf_map: serde_json::Map<String, Value> = states
@@ -429,6 +445,7 @@ mod tests {
         let opts = PeriodicOptions {
             azimuth_channel: Some("psi".into()),
             rotor_frequency_hz: Some(1.0),
+            periodic_shapes: true,
             ..Default::default()
         };
         run(&inputs(files, Some(json_path.clone())), &opts).unwrap();
@@ -454,6 +471,16 @@ mod tests {
         let f = mode["frequency_hz"].as_f64().unwrap();
         assert!((f - 1.7f64.sqrt()).abs() < 0.01, "{f}");
         assert_eq!(mode["harmonic_participation"].as_array().unwrap().len(), 5);
+        // The periodic shape p(k), k = 0..N, starts at the eigenvector v = p(0).
+        let p = mode["periodic_shape"].as_array().unwrap();
+        assert_eq!(p.len(), 50);
+        let v = mode["shape"].as_array().unwrap();
+        for (a, b) in p[0].as_array().unwrap().iter().zip(v) {
+            for c in 0..2 {
+                let (x, y) = (a[c].as_f64().unwrap(), b[c].as_f64().unwrap());
+                assert!((x - y).abs() < 1e-12, "p(0) {x} vs v {y}");
+            }
+        }
         assert!(doc["vaf_percent"]["q"].as_f64().unwrap() > 99.99);
         // Per-azimuth diagnostics: one entry per A_k, each a usable solve
         // (κ ≥ 1 by definition, below the --max-condition limit 1e10 of `inputs`),
