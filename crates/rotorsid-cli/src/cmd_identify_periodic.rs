@@ -225,6 +225,14 @@ fn samples_from_frequency(f: f64, dt: f64) -> anyhow::Result<usize> {
         bail!("--rotor-frequency-hz {f} must be finite and > 0");
     }
     let n = 1.0 / (f * dt);
+    // Beyond 2⁵³ samples neither the integer test nor usize is meaningful
+    // (and no record is that long).
+    if !(n < 9.0e15) {
+        bail!(
+            "--rotor-frequency-hz {f} with dt = {dt} s gives {n:e} samples per revolution: \
+             far more than any record holds"
+        );
+    }
     let r = n.round();
     if r < 2.0 || ((n - r) / r).abs() > INTEGER_TOLERANCE {
         bail!(
@@ -556,6 +564,13 @@ mod tests {
         };
         let err = analyse(&inputs(files.clone(), None), &opts).unwrap_err();
         assert!(format!("{err:#}").contains("not a whole number"), "{err:#}");
+        // A rotor frequency so low that N would not fit an integer.
+        let opts = PeriodicOptions {
+            rotor_frequency_hz: Some(1e-300),
+            ..Default::default()
+        };
+        let err = analyse(&inputs(files.clone(), None), &opts).unwrap_err();
+        assert!(format!("{err:#}").contains("far more than"), "{err:#}");
         // An unknown azimuth channel names the file.
         let opts = PeriodicOptions {
             azimuth_channel: Some("azimuth".into()),

@@ -307,7 +307,14 @@ fn pair_indices(
     n_per: usize,
     k: usize,
 ) -> impl Iterator<Item = usize> {
-    let s0 = (k + n_per - first % n_per) % n_per;
+    // The first sample at azimuth step k, (k − first) mod N, without
+    // overflow for any N (k and first are both < N).
+    let first = first % n_per;
+    let s0 = if k >= first {
+        k - first
+    } else {
+        n_per - first + k
+    };
     (s0..n_samples.saturating_sub(1)).step_by(n_per)
 }
 
@@ -358,16 +365,20 @@ pub fn identify_periodic(
 
     // Columns per azimuth step, and the data-shortage diagnosis.
     let lens: Vec<usize> = series.iter().map(|s| s.samples.len() / n).collect();
-    let columns: Vec<usize> = (0..n_per)
-        .map(|k| {
-            series
-                .iter()
-                .zip(&lens)
-                .map(|(s, &len)| pair_indices(len, s.first_azimuth_step, n_per, k).count())
-                .sum()
-        })
-        .collect();
-    if let Some((k, &c)) = columns.iter().enumerate().find(|&(_, &c)| c < n) {
+    let column_count = |k: usize| -> usize {
+        series
+            .iter()
+            .zip(&lens)
+            .map(|(s, &len)| pair_indices(len, s.first_azimuth_step, n_per, k).count())
+            .sum()
+    };
+    // The first short azimuth step is found before anything of length N is
+    // allocated: N may be absurd (a typo), and if the first m steps all have
+    // n columns then m·n ≤ the number of pairs, so the search stops early.
+    if let Some((k, c)) = (0..n_per)
+        .map(|k| (k, column_count(k)))
+        .find(|&(_, c)| c < n)
+    {
         let n_records = series.len();
         // Each complete period of a record gives one column per azimuth step;
         // a record of P·N + 1 samples gives P columns for every k.
@@ -375,7 +386,9 @@ pub fn identify_periodic(
         let shortest = lens.iter().copied().min().unwrap_or(0);
         let per_record = shortest.saturating_sub(1) / n_per;
         let records_needed = (per_record > 0).then(|| n.div_ceil(per_record));
-        let samples_needed = periods_needed_per_record * n_per + 1;
+        let samples_needed = periods_needed_per_record
+            .saturating_mul(n_per)
+            .saturating_add(1);
         let advice = match records_needed {
             Some(r) => format!(
                 "record at least {periods_needed_per_record} complete periods \
@@ -401,6 +414,7 @@ pub fn identify_periodic(
         });
     }
 
+    let columns: Vec<usize> = (0..n_per).map(column_count).collect();
     let mut a = Vec::with_capacity(n_per);
     let mut condition_numbers = Vec::with_capacity(n_per);
     let mut min_singular_values = Vec::with_capacity(n_per);
@@ -871,6 +885,40 @@ mod tests {
         let err =
             prepare_periodic(&records, &["q", "nope"], PeriodSource::Samples(36)).unwrap_err();
         assert!(err.to_string().contains("nope"), "{err}");
+    }
+
+    #[test]
+    fn an_absurd_period_is_too_little_data_not_an_allocation() {
+        // 10¹⁵ samples per period would need petabytes of per-step buffers;
+        // two records of 20 samples give steps 0..18 two columns each and
+        // step 19 none: the search stops there.
+        let d: Vec<f64> = (0..40).map(|i| (i as f64 * 0.37).sin()).collect();
+        let series = [
+            PeriodicSeries {
+                samples: &d,
+                first_azimuth_step: 0,
+            },
+            PeriodicSeries {
+                samples: &d,
+                first_azimuth_step: 0,
+            },
+        ];
+        let params = PeriodicParams {
+            period_samples: 1_000_000_000_000_000,
+            lsq: LsqParams::qr(1e8),
+        };
+        let err = identify_periodic(&series, &names(2), &params).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PeriodicError::InsufficientData {
+                    azimuth_step: 19,
+                    columns: 0,
+                    ..
+                }
+            ),
+            "{err}"
+        );
     }
 
     #[test]
