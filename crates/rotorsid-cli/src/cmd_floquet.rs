@@ -74,6 +74,19 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     if args.samples_per_rev < 8 || args.steps_per_sample == 0 || args.revolutions == 0 {
         bail!("--samples-per-rev must be >= 8, --steps-per-sample and --revolutions >= 1");
     }
+    // Four records of revolutions · N samples, and N one-sample maps: a bound
+    // that keeps a typo from asking for terabytes (10⁸ RK4 steps per record
+    // take about a minute).
+    let steps = args
+        .samples_per_rev
+        .checked_mul(args.steps_per_sample)
+        .and_then(|s| s.checked_mul(args.revolutions));
+    if !matches!(steps, Some(s) if s <= MAX_STEPS_PER_RECORD) {
+        bail!(
+            "--samples-per-rev × --steps-per-sample × --revolutions must be at most \
+             {MAX_STEPS_PER_RECORD} RK4 steps per record"
+        );
+    }
     if !(args.perturbation.is_finite() && args.perturbation > 0.0) {
         bail!(
             "--perturbation {} must be finite and > 0",
@@ -193,6 +206,9 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     Ok((doc, text))
 }
 
+/// The largest number of RK4 steps of one perturbation record.
+const MAX_STEPS_PER_RECORD: usize = 100_000_000;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -236,5 +252,12 @@ mod tests {
         assert!(format!("{err:#}").contains("not a number"), "{err:#}");
         let err = analyse(&args(vec!["gamma=-1".into()], None)).unwrap_err();
         assert!(format!("{err:#}").contains("lock_number"), "{err:#}");
+        let mut huge = args(Vec::new(), None);
+        huge.samples_per_rev = 100_000_000_000;
+        let err = analyse(&huge).unwrap_err();
+        assert!(format!("{err:#}").contains("at most"), "{err:#}");
+        huge.samples_per_rev = usize::MAX;
+        huge.revolutions = usize::MAX;
+        assert!(analyse(&huge).is_err());
     }
 }

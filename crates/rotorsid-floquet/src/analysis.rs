@@ -148,6 +148,14 @@ pub fn floquet_analysis(
             });
         }
     }
+    // An N-sample period resolves N harmonics; more would only list aliases
+    // (and an absurd count would allocate without bound).
+    if params.n_harmonics > n_per {
+        return Err(Error::InvalidParams(format!(
+            "n_harmonics = {} exceeds the {n_per} samples per period",
+            params.n_harmonics
+        )));
+    }
     let eta: Vec<c64> = mu
         .iter()
         .map(|m| c64::new(m.norm().ln(), m.im.atan2(m.re)) / period)

@@ -537,6 +537,22 @@ fn stability_crossing_of_the_damped_mathieu_tongue_found_by_identification_and_e
 #[test]
 fn bad_input_and_numerical_trouble_are_typed_errors() {
     assert_eq!(monodromy_discrete(&[]).unwrap_err(), Error::EmptySequence);
+    let too_many = FloquetParams {
+        n_harmonics: 5,
+        marginal_tolerance: 1e-9,
+        keep_periodic_shapes: false,
+    };
+    let four =
+        vec![Mat::<f64>::from_fn(2, 2, |i, j| if i == j { 0.9 - 0.4 * i as f64 } else { 0.0 }); 4];
+    assert!(matches!(
+        floquet_analysis(&four, 0.1, &too_many).unwrap_err(),
+        Error::InvalidParams(_)
+    ));
+    let enough = FloquetParams {
+        n_harmonics: 4,
+        ..too_many
+    };
+    assert!(floquet_analysis(&four, 0.1, &enough).is_ok());
     let a = vec![Mat::<f64>::identity(2, 2), Mat::<f64>::zeros(3, 3)];
     assert!(matches!(
         monodromy_discrete(&a).unwrap_err(),
