@@ -685,6 +685,24 @@ pub fn bem_solve(
         (power / (q_area * v * v * v), thrust / (q_area * v * v))
     };
     let axial_induction = uniform_a.unwrap_or_else(|| area_weighted_induction(model, data));
+    // Finite inputs so large that ½ρW²c or T·Ω overflow would give NaN:
+    // refuse them rather than pass a NaN on.
+    for (what, value) in [
+        ("thrust", thrust),
+        ("torque", torque),
+        ("power", power),
+        ("C_P", cp),
+        ("C_T", ct),
+        ("axial induction", axial_induction),
+    ] {
+        if !value.is_finite() {
+            return Err(Error::InvalidParams(format!(
+                "operating point out of range (wind {} m/s, rotor speed {} rad/s, pitch {} rad): \
+                 {what} is {value}",
+                op.wind_speed, op.rotor_speed, op.pitch
+            )));
+        }
+    }
     Ok(RotorSummary {
         thrust,
         torque,

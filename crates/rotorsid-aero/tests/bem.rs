@@ -590,6 +590,20 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
     )
     .unwrap();
     assert_eq!(s.power, 0.0);
+    // Finite but absurd speeds overflow ½ρW²c: an error, never a NaN result
+    // (the annular solve must refuse them as out of range).
+    for (wind, omega) in [(1e300, 1.0), (8.0, 1e300)] {
+        let op = OperatingPoint::axial(wind, omega, 0.0);
+        for ind in [InductionModel::Annular, InductionModel::Uniform] {
+            match bem_solve(&model, &mut data, &op, &SolveParams::tight(ind, true, true)) {
+                Err(Error::InvalidParams(m)) => assert!(m.contains("out of range"), "{m}"),
+                // the uniform rotor balance may already fail, with its residual
+                Err(Error::UniformNotConverged { .. }) => {}
+                Err(e) => panic!("{e}"),
+                Ok(s) => assert!(s.power.is_finite() && s.cp.is_finite() && s.ct.is_finite()),
+            }
+        }
+    }
 }
 
 #[test]
