@@ -91,7 +91,7 @@ struct JsonMode<'a> {
     /// Discrete-time eigenvalue exp(λ dt) [re, im] (of the identified A_d).
     discrete_eigenvalue: [f64; 2],
     label: String,
-    /// Participation fraction of each group (or state), summing to 1.
+    /// Participation fraction of each group, summing to 1 (empty without groups).
     participation: Ordered<'a>,
     shape: Vec<[f64; 2]>,
     std_frequency_hz: Option<f64>,
