@@ -55,10 +55,7 @@ fn identify_periodic_bench(c: &mut Criterion) {
         .collect();
     let series: Vec<PeriodicSeries> = data
         .iter()
-        .map(|d| PeriodicSeries {
-            samples: d,
-            first_azimuth_step: 0,
-        })
+        .map(|d| PeriodicSeries::at_step_zero(d))
         .collect();
     let params = PeriodicParams {
         period_samples: n_per,

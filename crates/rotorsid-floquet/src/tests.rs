@@ -189,10 +189,7 @@ fn identify<S: PeriodicLinearSystem + Clone>(
         .collect();
     let series: Vec<PeriodicSeries> = data
         .iter()
-        .map(|d| PeriodicSeries {
-            samples: d,
-            first_azimuth_step: 0,
-        })
+        .map(|d| PeriodicSeries::at_step_zero(d))
         .collect();
     let names: Vec<String> = (0..ltp.dim()).map(|i| format!("x{i}")).collect();
     let model = identify_periodic(

@@ -34,6 +34,16 @@ pub struct PeriodicSeries<'a> {
     pub first_azimuth_step: usize,
 }
 
+impl<'a> PeriodicSeries<'a> {
+    /// A record whose first sample is at azimuth step 0.
+    pub fn at_step_zero(samples: &'a [f64]) -> Self {
+        Self {
+            samples,
+            first_azimuth_step: 0,
+        }
+    }
+}
+
 /// Knobs of [`identify_periodic`]; no silent defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeriodicParams {
@@ -721,10 +731,7 @@ mod tests {
         // One record of 2 complete periods: 2 columns per azimuth step, 4 states.
         let x0 = [1.0, 0.5, -0.3, 0.2];
         let d = propagate(&phi, &x0, 0, 2 * n_per + 1);
-        let series = [PeriodicSeries {
-            samples: &d,
-            first_azimuth_step: 0,
-        }];
+        let series = [PeriodicSeries::at_step_zero(&d)];
         let params = PeriodicParams {
             period_samples: n_per,
             lsq: LsqParams::qr(1e8),
@@ -764,14 +771,8 @@ mod tests {
         // Two records of 2 periods: 4 columns, enough.
         let d2 = propagate(&phi, &[0.1, -1.0, 0.4, 0.9], 0, 2 * n_per + 1);
         let series = [
-            PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            },
-            PeriodicSeries {
-                samples: &d2,
-                first_azimuth_step: 0,
-            },
+            PeriodicSeries::at_step_zero(&d),
+            PeriodicSeries::at_step_zero(&d2),
         ];
         let model = identify_periodic(&series, &names(n), &params).unwrap();
         for k in 0..n_per {
@@ -797,10 +798,7 @@ mod tests {
         }
         let series: Vec<PeriodicSeries> = data
             .iter()
-            .map(|d| PeriodicSeries {
-                samples: d,
-                first_azimuth_step: 0,
-            })
+            .map(|d| PeriodicSeries::at_step_zero(d))
             .collect();
         let states = vec!["a".to_string(), "b".to_string(), "a_copy".to_string()];
         let params = PeriodicParams {
@@ -894,14 +892,8 @@ mod tests {
         // step 19 none: the search stops there.
         let d: Vec<f64> = (0..40).map(|i| (i as f64 * 0.37).sin()).collect();
         let series = [
-            PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            },
-            PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            },
+            PeriodicSeries::at_step_zero(&d),
+            PeriodicSeries::at_step_zero(&d),
         ];
         let params = PeriodicParams {
             period_samples: 1_000_000_000_000_000,
@@ -929,26 +921,12 @@ mod tests {
             lsq: LsqParams::qr(1e8),
         };
         let d = [1.0, 2.0, 3.0];
-        let err = identify_periodic(
-            &[PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            }],
-            &states,
-            &params,
-        )
-        .unwrap_err();
+        let err =
+            identify_periodic(&[PeriodicSeries::at_step_zero(&d)], &states, &params).unwrap_err();
         assert!(matches!(err, PeriodicError::RaggedRecord { len: 3, .. }));
         let d = [1.0, 2.0, 3.0, f64::INFINITY];
-        let err = identify_periodic(
-            &[PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            }],
-            &states,
-            &params,
-        )
-        .unwrap_err();
+        let err =
+            identify_periodic(&[PeriodicSeries::at_step_zero(&d)], &states, &params).unwrap_err();
         assert!(err.to_string().contains("'x1' at sample 1"), "{err}");
     }
 }
