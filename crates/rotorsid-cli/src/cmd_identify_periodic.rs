@@ -15,7 +15,7 @@ use anyhow::{Context, bail};
 use rotorsid_capture::{CsvParams, Record, read_csv, write_atomic};
 use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
 use rotorsid_ident::{
-    LsqParams, PeriodSource, PeriodicParams, identify_periodic, prepare_periodic,
+    LsqParams, PeriodSource, PeriodicModel, PeriodicParams, identify_periodic, prepare_periodic,
     reconstruction_vaf,
 };
 use serde_json::{Value, json};
@@ -38,6 +38,10 @@ pub struct PeriodicOptions {
     /// Harmonics −H..H listed in each mode's harmonic participation.
     #[arg(long, value_name = "H", default_value_t = 2)]
     pub harmonics: usize,
+    /// Also write each mode's periodic shape p(k) at every azimuth step
+    /// (`periodic_shape` in the JSON, for plotting).
+    #[arg(long)]
+    pub periodic_shapes: bool,
 }
 
 impl Default for PeriodicOptions {
@@ -48,6 +52,7 @@ impl Default for PeriodicOptions {
             azimuth_channel: None,
             rotor_frequency_hz: None,
             harmonics: 2,
+            periodic_shapes: false,
         }
     }
 }
@@ -108,6 +113,10 @@ pub fn run_from(args: &crate::cmd_identify::IdentifyArgs) -> anyhow::Result<()> 
 
 /// Relative tolerance on a whole number of samples per revolution.
 const INTEGER_TOLERANCE: f64 = 1e-6;
+
+/// A multiplier modulus within this of 1 is marginal (neither decaying nor
+/// growing at the precision of an identified monodromy).
+const MARGINAL_TOLERANCE: f64 = 1e-6;
 
 /// Run the periodic identification and print the Floquet table.
 pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
@@ -201,11 +210,11 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
         dt,
         &FloquetParams {
             n_harmonics: opts.harmonics,
-            marginal_tolerance: 1e-6,
-            keep_periodic_shapes: false,
+            marginal_tolerance: MARGINAL_TOLERANCE,
+            keep_periodic_shapes: opts.periodic_shapes,
         },
     )?;
-    let doc = document(&fl, &states, &vaf, dt, model.max_condition_number());
+    let doc = document(&fl, &model, &vaf, dt);
     let table = table(&fl, &states, &vaf, &inputs.files);
     Ok((doc, table))
 }
@@ -216,6 +225,14 @@ fn samples_from_frequency(f: f64, dt: f64) -> anyhow::Result<usize> {
         bail!("--rotor-frequency-hz {f} must be finite and > 0");
     }
     let n = 1.0 / (f * dt);
+    // Beyond 2⁵³ samples neither the integer test nor usize is meaningful
+    // (and no record is that long).
+    if !(n < 9.0e15) {
+        bail!(
+            "--rotor-frequency-hz {f} with dt = {dt} s gives {n:e} samples per revolution: \
+             far more than any record holds"
+        );
+    }
     let r = n.round();
     if r < 2.0 || ((n - r) / r).abs() > INTEGER_TOLERANCE {
         bail!(
@@ -231,18 +248,19 @@ fn pair(c: rotorsid_floquet::faer::c64) -> Value {
 }
 
 /// The `"kind": "periodic"` JSON document.
-pub(crate) fn document(
-    fl: &FloquetAnalysis,
-    states: &[String],
-    vaf: &[f64],
-    dt: f64,
-    max_condition: f64,
-) -> Value {
+///
+/// Besides the Floquet results it carries the time-invariant fields that make
+/// sense per azimuth step: for each `A_k` the condition number and smallest
+/// singular value of its data `X̄_k`, the number of columns used and the
+/// solve route, and their worst case (`max_condition_number`).
+pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64], dt: f64) -> Value {
+    let states = &model.states;
+    let n_states = model.states.len();
     let modes: Vec<Value> = fl
         .modes
         .iter()
         .map(|m| {
-            json!({
+            let mut mode = json!({
                 "frequency_hz": m.frequency_hz,
                 "damping_ratio": m.damping_ratio,
                 "multiplier": pair(m.multiplier),
@@ -254,7 +272,17 @@ pub(crate) fn document(
                 "harmonic_participation": m.harmonic_participation,
                 "is_pair": m.is_pair,
                 "shape": m.eigenvector.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
-            })
+            });
+            if !m.periodic_shape.is_empty() {
+                // p(k) for k = 0..N, one row of [re, im] per state.
+                mode["periodic_shape"] = m
+                    .periodic_shape
+                    .chunks(n_states)
+                    .map(|row| row.iter().map(|c| pair(*c)).collect::<Vec<_>>())
+                    .collect::<Vec<_>>()
+                    .into();
+            }
+            mode
         })
         .collect();
     let vaf_map: serde_json::Map<String, Value> = states
@@ -268,7 +296,13 @@ pub(crate) fn document(
         "dt": dt,
         "rotor_frequency_hz": 1.0 / fl.period,
         "states": states,
-        "max_condition_number": max_condition,
+        "max_condition_number": model.max_condition_number(),
+        "azimuth_steps": {
+            "condition_numbers": model.condition_numbers,
+            "min_singular_values": model.min_singular_values,
+            "columns": model.columns,
+            "routes": model.routes.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>(),
+        },
         "floquet": {
             "multipliers": fl.multipliers.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
             "spectral_radius": fl.spectral_radius,
@@ -279,6 +313,17 @@ pub(crate) fn document(
         },
         "vaf_percent": vaf_map,
     })
+}
+
+/// The per-mode column of the Floquet table, with the verdict's tolerance.
+fn mode_stability(modulus: f64) -> &'static str {
+    if (modulus - 1.0).abs() <= MARGINAL_TOLERANCE {
+        "marginal"
+    } else if modulus < 1.0 {
+        "yes"
+    } else {
+        "no"
+    }
 }
 
 /// The printed Floquet table.
@@ -296,24 +341,20 @@ fn table(fl: &FloquetAnalysis, states: &[String], vaf: &[f64], files: &[PathBuf]
     );
     let _ = writeln!(
         out,
-        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8} {:>7}",
+        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8} {:>8}",
         "mode", "|mu|", "f [Hz]", "zeta [%]", "h*", "share", "stable"
     );
     for (i, m) in fl.modes.iter().enumerate() {
         let _ = writeln!(
             out,
-            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4} {:>7}",
+            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4} {:>8}",
             i + 1,
             m.multiplier.norm(),
             m.frequency_hz,
             100.0 * m.damping_ratio,
             m.dominant_harmonic,
             m.dominant_participation,
-            if m.multiplier.norm() < 1.0 {
-                "yes"
-            } else {
-                "no"
-            }
+            mode_stability(m.multiplier.norm())
         );
     }
     let _ = writeln!(
@@ -335,7 +376,7 @@ mod tests {
     use super::*;
     use rotorsid_capture::{Channel, write_csv};
     use rotorsid_floquet::{PeriodicLinearSystem, discretize_periodic, monodromy_discrete};
-    use rotorsid_ident::{PeriodicModel, SolveRoute, simulate_periodic};
+    use rotorsid_ident::{SolveRoute, simulate_periodic};
     use std::path::Path;
 
     /// Damped Mathieu, T = 1 s (Ω = 2π rad/s): q̈ + c q̇ + (δ + ε cos Ωt) q = 0.
@@ -412,6 +453,7 @@ mod tests {
         let opts = PeriodicOptions {
             azimuth_channel: Some("psi".into()),
             rotor_frequency_hz: Some(1.0),
+            periodic_shapes: true,
             ..Default::default()
         };
         run(&inputs(files, Some(json_path.clone())), &opts).unwrap();
@@ -437,7 +479,57 @@ mod tests {
         let f = mode["frequency_hz"].as_f64().unwrap();
         assert!((f - 1.7f64.sqrt()).abs() < 0.01, "{f}");
         assert_eq!(mode["harmonic_participation"].as_array().unwrap().len(), 5);
+        // The periodic shape p(k), k = 0..N, starts at the eigenvector v = p(0).
+        let p = mode["periodic_shape"].as_array().unwrap();
+        assert_eq!(p.len(), 50);
+        let v = mode["shape"].as_array().unwrap();
+        for (a, b) in p[0].as_array().unwrap().iter().zip(v) {
+            for c in 0..2 {
+                let (x, y) = (a[c].as_f64().unwrap(), b[c].as_f64().unwrap());
+                assert!((x - y).abs() < 1e-12, "p(0) {x} vs v {y}");
+            }
+        }
         assert!(doc["vaf_percent"]["q"].as_f64().unwrap() > 99.99);
+        // Per-azimuth diagnostics: one entry per A_k, each a usable solve
+        // (κ ≥ 1 by definition, below the --max-condition limit 1e10 of `inputs`),
+        // and the worst case is their maximum.
+        let kappa: Vec<f64> = doc["azimuth_steps"]["condition_numbers"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect();
+        assert_eq!(kappa.len(), 50);
+        assert!(kappa.iter().all(|&c| (1.0..1e10).contains(&c)), "{kappa:?}");
+        let worst = kappa.iter().fold(0.0f64, |m, &c| m.max(c));
+        assert_eq!(doc["max_condition_number"].as_f64().unwrap(), worst);
+        let sigma_min = doc["azimuth_steps"]["min_singular_values"]
+            .as_array()
+            .unwrap();
+        assert_eq!(sigma_min.len(), 50);
+        assert!(sigma_min.iter().all(|v| v.as_f64().unwrap() > 0.0));
+        // Two records of 4 periods, the first starting at step 0 and the
+        // second at step 7: every step k has 8 pairs, except those the
+        // shifted record's partial periods miss or add (7 or 9), summing
+        // to all 2 · 4 · 50 = 400 pairs.
+        let columns: Vec<u64> = doc["azimuth_steps"]["columns"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(columns.iter().sum::<u64>(), 400, "{columns:?}");
+        assert!(columns.iter().all(|&c| (7..=9).contains(&c)), "{columns:?}");
+    }
+
+    #[test]
+    fn a_mode_on_the_unit_circle_is_marginal_in_the_table() {
+        // The tolerance is the verdict's: |μ| − 1 within 1e-6 is marginal.
+        assert_eq!(mode_stability(1.0), "marginal");
+        assert_eq!(mode_stability(1.0 - 1e-9), "marginal");
+        assert_eq!(mode_stability(1.0 + 1e-9), "marginal");
+        assert_eq!(mode_stability(0.99), "yes");
+        assert_eq!(mode_stability(1.01), "no");
     }
 
     #[test]
@@ -472,6 +564,13 @@ mod tests {
         };
         let err = analyse(&inputs(files.clone(), None), &opts).unwrap_err();
         assert!(format!("{err:#}").contains("not a whole number"), "{err:#}");
+        // A rotor frequency so low that N would not fit an integer.
+        let opts = PeriodicOptions {
+            rotor_frequency_hz: Some(1e-300),
+            ..Default::default()
+        };
+        let err = analyse(&inputs(files.clone(), None), &opts).unwrap_err();
+        assert!(format!("{err:#}").contains("far more than"), "{err:#}");
         // An unknown azimuth channel names the file.
         let opts = PeriodicOptions {
             azimuth_channel: Some("azimuth".into()),

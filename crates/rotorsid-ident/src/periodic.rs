@@ -34,6 +34,16 @@ pub struct PeriodicSeries<'a> {
     pub first_azimuth_step: usize,
 }
 
+impl<'a> PeriodicSeries<'a> {
+    /// A record whose first sample is at azimuth step 0.
+    pub fn at_step_zero(samples: &'a [f64]) -> Self {
+        Self {
+            samples,
+            first_azimuth_step: 0,
+        }
+    }
+}
+
 /// Knobs of [`identify_periodic`]; no silent defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PeriodicParams {
@@ -147,12 +157,15 @@ pub enum PeriodicError {
         advice: String,
     },
     /// The least-squares solve of some `A_k` failed (near-singular data, naming the states).
-    #[error("azimuth step {azimuth_step}: {source}; add records with different initial conditions")]
+    ///
+    /// The kernel's message is part of this one, so it is not also chained
+    /// as a `source` (an `anyhow` chain would repeat it).
+    #[error("azimuth step {azimuth_step}: {error}; add records with different initial conditions")]
     LeastSquares {
         /// The azimuth step.
         azimuth_step: usize,
         /// The kernel's error.
-        source: crate::Error,
+        error: crate::Error,
     },
     /// The azimuth channel does not give a usable period.
     #[error("azimuth channel: {0}")]
@@ -304,7 +317,14 @@ fn pair_indices(
     n_per: usize,
     k: usize,
 ) -> impl Iterator<Item = usize> {
-    let s0 = (k + n_per - first % n_per) % n_per;
+    // The first sample at azimuth step k, (k − first) mod N, without
+    // overflow for any N (k and first are both < N).
+    let first = first % n_per;
+    let s0 = if k >= first {
+        k - first
+    } else {
+        n_per - first + k
+    };
     (s0..n_samples.saturating_sub(1)).step_by(n_per)
 }
 
@@ -355,16 +375,20 @@ pub fn identify_periodic(
 
     // Columns per azimuth step, and the data-shortage diagnosis.
     let lens: Vec<usize> = series.iter().map(|s| s.samples.len() / n).collect();
-    let columns: Vec<usize> = (0..n_per)
-        .map(|k| {
-            series
-                .iter()
-                .zip(&lens)
-                .map(|(s, &len)| pair_indices(len, s.first_azimuth_step, n_per, k).count())
-                .sum()
-        })
-        .collect();
-    if let Some((k, &c)) = columns.iter().enumerate().find(|&(_, &c)| c < n) {
+    let column_count = |k: usize| -> usize {
+        series
+            .iter()
+            .zip(&lens)
+            .map(|(s, &len)| pair_indices(len, s.first_azimuth_step, n_per, k).count())
+            .sum()
+    };
+    // The first short azimuth step is found before anything of length N is
+    // allocated: N may be absurd (a typo), and if the first m steps all have
+    // n columns then m·n ≤ the number of pairs, so the search stops early.
+    if let Some((k, c)) = (0..n_per)
+        .map(|k| (k, column_count(k)))
+        .find(|&(_, c)| c < n)
+    {
         let n_records = series.len();
         // Each complete period of a record gives one column per azimuth step;
         // a record of P·N + 1 samples gives P columns for every k.
@@ -372,7 +396,9 @@ pub fn identify_periodic(
         let shortest = lens.iter().copied().min().unwrap_or(0);
         let per_record = shortest.saturating_sub(1) / n_per;
         let records_needed = (per_record > 0).then(|| n.div_ceil(per_record));
-        let samples_needed = periods_needed_per_record * n_per + 1;
+        let samples_needed = periods_needed_per_record
+            .saturating_mul(n_per)
+            .saturating_add(1);
         let advice = match records_needed {
             Some(r) => format!(
                 "record at least {periods_needed_per_record} complete periods \
@@ -398,6 +424,7 @@ pub fn identify_periodic(
         });
     }
 
+    let columns: Vec<usize> = (0..n_per).map(column_count).collect();
     let mut a = Vec::with_capacity(n_per);
     let mut condition_numbers = Vec::with_capacity(n_per);
     let mut min_singular_values = Vec::with_capacity(n_per);
@@ -434,7 +461,7 @@ pub fn identify_periodic(
         } = least_squares_segments(&segments, &params.lsq).map_err(|e| {
             PeriodicError::LeastSquares {
                 azimuth_step: k,
-                source: e.with_state_names(states),
+                error: e.with_state_names(states),
             }
         })?;
         a.push(matrix);
@@ -704,10 +731,7 @@ mod tests {
         // One record of 2 complete periods: 2 columns per azimuth step, 4 states.
         let x0 = [1.0, 0.5, -0.3, 0.2];
         let d = propagate(&phi, &x0, 0, 2 * n_per + 1);
-        let series = [PeriodicSeries {
-            samples: &d,
-            first_azimuth_step: 0,
-        }];
+        let series = [PeriodicSeries::at_step_zero(&d)];
         let params = PeriodicParams {
             period_samples: n_per,
             lsq: LsqParams::qr(1e8),
@@ -747,14 +771,8 @@ mod tests {
         // Two records of 2 periods: 4 columns, enough.
         let d2 = propagate(&phi, &[0.1, -1.0, 0.4, 0.9], 0, 2 * n_per + 1);
         let series = [
-            PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            },
-            PeriodicSeries {
-                samples: &d2,
-                first_azimuth_step: 0,
-            },
+            PeriodicSeries::at_step_zero(&d),
+            PeriodicSeries::at_step_zero(&d2),
         ];
         let model = identify_periodic(&series, &names(n), &params).unwrap();
         for k in 0..n_per {
@@ -780,10 +798,7 @@ mod tests {
         }
         let series: Vec<PeriodicSeries> = data
             .iter()
-            .map(|d| PeriodicSeries {
-                samples: d,
-                first_azimuth_step: 0,
-            })
+            .map(|d| PeriodicSeries::at_step_zero(d))
             .collect();
         let states = vec!["a".to_string(), "b".to_string(), "a_copy".to_string()];
         let params = PeriodicParams {
@@ -871,6 +886,34 @@ mod tests {
     }
 
     #[test]
+    fn an_absurd_period_is_too_little_data_not_an_allocation() {
+        // 10¹⁵ samples per period would need petabytes of per-step buffers;
+        // two records of 20 samples give steps 0..18 two columns each and
+        // step 19 none: the search stops there.
+        let d: Vec<f64> = (0..40).map(|i| (i as f64 * 0.37).sin()).collect();
+        let series = [
+            PeriodicSeries::at_step_zero(&d),
+            PeriodicSeries::at_step_zero(&d),
+        ];
+        let params = PeriodicParams {
+            period_samples: 1_000_000_000_000_000,
+            lsq: LsqParams::qr(1e8),
+        };
+        let err = identify_periodic(&series, &names(2), &params).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PeriodicError::InsufficientData {
+                    azimuth_step: 19,
+                    columns: 0,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
     fn non_finite_samples_and_ragged_records_are_errors() {
         let states = names(2);
         let params = PeriodicParams {
@@ -878,26 +921,12 @@ mod tests {
             lsq: LsqParams::qr(1e8),
         };
         let d = [1.0, 2.0, 3.0];
-        let err = identify_periodic(
-            &[PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            }],
-            &states,
-            &params,
-        )
-        .unwrap_err();
+        let err =
+            identify_periodic(&[PeriodicSeries::at_step_zero(&d)], &states, &params).unwrap_err();
         assert!(matches!(err, PeriodicError::RaggedRecord { len: 3, .. }));
         let d = [1.0, 2.0, 3.0, f64::INFINITY];
-        let err = identify_periodic(
-            &[PeriodicSeries {
-                samples: &d,
-                first_azimuth_step: 0,
-            }],
-            &states,
-            &params,
-        )
-        .unwrap_err();
+        let err =
+            identify_periodic(&[PeriodicSeries::at_step_zero(&d)], &states, &params).unwrap_err();
         assert!(err.to_string().contains("'x1' at sample 1"), "{err}");
     }
 }
