@@ -32,6 +32,7 @@ pub mod blade;
 pub mod experiment;
 pub mod file;
 pub mod linear;
+pub mod flaplag;
 pub mod nm80;
 pub mod steady;
 pub mod structure;

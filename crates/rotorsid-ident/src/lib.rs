@@ -81,6 +81,7 @@ mod fit;
 mod identify;
 mod lsq;
 mod modal;
+mod tracking;
 mod zoh;
 
 pub use error::{Error, Involved};
@@ -97,7 +98,15 @@ pub use modal::{
     Group, ModalAnalysis, ModalParams, Mode, ModePair, PairParams, RealMode, hungarian, mac,
     mac_matrix, modal_analysis, modes_from_eigen, pair_modes,
 };
+pub use tracking::{TrackParams, track_modes};
 pub use zoh::{
     C64, Continuous, ZohDiagnostics, ZohParams, continuous_to_discrete, discrete_to_continuous,
     matrix_exp,
+};
+
+mod periodic;
+pub use periodic::{
+    AzimuthPeriod, PeriodSource, PeriodicError, PeriodicModel, PeriodicParams, PeriodicRecords,
+    PeriodicSeries, identify_periodic, period_from_azimuth, prepare_periodic, reconstruction_vaf,
+    simulate_periodic, vaf_per_channel,
 };
