@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod cmd_bem;
+mod cmd_blade;
 mod cmd_floquet;
 mod cmd_identify;
 mod cmd_identify_periodic;
