@@ -35,6 +35,7 @@ pub mod linear;
 pub mod flaplag;
 pub mod nm80;
 pub mod steady;
+pub mod study;
 pub mod structure;
 pub mod system;
 
