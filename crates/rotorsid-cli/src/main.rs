@@ -8,6 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod cmd_analyze;
 mod cmd_bem;
 mod cmd_blade;
 mod cmd_floquet;
@@ -16,7 +17,6 @@ mod cmd_identify_periodic;
 mod cmd_info;
 mod cmd_linearize;
 mod cmd_simulate;
-#[allow(dead_code)] // used by `analyze` (its issue); tested here.
 mod plots;
 #[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
 mod sweep;
@@ -43,6 +43,9 @@ enum Command {
     Linearize(cmd_linearize::LinearizeArgs),
     /// Floquet stability of a built-in periodic case, identified and exact.
     Floquet(cmd_floquet::FloquetArgs),
+    /// The reference study end to end: per wind speed steady state, free decay,
+    /// identification, exact modes; tracked modes, table, summary.json, figures.
+    Analyze(cmd_analyze::AnalyzeArgs),
 }
 
 fn main() -> ExitCode {
@@ -54,6 +57,7 @@ fn main() -> ExitCode {
         Command::Simulate(args) => cmd_simulate::run(args),
         Command::Linearize(args) => cmd_linearize::run(args),
         Command::Floquet(args) => cmd_floquet::run(&args),
+        Command::Analyze(args) => cmd_analyze::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,691 @@
+//! `rotorsid analyze`: the reference study end to end — for each wind speed
+//! (in parallel) steady state, free decay, identification, exact
+//! linearization and pairing; modes tracked across wind speeds; a table,
+//! `summary.json`, `campbell.csv`, the records and the figures.
+
+use std::collections::BTreeMap;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
+use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::study::{
+    OperatingPointResult, Progress, Stage, Study, StudyOptions, mode_deflection, run_study,
+};
+use rotorsid_aeroelastic::system::{Induction, Wake};
+use serde::{Deserialize, Serialize};
+
+use crate::cmd_blade::{InductionArg, WakeArg};
+use crate::cmd_simulate::write_atomic;
+use crate::plots::{Chart, Series, Style};
+
+/// Arguments of `rotorsid analyze`.
+#[derive(Debug, Clone, Args)]
+pub struct AnalyzeArgs {
+    /// A blade: `nm80`, `nrel5mw` or a blade TOML file.
+    #[arg(long, default_value = "nm80")]
+    pub blade: String,
+    /// Wind speeds [m/s], comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "7,10,13,16,19")]
+    pub winds: Vec<f64>,
+    /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state, identified with a).
+    #[arg(long, value_enum, default_value = "dynamic")]
+    pub wake: WakeArg,
+    /// Induction layout.
+    #[arg(long, value_enum, default_value = "uniform")]
+    pub induction: InductionArg,
+    /// Free-decay duration [s].
+    #[arg(long, default_value_t = 40.0)]
+    pub duration: f64,
+    /// Scale on the reference perturbation.
+    #[arg(long, default_value_t = 1.0)]
+    pub amplitude_scale: f64,
+    /// Output directory.
+    #[arg(long, default_value = "results")]
+    pub out: PathBuf,
+    /// Worker threads (default: the available cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Number of modes in the table and figures (all tracked modes go to summary.json).
+    #[arg(long, default_value_t = 5)]
+    pub modes: usize,
+    /// Print summary.json to stdout instead of the table.
+    #[arg(long)]
+    pub json: bool,
+    /// No progress output.
+    #[arg(long)]
+    pub quiet: bool,
+    /// Do not write the decay records as CSV (they are large: ~30 MB per wind speed at 40 s).
+    #[arg(long)]
+    pub no_records: bool,
+    /// Do not draw the figures.
+    #[arg(long)]
+    pub no_plots: bool,
+}
+
+/// Frequency and damping of one mode.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FreqDamp {
+    /// Undamped natural frequency [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio (a fraction; negative: unstable).
+    pub damping_ratio: f64,
+}
+
+/// One tracked mode at one operating point.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeSummary {
+    /// Track number (the same physical mode at every wind speed).
+    pub track: usize,
+    /// Label ("1st flap", ...).
+    pub label: String,
+    /// Identified mode (None: no identified partner).
+    pub identified: Option<FreqDamp>,
+    /// Exact linearization.
+    pub exact: FreqDamp,
+    /// MAC of identified and exact shapes over the hinge angles.
+    pub mac: Option<f64>,
+}
+
+/// One operating point of a summary.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PointSummary {
+    /// Wind speed [m/s].
+    pub wind_speed_m_s: f64,
+    /// Rotor speed [rpm].
+    pub rotor_speed_rpm: f64,
+    /// Pitch [deg].
+    pub pitch_deg: f64,
+    /// Condition number of the data matrix.
+    pub condition_number: f64,
+    /// Singular values of the data matrix, largest first.
+    pub singular_values: Vec<f64>,
+    /// Tracked modes, by track.
+    pub modes: Vec<ModeSummary>,
+    /// VAF of each identified state's free response [%].
+    pub vaf_percent: BTreeMap<String, f64>,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// Blade name.
+    pub blade: String,
+    /// `frozen` or `dynamic`.
+    pub wake: String,
+    /// `uniform` or `annular`.
+    pub induction: String,
+    /// Amplitude scale of the perturbation.
+    pub amplitude_scale: f64,
+    /// Decay duration [s].
+    pub duration_s: f64,
+    /// One entry per wind speed, in the order given.
+    pub operating_points: Vec<PointSummary>,
+}
+
+/// Load a built-in blade or a blade file.
+pub fn load_blade(spec: &str) -> Result<Blade> {
+    match builtin_blade(spec) {
+        Some(b) => Ok(b?),
+        None => {
+            let p = Path::new(spec);
+            if !p.exists() {
+                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
+            }
+            Ok(read_blade_file(p)?)
+        }
+    }
+}
+
+/// The study options of a wake / induction / duration / scale choice.
+pub fn study_options(
+    wake: WakeArg,
+    induction: InductionArg,
+    duration: f64,
+    amplitude_scale: f64,
+) -> Result<StudyOptions> {
+    if !(duration > 0.0 && duration.is_finite()) {
+        bail!("--duration {duration} must be > 0");
+    }
+    if !amplitude_scale.is_finite() {
+        bail!("--amplitude-scale {amplitude_scale} must be finite");
+    }
+    let wake = match wake {
+        WakeArg::Frozen => Wake::Frozen,
+        WakeArg::Dynamic => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
+        WakeArg::QuasiSteady => Wake::QuasiSteady,
+    };
+    let mut o = StudyOptions::reference(wake);
+    o.induction = match induction {
+        InductionArg::Uniform => Induction::Uniform,
+        InductionArg::Annular => Induction::Annular,
+    };
+    o.decay.duration = duration;
+    o.decay.amplitude_scale = amplitude_scale;
+    Ok(o)
+}
+
+fn wake_name(w: WakeArg) -> &'static str {
+    match w {
+        WakeArg::Frozen => "frozen",
+        WakeArg::Dynamic => "dynamic",
+        WakeArg::QuasiSteady => "quasi-steady",
+    }
+}
+
+fn induction_name(i: InductionArg) -> &'static str {
+    match i {
+        InductionArg::Uniform => "uniform",
+        InductionArg::Annular => "annular",
+    }
+}
+
+/// The summary of one operating point, modes in track order (`tracks`:
+/// per track, its exact-mode index here and its number and label).
+pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]) -> PointSummary {
+    let modes = tracks
+        .iter()
+        .map(|(number, label, e)| {
+            let ex = &p.exact_modes[*e];
+            let id = p.identified_for_exact(*e);
+            ModeSummary {
+                track: *number,
+                label: label.clone(),
+                identified: id.map(|(m, _)| FreqDamp {
+                    frequency_hz: m.frequency_hz,
+                    damping_ratio: m.damping_ratio,
+                }),
+                exact: FreqDamp {
+                    frequency_hz: ex.frequency_hz,
+                    damping_ratio: ex.damping_ratio,
+                },
+                mac: id.map(|(_, mac)| mac),
+            }
+        })
+        .collect();
+    PointSummary {
+        wind_speed_m_s: p.wind_speed,
+        rotor_speed_rpm: p.rotor_speed * 30.0 / std::f64::consts::PI,
+        pitch_deg: p.pitch.to_degrees(),
+        condition_number: p.condition_number,
+        singular_values: p.singular_values.clone(),
+        modes,
+        vaf_percent: p.vaf_percent.iter().cloned().collect(),
+    }
+}
+
+/// The summary of a study.
+pub fn summarize(
+    study: &Study,
+    blade: &str,
+    wake: &str,
+    induction: &str,
+    options: &StudyOptions,
+) -> Summary {
+    let operating_points = study
+        .points
+        .iter()
+        .enumerate()
+        .map(|(s, p)| {
+            let tracks: Vec<(usize, String, usize)> = study
+                .tracks
+                .iter()
+                .filter_map(|t| t.exact[s].map(|e| (t.number, t.label.clone(), e)))
+                .collect();
+            point_summary(p, &tracks)
+        })
+        .collect();
+    Summary {
+        blade: blade.into(),
+        wake: wake.into(),
+        induction: induction.into(),
+        amplitude_scale: options.decay.amplitude_scale,
+        duration_s: options.decay.duration,
+        operating_points,
+    }
+}
+
+/// Write `campbell.csv` (one row per wind speed and mode).
+pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
+    write_atomic(path, |w| {
+        writeln!(
+            w,
+            "blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,\
+             f_identified_hz,zeta_identified,f_exact_hz,zeta_exact,mac"
+        )?;
+        for s in summaries {
+            for p in &s.operating_points {
+                for m in &p.modes {
+                    let (fi, zi) = m
+                        .identified
+                        .map_or((String::new(), String::new()), |i| {
+                            (i.frequency_hz.to_string(), i.damping_ratio.to_string())
+                        });
+                    writeln!(
+                        w,
+                        "{},{},{},{},{},{},{},{},{},{},{},{}",
+                        s.blade,
+                        s.wake,
+                        s.induction,
+                        s.amplitude_scale,
+                        p.wind_speed_m_s,
+                        m.track,
+                        m.label,
+                        fi,
+                        zi,
+                        m.exact.frequency_hz,
+                        m.exact.damping_ratio,
+                        m.mac.map_or(String::new(), |v| v.to_string())
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Print the table: per mode and wind speed, f and ζ identified and exact,
+/// the MAC; then per wind speed the VAF range and condition number.
+pub fn print_table(summary: &Summary, n_modes: usize) {
+    println!(
+        "blade {}, {} wake, {} induction, amplitude scale {}, {} s records",
+        summary.blade, summary.wake, summary.induction, summary.amplitude_scale, summary.duration_s
+    );
+    println!(
+        "{:>4}  {:<12} {:>6}  {:>9} {:>9}  {:>8} {:>8}  {:>6}",
+        "mode", "label", "U[m/s]", "f_id[Hz]", "f_ex[Hz]", "ζ_id[%]", "ζ_ex[%]", "MAC"
+    );
+    let n_tracks = summary
+        .operating_points
+        .iter()
+        .flat_map(|p| p.modes.iter().map(|m| m.track))
+        .max()
+        .unwrap_or(0);
+    for t in 1..=n_tracks.min(n_modes) {
+        for p in &summary.operating_points {
+            if let Some(m) = p.modes.iter().find(|m| m.track == t) {
+                let (fi, zi) = m.identified.map_or(("-".into(), "-".into()), |i| {
+                    (
+                        format!("{:.4}", i.frequency_hz),
+                        format!("{:.3}", 100.0 * i.damping_ratio),
+                    )
+                });
+                println!(
+                    "{:>4}  {:<12} {:>6.1}  {:>9} {:>9.4}  {:>8} {:>8.3}  {:>6}",
+                    t,
+                    m.label,
+                    p.wind_speed_m_s,
+                    fi,
+                    m.exact.frequency_hz,
+                    zi,
+                    100.0 * m.exact.damping_ratio,
+                    m.mac.map_or("-".into(), |v| format!("{v:.4}"))
+                );
+            }
+        }
+    }
+    println!("{:>6}  {:>22}  {:>10}", "U[m/s]", "VAF range q, q̇ [%]", "cond(X)");
+    for p in &summary.operating_points {
+        let (lo, hi) = p
+            .vaf_percent
+            .values()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
+                (l.min(v), h.max(v))
+            });
+        println!(
+            "{:>6.1}  {:>10.3} – {:<9.3}  {:>10.3e}",
+            p.wind_speed_m_s, lo, hi, p.condition_number
+        );
+    }
+}
+
+/// Progress reporting: indicatif bars on a terminal, plain lines otherwise.
+struct Reporter {
+    bars: Option<(indicatif::MultiProgress, Vec<indicatif::ProgressBar>)>,
+    last: Mutex<Vec<Option<Stage>>>,
+    winds: Vec<f64>,
+    quiet: bool,
+}
+
+impl Reporter {
+    fn new(winds: &[f64], quiet: bool) -> Self {
+        let bars = (!quiet && std::io::stderr().is_terminal()).then(|| {
+            let mp = indicatif::MultiProgress::new();
+            let style = indicatif::ProgressStyle::with_template(
+                "{prefix:>9} {bar:30} {percent:>3}% {msg}",
+            )
+            .expect("progress template");
+            let bars = winds
+                .iter()
+                .map(|w| {
+                    let b = mp.add(indicatif::ProgressBar::new(1));
+                    b.set_style(style.clone());
+                    b.set_prefix(format!("{w} m/s"));
+                    b.set_message("waiting");
+                    b
+                })
+                .collect();
+            (mp, bars)
+        });
+        Self {
+            bars,
+            last: Mutex::new(vec![None; winds.len()]),
+            winds: winds.to_vec(),
+            quiet,
+        }
+    }
+
+    fn report(&self, p: Progress) {
+        if self.quiet {
+            return;
+        }
+        let name = match p.stage {
+            Stage::Steady => "steady state",
+            Stage::Simulation => "simulation",
+            Stage::Identification => "identification",
+            Stage::Linearization => "linearization",
+            Stage::Done => "done",
+        };
+        let changed = {
+            let mut last = self.last.lock().expect("progress lock");
+            let c = last[p.point] != Some(p.stage);
+            last[p.point] = Some(p.stage);
+            c
+        };
+        match &self.bars {
+            Some((_, bars)) => {
+                let b = &bars[p.point];
+                if changed {
+                    b.set_message(name);
+                    b.set_length(p.total as u64);
+                }
+                b.set_position(p.done as u64);
+                if p.stage == Stage::Done {
+                    b.finish_with_message("done");
+                }
+            }
+            None => {
+                if changed {
+                    eprintln!("{} m/s: {name}", self.winds[p.point]);
+                }
+            }
+        }
+    }
+}
+
+fn decimated(t: &[f64], y: &[f64], every: usize) -> Vec<(f64, f64)> {
+    t.iter()
+        .zip(y)
+        .step_by(every.max(1))
+        .map(|(&a, &b)| (a, b))
+        .collect()
+}
+
+/// Draw the figures of a study into `out`.
+pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let tracks: Vec<_> = study.tracks.iter().take(n_modes).collect();
+    // Figs. 8 and 9: frequency and damping against wind speed
+    for (stem, title, y_label, value) in [
+        (
+            "fig8_frequencies",
+            "Natural frequencies against wind speed",
+            "frequency [Hz]",
+            (|m: &rotorsid_ident::Mode| m.frequency_hz) as fn(&rotorsid_ident::Mode) -> f64,
+        ),
+        (
+            "fig9_damping",
+            "Damping ratios against wind speed",
+            "damping ratio ζ [%]",
+            |m: &rotorsid_ident::Mode| 100.0 * m.damping_ratio,
+        ),
+    ] {
+        let mut series = Vec::new();
+        for (c, t) in tracks.iter().enumerate() {
+            let mut id = Vec::new();
+            let mut ex = Vec::new();
+            for (s, p) in study.points.iter().enumerate() {
+                if let Some(e) = t.exact[s] {
+                    ex.push((p.wind_speed, value(&p.exact_modes[e])));
+                    if let Some((m, _)) = p.identified_for_exact(e) {
+                        id.push((p.wind_speed, value(m)));
+                    }
+                }
+            }
+            series.push(Series {
+                name: format!("{} {} identified", t.number, t.label),
+                points: id,
+                style: Style::Markers,
+                color: c,
+            });
+            series.push(Series {
+                name: format!("{} {} exact", t.number, t.label),
+                points: ex,
+                style: Style::Dashed,
+                color: c,
+            });
+        }
+        let chart = Chart {
+            title: title.into(),
+            x_label: "wind speed [m/s]".into(),
+            y_label: y_label.into(),
+            log_y: stem == "fig8_frequencies",
+            series,
+        };
+        written.extend(chart.write(&out.join(stem))?);
+    }
+    // Fig. 3: singular values of the data matrix
+    let series = study
+        .points
+        .iter()
+        .enumerate()
+        .map(|(c, p)| Series {
+            name: format!("{} m/s (cond {:.2e})", p.wind_speed, p.condition_number),
+            points: p
+                .singular_values
+                .iter()
+                .enumerate()
+                .map(|(i, &s)| ((i + 1) as f64, s))
+                .collect(),
+            style: Style::LineMarkers,
+            color: c,
+        })
+        .collect();
+    let chart = Chart {
+        title: "Singular values of the data matrix".into(),
+        x_label: "index [-]".into(),
+        y_label: "singular value [-]".into(),
+        log_y: true,
+        series,
+    };
+    written.extend(chart.write(&out.join("fig3_singular_values"))?);
+    for p in &study.points {
+        let u = p.wind_speed;
+        let rec = &p.record;
+        let ns = p.states.len();
+        let nk = rec.n_samples();
+        let x0: Vec<f64> = p
+            .states
+            .iter()
+            .map(|s| rec.channel(s).map(|c| c[0]))
+            .collect::<Result<_, _>>()?;
+        let mut sim = vec![0.0; nk * ns];
+        rotorsid_ident::simulate(p.identified.a_d.as_ref(), &x0, &mut sim);
+        let t: Vec<f64> = (0..nk).map(|k| rec.time(k)).collect();
+        let every = (nk / 4000).max(1);
+        let col = |i: usize| -> Vec<f64> { (0..nk).map(|k| sim[k * ns + i]).collect() };
+        // Fig. 4: the first three hinges, original against identified
+        let mut series = Vec::new();
+        for i in 0..3.min(p.model.n_dof()) {
+            let name = &p.states[i];
+            let orig: Vec<f64> = rec.channel(name)?.iter().map(|v| v.to_degrees()).collect();
+            let idv: Vec<f64> = col(i).iter().map(|v| v.to_degrees()).collect();
+            let vaf = p.vaf_percent[i].1;
+            series.push(Series {
+                name: format!("{name} original"),
+                points: decimated(&t, &orig, every),
+                style: Style::Line,
+                color: i,
+            });
+            series.push(Series {
+                name: format!("{name} identified (VAF {vaf:.2} %)"),
+                points: decimated(&t, &idv, every),
+                style: Style::Dashed,
+                color: i + 3,
+            });
+        }
+        let chart = Chart {
+            title: format!("Responses of the first three hinges at {u} m/s"),
+            x_label: "time [s]".into(),
+            y_label: "hinge angle − steady [deg]".into(),
+            log_y: false,
+            series,
+        };
+        written.extend(chart.write(&out.join(format!("fig4_responses_{u}ms")))?);
+        // Fig. 5: the induction factor (when identified)
+        if let Some(ia) = p.states.iter().position(|s| s == "a") {
+            let orig: Vec<f64> = rec.channel("a")?.to_vec();
+            let vaf = p.vaf_percent[ia].1;
+            let chart = Chart {
+                title: format!("Axial induction factor at {u} m/s"),
+                x_label: "time [s]".into(),
+                y_label: "a − steady a [-]".into(),
+                log_y: false,
+                series: vec![
+                    Series {
+                        name: "original".into(),
+                        points: decimated(&t, &orig, every),
+                        style: Style::Line,
+                        color: 0,
+                    },
+                    Series {
+                        name: format!("identified (VAF {vaf:.1} %)"),
+                        points: decimated(&t, &col(ia), every),
+                        style: Style::Dashed,
+                        color: 1,
+                    },
+                ],
+            };
+            written.extend(chart.write(&out.join(format!("fig5_induction_{u}ms")))?);
+        }
+    }
+    // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
+    if let Some(p) = study.points.first() {
+        let n = p.model.n_dof();
+        for (fig, want) in [("fig6_first_flap", "1st flap"), ("fig7_first_lag", "1st lag")] {
+            let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
+                continue;
+            };
+            let ex = mode_deflection(&p.model, &p.steady, &p.exact_modes[e].shape);
+            let mut series = vec![
+                Series {
+                    name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
+                    points: ex.radius.iter().copied().zip(ex.flap.iter().copied()).collect(),
+                    style: Style::Dashed,
+                    color: 0,
+                },
+                Series {
+                    name: "exact lagwise".into(),
+                    points: ex.radius.iter().copied().zip(ex.lag.iter().copied()).collect(),
+                    style: Style::Dashed,
+                    color: 1,
+                },
+            ];
+            if let Some((m, mac)) = p.identified_for_exact(e) {
+                let id = mode_deflection(&p.model, &p.steady, &m.shape[..n]);
+                series.push(Series {
+                    name: format!(
+                        "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
+                        id.coupling_percent
+                    ),
+                    points: id.radius.iter().copied().zip(id.flap.iter().copied()).collect(),
+                    style: Style::LineMarkers,
+                    color: 0,
+                });
+                series.push(Series {
+                    name: "identified lagwise".into(),
+                    points: id.radius.iter().copied().zip(id.lag.iter().copied()).collect(),
+                    style: Style::LineMarkers,
+                    color: 1,
+                });
+            }
+            let chart = Chart {
+                title: format!(
+                    "{want} mode at {} m/s ({:.3} Hz), tip deflection 1 m",
+                    p.wind_speed, p.exact_modes[e].frequency_hz
+                ),
+                x_label: "radius [m]".into(),
+                y_label: "deflection [m]".into(),
+                log_y: false,
+                series,
+            };
+            written.extend(chart.write(&out.join(fig))?);
+        }
+    }
+    Ok(written)
+}
+
+/// Run `rotorsid analyze`.
+pub fn run(args: AnalyzeArgs) -> Result<()> {
+    if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
+        bail!("--winds {:?}: need wind speeds > 0", args.winds);
+    }
+    let blade = load_blade(&args.blade)?;
+    let options = study_options(
+        args.wake,
+        args.induction,
+        args.duration,
+        args.amplitude_scale,
+    )?;
+    let threads = match args.threads {
+        Some(0) => bail!("--threads 0: need at least one"),
+        Some(t) => t,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let reporter = Reporter::new(&args.winds, args.quiet);
+    let study = run_study(&blade, &args.winds, &options, threads, &|p| {
+        reporter.report(p)
+    })?;
+    if let Some((mp, _)) = &reporter.bars {
+        let _ = mp.clear();
+    }
+    let summary = summarize(
+        &study,
+        &blade.name,
+        wake_name(args.wake),
+        induction_name(args.induction),
+        &options,
+    );
+    std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
+    let text = serde_json::to_string_pretty(&summary)?;
+    write_atomic(&args.out.join("summary.json"), |w| {
+        w.write_all(text.as_bytes())?;
+        w.write_all(b"\n")
+    })?;
+    write_campbell(&args.out.join("campbell.csv"), &[&summary])?;
+    if !args.no_records {
+        let dir = args.out.join("records");
+        std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
+        for p in &study.points {
+            let path = dir.join(format!("decay_{}ms.csv", p.wind_speed));
+            rotorsid_capture::write_csv(&p.record, &path)
+                .with_context(|| path.display().to_string())?;
+        }
+    }
+    if !args.no_plots {
+        draw_figures(&study, &args.out, args.modes)?;
+    }
+    if args.json {
+        println!("{text}");
+    } else {
+        print_table(&summary, args.modes);
+        if !args.quiet {
+            eprintln!("results in {}", args.out.display());
+        }
+    }
+    Ok(())
+}
