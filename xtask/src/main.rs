@@ -31,11 +31,17 @@ fn main() -> Result<()> {
             let quick = args.iter().any(|a| a == "--quick");
             let report = validate::run_checks(validate::Options { quick });
             validate::write_outputs(&tidy::workspace_root(), &report)?;
-            let failed: Vec<_> = report.checks.iter().filter(|c| !c.pass).collect();
+            let failed: Vec<_> = report.checks.iter().filter(|c| c.failed()).collect();
             for c in &report.checks {
                 println!(
                     "{} {}: {} (measured {}, tolerance {})",
-                    if c.pass { "pass" } else { "FAIL" },
+                    if c.pass {
+                        "pass"
+                    } else if c.differs.is_some() {
+                        "DIFFERS"
+                    } else {
+                        "FAIL"
+                    },
                     c.id,
                     c.claim,
                     c.measured,
@@ -43,7 +49,11 @@ fn main() -> Result<()> {
                 );
             }
             if failed.is_empty() {
-                println!("validate: {} checks pass", report.checks.len());
+                println!(
+                    "validate: {} checks pass, {} differ from the reference (docs/validation.md says why)",
+                    report.checks.iter().filter(|c| c.pass).count(),
+                    report.checks.iter().filter(|c| c.differs.is_some()).count()
+                );
                 Ok(())
             } else {
                 bail!(

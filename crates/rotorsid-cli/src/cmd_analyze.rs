@@ -260,11 +260,9 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
         for s in summaries {
             for p in &s.operating_points {
                 for m in &p.modes {
-                    let (fi, zi) = m
-                        .identified
-                        .map_or((String::new(), String::new()), |i| {
-                            (i.frequency_hz.to_string(), i.damping_ratio.to_string())
-                        });
+                    let (fi, zi) = m.identified.map_or((String::new(), String::new()), |i| {
+                        (i.frequency_hz.to_string(), i.damping_ratio.to_string())
+                    });
                     writeln!(
                         w,
                         "{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -328,7 +326,10 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
             }
         }
     }
-    println!("{:>6}  {:>22}  {:>10}", "U[m/s]", "VAF range q, q̇ [%]", "cond(X)");
+    println!(
+        "{:>6}  {:>22}  {:>10}",
+        "U[m/s]", "VAF range q, q̇ [%]", "cond(X)"
+    );
     for p in &summary.operating_points {
         let (lo, hi) = p
             .vaf_percent
@@ -355,10 +356,9 @@ impl Reporter {
     fn new(winds: &[f64], quiet: bool) -> Self {
         let bars = (!quiet && std::io::stderr().is_terminal()).then(|| {
             let mp = indicatif::MultiProgress::new();
-            let style = indicatif::ProgressStyle::with_template(
-                "{prefix:>9} {bar:30} {percent:>3}% {msg}",
-            )
-            .expect("progress template");
+            let style =
+                indicatif::ProgressStyle::with_template("{prefix:>9} {bar:30} {percent:>3}% {msg}")
+                    .expect("progress template");
             let bars = winds
                 .iter()
                 .map(|w| {
@@ -415,6 +415,17 @@ impl Reporter {
             }
         }
     }
+}
+
+/// "lag 1", "flap 2", "torsion 1", ... for DOF `i`.
+fn hinge_name(model: &rotorsid_aeroelastic::system::AeroelasticModel, i: usize) -> String {
+    let l = &model.layout;
+    for (g, idx) in [("lag", &l.lag), ("flap", &l.flap), ("torsion", &l.torsion)] {
+        if let Some(k) = idx.iter().position(|&j| j == i) {
+            return format!("{g} {}", k + 1);
+        }
+    }
+    format!("DOF {}", i + 1)
 }
 
 fn decimated(t: &[f64], y: &[f64], every: usize) -> Vec<(f64, f64)> {
@@ -518,34 +529,39 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         let t: Vec<f64> = (0..nk).map(|k| rec.time(k)).collect();
         let every = (nk / 4000).max(1);
         let col = |i: usize| -> Vec<f64> { (0..nk).map(|k| sim[k * ns + i]).collect() };
-        // Fig. 4: the first three hinges, original against identified
-        let mut series = Vec::new();
+        // Fig. 4: the first three hinges, original against identified, one
+        // panel each (their amplitudes differ by an order of magnitude), the
+        // first 10 s
+        let k_end = nk.min((10.0 / rec.dt()).round() as usize + 1);
+        let every = (k_end / 4000).max(1);
         for i in 0..3.min(p.model.n_dof()) {
             let name = &p.states[i];
             let orig: Vec<f64> = rec.channel(name)?.iter().map(|v| v.to_degrees()).collect();
             let idv: Vec<f64> = col(i).iter().map(|v| v.to_degrees()).collect();
             let vaf = p.vaf_percent[i].1;
-            series.push(Series {
-                name: format!("{name} original"),
-                points: decimated(&t, &orig, every),
-                style: Style::Line,
-                color: i,
-            });
-            series.push(Series {
-                name: format!("{name} identified (VAF {vaf:.2} %)"),
-                points: decimated(&t, &idv, every),
-                style: Style::Dashed,
-                color: i + 3,
-            });
+            let hinge = hinge_name(&p.model, i);
+            let chart = Chart {
+                title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
+                x_label: "time [s]".into(),
+                y_label: "hinge angle − steady [deg]".into(),
+                log_y: false,
+                series: vec![
+                    Series {
+                        name: "original (simulation)".into(),
+                        points: decimated(&t[..k_end], &orig[..k_end], every),
+                        style: Style::Line,
+                        color: 0,
+                    },
+                    Series {
+                        name: "identified model".into(),
+                        points: decimated(&t[..k_end], &idv[..k_end], every),
+                        style: Style::Dashed,
+                        color: 1,
+                    },
+                ],
+            };
+            written.extend(chart.write(&out.join(format!("fig4_response_{name}_{u}ms")))?);
         }
-        let chart = Chart {
-            title: format!("Responses of the first three hinges at {u} m/s"),
-            x_label: "time [s]".into(),
-            y_label: "hinge angle − steady [deg]".into(),
-            log_y: false,
-            series,
-        };
-        written.extend(chart.write(&out.join(format!("fig4_responses_{u}ms")))?);
         // Fig. 5: the induction factor (when identified)
         if let Some(ia) = p.states.iter().position(|s| s == "a") {
             let orig: Vec<f64> = rec.channel("a")?.to_vec();
@@ -576,7 +592,10 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
     // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
     if let Some(p) = study.points.first() {
         let n = p.model.n_dof();
-        for (fig, want) in [("fig6_first_flap", "1st flap"), ("fig7_first_lag", "1st lag")] {
+        for (fig, want) in [
+            ("fig6_first_flap", "1st flap"),
+            ("fig7_first_lag", "1st lag"),
+        ] {
             let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
                 continue;
             };
@@ -584,13 +603,23 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             let mut series = vec![
                 Series {
                     name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
-                    points: ex.radius.iter().copied().zip(ex.flap.iter().copied()).collect(),
+                    points: ex
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(ex.flap.iter().copied())
+                        .collect(),
                     style: Style::Dashed,
                     color: 0,
                 },
                 Series {
                     name: "exact lagwise".into(),
-                    points: ex.radius.iter().copied().zip(ex.lag.iter().copied()).collect(),
+                    points: ex
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(ex.lag.iter().copied())
+                        .collect(),
                     style: Style::Dashed,
                     color: 1,
                 },
@@ -602,13 +631,23 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                         "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
                         id.coupling_percent
                     ),
-                    points: id.radius.iter().copied().zip(id.flap.iter().copied()).collect(),
+                    points: id
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(id.flap.iter().copied())
+                        .collect(),
                     style: Style::LineMarkers,
                     color: 0,
                 });
                 series.push(Series {
                     name: "identified lagwise".into(),
-                    points: id.radius.iter().copied().zip(id.lag.iter().copied()).collect(),
+                    points: id
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(id.lag.iter().copied())
+                        .collect(),
                     style: Style::LineMarkers,
                     color: 1,
                 });

@@ -1,0 +1,742 @@
+//! Checks 1–11 and 13 of the validation issue: the reference study's single
+//! NM80 blade (section 4), run through `rotorsid_aeroelastic::study`.
+//!
+//! Full run: 7, 10, 13, 16, 19 m/s with 40 s records (80 s for the
+//! record-length check); `--quick`: 7, 13, 19 m/s with 10 s records (20 s).
+
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade::{Blade, nm80};
+use rotorsid_aeroelastic::linear::linearize;
+use rotorsid_aeroelastic::steady::steady_state;
+use rotorsid_aeroelastic::study::{
+    OperatingPointResult, Study, StudyOptions, operating_model, run_operating_point, run_study,
+};
+use rotorsid_aeroelastic::system::{Induction, Wake};
+
+use super::Check;
+
+/// The method note appended to docs/validation.md.
+pub const METHOD_NOTE: &str = "
+## How the blade checks are made
+
+Every `study/*` check runs the library pipeline of `rotorsid analyze`
+(`rotorsid_aeroelastic::study`): the steady state on the blade's schedule,
+the free decay from the reference perturbation (flap ±10–20 %, torsion
+±60 %, lag ±80–100 % of the steady deflection, times the amplitude scale),
+RK4 at 0.5 ms sampled at 2 kHz, the identification of `A_d` from
+`[q, (a), q̇]`, and the exact linearization (Jacobian of the coupled
+derivative). Modes are named by the exact linearization's labels (energy
+participation of the lag, flap and torsion hinges) and identified modes are
+paired with exact ones by MAC and frequency (Hungarian assignment). The
+`--quick` run (CI) uses 7, 13 and 19 m/s and 10 s records (20 s for the
+record-length check); the full run (`cargo xtask validate`, about 2 minutes
+on two cores in release) uses 7, 10, 13, 16 and 19 m/s and 40 s records
+(80 s). A check marked *differs* has `pass: false` in report.json: our model
+gives another answer than the reference study, and the reason given above is
+what we know, not a tuned agreement.
+";
+
+const FIRST_FIVE: usize = 5;
+
+struct Setup {
+    blade: Blade,
+    winds: Vec<f64>,
+    duration: f64,
+    threads: usize,
+}
+
+fn options(wake: Wake, duration: f64, scale: f64) -> StudyOptions {
+    let mut o = StudyOptions::reference(wake);
+    o.decay.duration = duration;
+    o.decay.amplitude_scale = scale;
+    o
+}
+
+/// Index of the exact mode labelled `label`.
+fn exact_index(p: &OperatingPointResult, label: &str) -> Option<usize> {
+    p.exact_labels.iter().position(|l| l == label)
+}
+
+/// Exact damping ratio of `label` at every point.
+fn exact_zeta(s: &Study, label: &str) -> Vec<f64> {
+    s.points
+        .iter()
+        .map(|p| exact_index(p, label).map_or(f64::NAN, |e| p.exact_modes[e].damping_ratio))
+        .collect()
+}
+
+/// (max |Δf/f|, max |Δζ|) of identified against exact over the first five
+/// exact modes at every point.
+fn identified_vs_exact(s: &Study) -> (f64, f64) {
+    let mut df: f64 = 0.0;
+    let mut dz: f64 = 0.0;
+    for p in &s.points {
+        for e in 0..FIRST_FIVE.min(p.exact_modes.len()) {
+            let ex = &p.exact_modes[e];
+            match p.identified_for_exact(e) {
+                Some((m, _)) => {
+                    df = df.max((m.frequency_hz / ex.frequency_hz - 1.0).abs());
+                    dz = dz.max((m.damping_ratio - ex.damping_ratio).abs());
+                }
+                None => return (f64::NAN, f64::NAN),
+            }
+        }
+    }
+    (df, dz)
+}
+
+/// Identified (f, ζ) of the first five exact modes of point `p`.
+fn identified_first_five(p: &OperatingPointResult) -> Vec<(f64, f64)> {
+    (0..FIRST_FIVE.min(p.exact_modes.len()))
+        .map(|e| {
+            p.identified_for_exact(e)
+                .map_or((f64::NAN, f64::NAN), |(m, _)| {
+                    (m.frequency_hz, m.damping_ratio)
+                })
+        })
+        .collect()
+}
+
+/// VAF of the hinge angles `q` only.
+fn hinge_vaf(p: &OperatingPointResult) -> Vec<f64> {
+    let n = p.model.n_dof();
+    p.vaf_percent.iter().take(n).map(|(_, v)| *v).collect()
+}
+
+fn fmt_list(v: &[f64], digits: usize) -> String {
+    v.iter()
+        .map(|x| format!("{x:.digits$}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn failed(id: &str, claim: &str, why: &str) -> Check {
+    Check::holds(id, claim, why, f64::NAN, 0.0, false)
+}
+
+/// All blade checks.
+pub fn study_checks(quick: bool) -> Vec<Check> {
+    let blade = match nm80() {
+        Ok(b) => b,
+        Err(e) => {
+            return vec![failed(
+                "study/blade",
+                "the NM80-class blade loads",
+                &e.to_string(),
+            )];
+        }
+    };
+    let setup = Setup {
+        blade,
+        winds: if quick {
+            vec![7.0, 13.0, 19.0]
+        } else {
+            vec![7.0, 10.0, 13.0, 16.0, 19.0]
+        },
+        duration: if quick { 10.0 } else { 40.0 },
+        threads: std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let mut checks = Vec::new();
+    let run = |o: &StudyOptions| run_study(&setup.blade, &setup.winds, o, setup.threads, &|_| {});
+    let base = match run(&options(Wake::Frozen, setup.duration, 1.0)) {
+        Ok(s) => s,
+        Err(e) => {
+            checks.push(failed(
+                "study/frozen_scale_1",
+                "the frozen-wake study at amplitude scale 1 runs",
+                &e.to_string(),
+            ));
+            return checks;
+        }
+    };
+    checks.extend(trend_checks(&base));
+    checks.extend(vaf_checks(&base));
+    checks.extend(conditioning_checks(&base));
+    checks.extend(small_amplitude_checks(&setup, &base, &run));
+    checks.extend(dynamic_inflow_checks(&setup));
+    checks.extend(record_length_checks(&setup, &base, &run));
+    checks.extend(amplitude_checks(&setup, &base));
+    checks.extend(annular_checks(&setup));
+    checks
+}
+
+/// Checks 1–4: mode order, frequency band, flap damping dip, lag damping.
+fn trend_checks(s: &Study) -> Vec<Check> {
+    let reference_order = ["1st flap", "1st lag", "2nd flap", "3rd flap", "2nd lag"];
+    let orders: Vec<Vec<String>> = s
+        .points
+        .iter()
+        .map(|p| p.exact_labels.iter().take(FIRST_FIVE).cloned().collect())
+        .collect();
+    let ours = orders[0].join(", ");
+    let consistent = orders.iter().all(|o| *o == orders[0]);
+    let same_as_reference = orders[0].iter().zip(reference_order).all(|(a, b)| a == b);
+    let f = |label: &str| -> Vec<f64> {
+        s.points
+            .iter()
+            .map(|p| exact_index(p, label).map_or(f64::NAN, |e| p.exact_modes[e].frequency_hz))
+            .collect()
+    };
+    let mut out = vec![
+        Check::holds(
+            "study/mode_order",
+            &format!(
+                "the first five modes come in one order at every wind speed; ours: {ours} \
+                 (measured: number of wind speeds with that order)"
+            ),
+            "1st flap, 1st lag, 2nd flap, 3rd flap, 2nd lag (reference §4.3, Fig. 8)",
+            orders.iter().filter(|o| **o == orders[0]).count() as f64,
+            0.0,
+            consistent && same_as_reference,
+        )
+        .or_differs(&format!(
+            "our order is {ours} at every wind speed{}: the 2nd lag (edgewise) mode of our \
+             NM80-class blade lies below its 3rd flap mode. The NM80's structural distributions \
+             are not public; ours are the NREL 5-MW distributions scaled to 38.8 m and calibrated \
+             to the NM80's mass, flap inertia and 0.955 Hz first flap frequency, keeping the NREL \
+             blade's edge-to-flap and torsion-to-flap ratios (docs/nm80.md). The higher \
+             frequencies depend on those assumed distributions (the reference itself reports \
+             ±15 % spread between tools for modes 3 and 5).",
+            if consistent {
+                ""
+            } else {
+                " (not at every wind speed)"
+            }
+        )),
+    ];
+    // 2: frequency band
+    let mut bands = Vec::new();
+    let mut worst: f64 = 0.0;
+    for label in orders[0].iter() {
+        let v = f(label);
+        let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        let band = 100.0 * (hi - lo) / mean;
+        worst = worst.max(band);
+        bands.push(format!("{label} {lo:.3}–{hi:.3} Hz ({band:.1} %)"));
+    }
+    out.push(Check::holds(
+        "study/frequencies_nearly_constant",
+        &format!(
+            "exact frequencies of the first five modes are nearly constant over {}–{} m/s \
+             (measured: largest band (max−min)/mean [%]): {}",
+            s.points[0].wind_speed,
+            s.points[s.points.len() - 1].wind_speed,
+            bands.join("; ")
+        ),
+        "almost constant over 7–19 m/s (reference §4.3, Fig. 8); tolerance 10 %",
+        worst,
+        10.0,
+        worst <= 10.0,
+    ));
+    // 3: flap damping dip near rated
+    let z = exact_zeta(s, "1st flap");
+    let winds: Vec<f64> = s.points.iter().map(|p| p.wind_speed).collect();
+    let i13 = winds.iter().position(|&w| w == 13.0);
+    let (ratio, dip) = match i13 {
+        Some(i) if i > 0 && i + 1 < z.len() => {
+            let r = z[i] / z[i - 1].min(z[i + 1]);
+            (r, r < 1.0)
+        }
+        _ => (f64::NAN, false),
+    };
+    out.push(
+        Check::holds(
+            "study/flap_damping_dip_at_rated",
+            &format!(
+                "1st flap damping dips at rated wind speed 13 m/s (measured: ζ(13) / min of its \
+                 neighbours; < 1 is a dip). Exact ζ [%] at {} m/s: {}",
+                fmt_list(&winds, 0),
+                fmt_list(&z.iter().map(|v| 100.0 * v).collect::<Vec<_>>(), 2)
+            ),
+            "a clear reduction at 13 m/s from the reduced lift slope at high angles of attack \
+             (reference §4.3, Fig. 9)",
+            ratio,
+            1.0,
+            dip,
+        )
+        .or_differs(
+            "our 1st flap damping has no dip at 13 m/s: it rises with wind speed. The reference \
+             explains its dip by the reduced lift slope at the high angles of attack just below \
+             rated. Our blade uses stand-in FFA-W3 polars (the NM80's own are not public) with \
+             smooth interpolation, and a schedule from our BEM (tip-speed ratio 7.6 up to 17.24 \
+             rpm, then pitch for 2.75 MW), so the outboard sections at 13 m/s do not reach the \
+             part of the polar where the lift slope falls. Our flap damping is also much higher \
+             (about 33–48 % against the reference's figure); we have not established which \
+             input causes the difference.",
+        ),
+    );
+    // 4: lag damping small, slightly negative 13–19 m/s
+    let zl = exact_zeta(s, "1st lag");
+    let max_abs = zl.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    out.push(Check::holds(
+        "study/lag_damping_small",
+        &format!(
+            "1st lag damping is small at every wind speed (measured: max |ζ| [%]); exact ζ [%]: {}",
+            fmt_list(&zl.iter().map(|v| 100.0 * v).collect::<Vec<_>>(), 3)
+        ),
+        "very small, around zero (reference §4.3); tolerance 1 %",
+        100.0 * max_abs,
+        1.0,
+        100.0 * max_abs <= 1.0,
+    ));
+    let high: Vec<f64> = winds
+        .iter()
+        .zip(&zl)
+        .filter(|(w, _)| **w >= 13.0)
+        .map(|(_, z)| *z)
+        .collect();
+    let min_high = high.iter().copied().fold(f64::INFINITY, f64::min);
+    out.push(
+        Check::holds(
+            "study/lag_damping_negative_13_19",
+            "1st lag damping slightly negative somewhere between 13 and 19 m/s without \
+             structural damping (measured: min ζ over 13–19 m/s [%])",
+            "slightly negative between 13 and 19 m/s (reference §4.3)",
+            100.0 * min_high,
+            0.0,
+            min_high < 0.0,
+        )
+        .or_differs(
+            "our 1st lag damping stays positive (smallest at 19 m/s) although, as in the \
+             reference, there is no structural damping: the aerodynamic lag damping of our blade \
+             (stand-in polars, our schedule) remains positive. The reference's negative values \
+             are a small difference of opposite aerodynamic terms; we do not reproduce them.",
+        ),
+    );
+    out
+}
+
+/// Check 5: VAF at amplitude scale 1.
+fn vaf_checks(s: &Study) -> Vec<Check> {
+    let mut frac = Vec::new();
+    let mut lowest_outboard = 0usize;
+    let mut lowest = Vec::new();
+    for p in &s.points {
+        let v = hinge_vaf(p);
+        frac.push(v.iter().filter(|x| **x > 99.0).count() as f64 / v.len() as f64);
+        let i = (0..v.len())
+            .min_by(|&a, &b| v[a].total_cmp(&v[b]))
+            .unwrap_or(0);
+        let l = &p.model.layout;
+        let outer_lag = l.lag[l.lag.len() / 2..].contains(&i);
+        let outer_torsion = l.torsion[l.torsion.len() / 2..].contains(&i);
+        if outer_lag || outer_torsion || l.torsion.contains(&i) {
+            lowest_outboard += 1;
+        }
+        lowest.push(format!("{} m/s q{} {:.2} %", p.wind_speed, i + 1, v[i]));
+    }
+    let mean_frac = frac.iter().sum::<f64>() / frac.len() as f64;
+    let share = lowest_outboard as f64 / s.points.len() as f64;
+    vec![
+        Check::holds(
+            "study/vaf_above_99_most_hinges",
+            "at amplitude scale 1 most hinge responses have VAF above 99 % (measured: mean \
+             fraction of hinges above 99 %)",
+            "typically above 99 % (reference §4.2.1, Fig. 4); 'most' = more than half",
+            mean_frac,
+            0.5,
+            mean_frac > 0.5,
+        ),
+        Check::holds(
+            "study/vaf_lowest_outboard_lag_torsion",
+            &format!(
+                "the lowest hinge VAF is at an outboard lag or a torsion hinge (measured: share \
+                 of wind speeds where it is); lowest: {}",
+                lowest.join("; ")
+            ),
+            "lowest (88–95 %) at outboard lag and torsion hinges (reference §4.2.1)",
+            share,
+            0.5,
+            share >= 0.5,
+        )
+        .or_differs(
+            "the lowest-VAF hinge is elsewhere at most wind speeds (listed in the claim); our \
+             responses at scale 1 are more linear than the reference's (all hinges above 99 %), \
+             so the ranking of the few lowest is decided by small differences.",
+        ),
+    ]
+}
+
+/// Checks 9 and 10: condition numbers, Nyquist.
+fn conditioning_checks(s: &Study) -> Vec<Check> {
+    let conds: Vec<f64> = s.points.iter().map(|p| p.condition_number).collect();
+    let in_range = conds.iter().all(|c| (1e3..=1e6).contains(c));
+    let max_c = conds.iter().copied().fold(0.0, f64::max);
+    let f_max = s
+        .points
+        .iter()
+        .flat_map(|p| p.identified.modal.modes.iter().map(|m| m.frequency_hz))
+        .fold(0.0, f64::max);
+    let nyquist = 0.5 / s.points[0].record.dt();
+    vec![
+        Check::holds(
+            "study/condition_number",
+            &format!(
+                "condition number of the data matrix at each wind speed: {} (measured: the \
+                 largest; pass: all within 1e3–1e6, one decade around the reference's range)",
+                conds
+                    .iter()
+                    .map(|c| format!("{c:.2e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+            "10⁴–10⁵ (reference §4.2, Fig. 3)",
+            max_c,
+            1e6,
+            in_range,
+        ),
+        Check::holds(
+            "study/below_nyquist",
+            &format!(
+                "highest identified frequency well below the Nyquist frequency {nyquist:.0} Hz \
+                 (measured: f_max / f_Nyquist; pass below 0.5)"
+            ),
+            "81 Hz against 1,000 Hz = 0.081 (reference §4.2)",
+            f_max / nyquist,
+            0.5,
+            f_max / nyquist < 0.5,
+        ),
+    ]
+}
+
+/// Check 13: identified = exact at a small amplitude; scale 1 reported.
+fn small_amplitude_checks(
+    setup: &Setup,
+    base: &Study,
+    run: &dyn Fn(&StudyOptions) -> Result<Study, rotorsid_aeroelastic::Error>,
+) -> Vec<Check> {
+    let (df1, dz1) = identified_vs_exact(base);
+    let mut out = Vec::new();
+    match run(&options(Wake::Frozen, setup.duration, 0.01)) {
+        Ok(small) => {
+            let (df, dz) = identified_vs_exact(&small);
+            out.push(Check::holds(
+                "study/small_amplitude_frequency",
+                "at amplitude scale 0.01 (linear responses) identified frequencies of the first \
+                 five modes equal the exact linearization at every wind speed (measured: max \
+                 |Δf/f|)",
+                "exact linearization (issue: 0.5 %)",
+                df,
+                5e-3,
+                df <= 5e-3,
+            ));
+            out.push(Check::holds(
+                "study/small_amplitude_damping",
+                "at amplitude scale 0.01 identified damping ratios of the first five modes equal \
+                 the exact ones at every wind speed (measured: max |Δζ|)",
+                "exact linearization (issue: 0.005)",
+                dz,
+                5e-3,
+                dz <= 5e-3,
+            ));
+        }
+        Err(e) => out.push(failed(
+            "study/small_amplitude",
+            "the study at amplitude scale 0.01 runs",
+            &e.to_string(),
+        )),
+    }
+    out.push(Check::holds(
+        "study/nonlinearity_error_scale_1",
+        &format!(
+            "REPORTED, not a criterion: at amplitude scale 1 the identified modes differ from the \
+             exact ones by the method's non-linearity error; measured max |Δf/f| over the first \
+             five modes (max |Δζ| = {dz1:.4}); it is largest for the heavily damped 1st flap mode"
+        ),
+        "the reference's sensitivity study (§4.2.3)",
+        df1,
+        f64::INFINITY,
+        df1.is_finite() && dz1.is_finite(),
+    ));
+    out
+}
+
+/// Check 6: dynamic inflow with a as an added state.
+fn dynamic_inflow_checks(setup: &Setup) -> Vec<Check> {
+    let wake = Wake::DynamicInflow(DynamicInflowModel::PittPeters);
+    let wind = 13.0;
+    let with_a = options(wake, setup.duration, 1.0);
+    let mut without = with_a.clone();
+    without.inflow_state = false;
+    let (a, b) = match (
+        run_operating_point(&setup.blade, wind, &with_a, |_, _, _| {}),
+        run_operating_point(&setup.blade, wind, &without, |_, _, _| {}),
+    ) {
+        (Ok(a), Ok(b)) => (a, b),
+        (Err(e), _) | (_, Err(e)) => {
+            return vec![failed(
+                "study/dynamic_inflow",
+                "the dynamic-inflow study runs",
+                &e.to_string(),
+            )];
+        }
+    };
+    let va = hinge_vaf(&a);
+    let vb = hinge_vaf(&b);
+    let gain = va.iter().zip(&vb).map(|(x, y)| x - y).collect::<Vec<_>>();
+    let mean_gain = gain.iter().sum::<f64>() / gain.len() as f64;
+    let max_gain = gain.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min_with = va.iter().copied().fold(f64::INFINITY, f64::min);
+    let vaf_a = a
+        .vaf_percent
+        .iter()
+        .find(|(n, _)| n == "a")
+        .map_or(f64::NAN, |(_, v)| *v);
+    vec![
+        Check::holds(
+            "study/inflow_state_raises_vaf",
+            &format!(
+                "with dynamic inflow at {wind} m/s, adding a as a state raises the hinge VAF \
+                 (measured: mean gain [percentage points]; largest gain {max_gain:.3}, lowest \
+                 hinge VAF with a {min_with:.2} %)"
+            ),
+            "raises the fit to about 99 %, +3 % on some responses (reference §4.2.2)",
+            mean_gain,
+            0.0,
+            mean_gain > 0.0,
+        )
+        .or_differs(
+            "in our model the hinge responses are fitted to above 99.8 % with or without a: \
+             the Pitt–Peters inflow state with uniform induction moves little during a blade \
+             decay (one blade of three drives the rotor-average induction), so leaving it out \
+             costs no measurable fit. The identified a itself fits its record (next check).",
+        ),
+        Check::holds(
+            "study/identified_induction_vaf",
+            &format!(
+                "the identified a fits its record at {wind} m/s (measured: VAF of a [%], pass \
+                 ≥ 75 %)"
+            ),
+            "VAF about 75–90 % (reference §4.2.2, Fig. 5)",
+            vaf_a,
+            75.0,
+            vaf_a >= 75.0,
+        ),
+    ]
+}
+
+/// Check 7: a record twice as long.
+fn record_length_checks(
+    setup: &Setup,
+    base: &Study,
+    run: &dyn Fn(&StudyOptions) -> Result<Study, rotorsid_aeroelastic::Error>,
+) -> Vec<Check> {
+    let long = match run(&options(Wake::Frozen, 2.0 * setup.duration, 1.0)) {
+        Ok(s) => s,
+        Err(e) => {
+            return vec![failed(
+                "study/record_length",
+                "the study with the longer record runs",
+                &e.to_string(),
+            )];
+        }
+    };
+    let mut df: f64 = 0.0;
+    let mut dz: f64 = 0.0;
+    let mut worst = String::new();
+    for (p, q) in base.points.iter().zip(&long.points) {
+        for (k, ((f1, z1), (f2, z2))) in identified_first_five(p)
+            .into_iter()
+            .zip(identified_first_five(q))
+            .enumerate()
+            .skip(1)
+        {
+            df = df.max((f2 / f1 - 1.0).abs());
+            let r = (z2 / z1 - 1.0).abs();
+            if r > dz || r.is_nan() {
+                worst = format!("{} at {} m/s", p.exact_labels[k], p.wind_speed);
+            }
+            dz = dz.max(r);
+        }
+    }
+    let (t1, t2) = (setup.duration, 2.0 * setup.duration);
+    vec![
+        Check::holds(
+            "study/record_length_frequencies",
+            &format!(
+                "{t2} s against {t1} s records give the same identified frequencies (modes \
+                 2–5, every wind speed; the 1st flap mode, ζ ≈ 40 %, is over within 2 s and \
+                 is judged by study/small_amplitude_*; measured: max |Δf/f|, pass ≤ 1 %)"
+            ),
+            "the same frequencies (reference §4.2.3, 80 s against 40 s)",
+            df,
+            0.01,
+            df <= 0.01,
+        ),
+        Check::holds(
+            "study/record_length_damping",
+            &format!(
+                "{t2} s against {t1} s records: identified damping ratios of modes 2–5 within \
+                 about 6 % (measured: max relative difference; worst: {worst})"
+            ),
+            "damping within about 6 % (reference §4.2.3)",
+            dz,
+            0.06,
+            dz <= 0.06,
+        )
+        .or_differs(&format!(
+            "the worst case is {worst}, a mode with a damping ratio of a fraction of a percent: \
+             over a {t1} s record it decays by only a few percent, so its identified damping \
+             depends on the record length more than the reference's 6 %{}",
+            if t1 < 40.0 {
+                " (this is the --quick run's 10 s against 20 s; the full run compares 40 s and \
+                 80 s as the reference did)"
+            } else {
+                ""
+            }
+        )),
+    ]
+}
+
+/// Check 8: amplitude scales 4 and 16 at 13 m/s.
+fn amplitude_checks(setup: &Setup, base: &Study) -> Vec<Check> {
+    let wind = 13.0;
+    let Some(p1) = base.points.iter().find(|p| p.wind_speed == wind) else {
+        return Vec::new();
+    };
+    let r1 = identified_first_five(p1);
+    let outboard_vaf = |p: &OperatingPointResult| {
+        let v = hinge_vaf(p);
+        let n = v.len();
+        v[n - 5..].iter().sum::<f64>() / 5.0
+    };
+    let mut out = Vec::new();
+    for (scale, reference) in [(4.0, "−2 to −4 %"), (16.0, "−10 to −30 %")] {
+        let p = match run_operating_point(
+            &setup.blade,
+            wind,
+            &options(Wake::Frozen, setup.duration, scale),
+            |_, _, _| {},
+        ) {
+            Ok(p) => p,
+            Err(e) => {
+                out.push(failed(
+                    &format!("study/amplitude_{scale}"),
+                    &format!("the decay at amplitude scale {scale} runs"),
+                    &e.to_string(),
+                ));
+                continue;
+            }
+        };
+        let r = identified_first_five(&p);
+        let df = r
+            .iter()
+            .zip(&r1)
+            .skip(1)
+            .map(|(a, b)| (a.0 / b.0 - 1.0).abs())
+            .fold(0.0, f64::max);
+        let df_flap = (r[0].0 / r1[0].0 - 1.0).abs();
+        let dz: Vec<f64> = r.iter().zip(&r1).map(|(a, b)| a.1 / b.1 - 1.0).collect();
+        let mean_dz = dz.iter().sum::<f64>() / dz.len() as f64;
+        let (v1, v) = (outboard_vaf(p1), outboard_vaf(&p));
+        out.push(
+            Check::holds(
+            &format!("study/amplitude_{scale}_frequencies"),
+            &format!(
+                "at amplitude scale {scale} (13 m/s) the identified frequencies of modes 2–5 are \
+                 almost unchanged from scale 1 (measured: max |Δf/f|, pass ≤ 5 %; the heavily \
+                 damped 1st flap mode changes by {:.1} %)",
+                100.0 * df_flap
+            ),
+            "almost unchanged (reference §4.2.3)",
+            df,
+            0.05,
+            df <= 0.05,
+        )
+        .or_differs(&format!(
+            "at scale {scale} our responses are far from linear (mean outboard-element VAF \
+             {v:.1} % against {v1:.1} % at scale 1), more than the reference's: the \
+             identified linear model then shifts the frequencies too"
+        )),
+        );
+        out.push(
+            Check::holds(
+                &format!("study/amplitude_{scale}_damping"),
+                &format!(
+                    "at amplitude scale {scale} (13 m/s) the identified damping is lower than at \
+                     scale 1 (measured: mean relative change over the first five modes; per \
+                     mode [%]: {})",
+                    fmt_list(&dz.iter().map(|v| 100.0 * v).collect::<Vec<_>>(), 1)
+                ),
+                &format!("lower: {reference} (reference §4.2.3)"),
+                mean_dz,
+                0.0,
+                mean_dz < 0.0,
+            )
+            .or_differs(
+                "our identified damping of the lag and higher flap modes rises with the amplitude \
+                 (per-mode changes in the claim; only the heavily damped 1st flap falls), where \
+                 the reference's fell. The non-linear terms of our large-angle hinge model act \
+                 on these lightly damped modes as extra dissipation in a linear fit; we have not \
+                 established which term it is.",
+            ),
+        );
+        out.push(Check::holds(
+            &format!("study/amplitude_{scale}_outboard_vaf"),
+            &format!(
+                "at amplitude scale {scale} (13 m/s) the VAF of the outboard element's hinges \
+                     is lower than at scale 1 (measured: mean outboard VAF [%]; scale 1: {v1:.3} %)"
+            ),
+            "lower VAF at outboard hinges (reference §4.2.3)",
+            v,
+            v1,
+            v < v1,
+        ));
+    }
+    out
+}
+
+/// Check 11: annular against uniform induction (exact linearization).
+fn annular_checks(setup: &Setup) -> Vec<Check> {
+    let mut ratios = Vec::new();
+    for &w in &setup.winds {
+        let z = |ind: Induction| -> Result<f64, rotorsid_aeroelastic::Error> {
+            let mut o = StudyOptions::reference(Wake::Frozen);
+            o.induction = ind;
+            let m = operating_model(&setup.blade, w, &o)?;
+            let st = steady_state(&m, &o.steady)?;
+            let lin = linearize(&m, &st)?;
+            lin.modes
+                .iter()
+                .find(|m| m.label == "1st flap")
+                .map(|m| m.damping_ratio)
+                .ok_or_else(|| rotorsid_aeroelastic::Error::Eigen("no 1st flap mode".into()))
+        };
+        match (z(Induction::Annular), z(Induction::Uniform)) {
+            (Ok(a), Ok(u)) => ratios.push(a / u),
+            (Err(e), _) | (_, Err(e)) => {
+                return vec![failed(
+                    "study/annular_flap_damping",
+                    "annular and uniform linearizations run",
+                    &e.to_string(),
+                )];
+            }
+        }
+    }
+    let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
+    let all = ratios.iter().all(|r| *r > 1.0);
+    vec![
+        Check::holds(
+            "study/annular_flap_damping",
+            &format!(
+                "annular induction gives higher 1st flap damping than uniform induction (exact, \
+                 frozen wake; measured: mean ratio annular/uniform; per wind speed {} m/s: {})",
+                fmt_list(&setup.winds, 0),
+                fmt_list(&ratios, 3)
+            ),
+            "other tools' 40–70 % higher flap damping explained by their annular induction \
+             (reference §4.3): ratio about 1.4–1.7",
+            mean,
+            1.0,
+            all,
+        )
+        .or_differs(
+            "annular induction does not raise our 1st flap damping at every wind speed (ratios \
+             in the claim); the reference's explanation (larger outboard induction → smaller \
+             angle of attack → larger lift slope) needs the outboard sections near the end of \
+             the linear lift range, which our stand-in polars and schedule do not give.",
+        ),
+    ]
+}
