@@ -527,7 +527,6 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         let mut sim = vec![0.0; nk * ns];
         rotorsid_ident::simulate(p.identified.a_d.as_ref(), &x0, &mut sim);
         let t: Vec<f64> = (0..nk).map(|k| rec.time(k)).collect();
-        let every = (nk / 4000).max(1);
         let col = |i: usize| -> Vec<f64> { (0..nk).map(|k| sim[k * ns + i]).collect() };
         // Fig. 4: the first three hinges, original against identified, one
         // panel each (their amplitudes differ by an order of magnitude), the
@@ -727,4 +726,61 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: AnalyzeArgs,
+    }
+
+    fn args(extra: &[&str]) -> AnalyzeArgs {
+        let mut v = vec!["analyze", "--winds", "7,13", "--duration", "2", "--quiet"];
+        v.extend_from_slice(extra);
+        Cli::parse_from(v).args
+    }
+
+    /// summary.json is bit-identical for 1 and 2 threads (2 winds, 2 s
+    /// dynamic-wake decays); the figures and Campbell table are written.
+    #[test]
+    fn summary_is_bit_identical_for_one_and_two_threads() {
+        let dir = tempfile::tempdir().unwrap();
+        let d1 = dir.path().join("t1");
+        let d2 = dir.path().join("t2");
+        let s1 = d1.to_str().unwrap();
+        let s2 = d2.to_str().unwrap();
+        run(args(&["--threads", "1", "--out", s1, "--no-records"])).unwrap();
+        run(args(&["--threads", "2", "--out", s2, "--no-plots"])).unwrap();
+        let a = std::fs::read(d1.join("summary.json")).unwrap();
+        let b = std::fs::read(d2.join("summary.json")).unwrap();
+        assert_eq!(a, b);
+        let s: Summary = serde_json::from_slice(&a).unwrap();
+        assert_eq!(s.operating_points.len(), 2);
+        assert_eq!(s.operating_points[0].modes[0].label, "1st flap");
+        assert!(s.operating_points[0].vaf_percent.contains_key("a"));
+        for f in [
+            "fig8_frequencies.png",
+            "fig9_damping.svg",
+            "fig3_singular_values.png",
+            "fig6_first_flap.png",
+            "campbell.csv",
+        ] {
+            assert!(d1.join(f).exists(), "{f}");
+        }
+        assert!(d2.join("records/decay_7ms.csv").exists());
+    }
+
+    #[test]
+    fn bad_arguments_are_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_str().unwrap();
+        assert!(run(args(&["--threads", "0", "--out", out])).is_err());
+        assert!(run(args(&["--blade", "no-such-blade", "--out", out])).is_err());
+        assert!(run(args(&["--duration=-1", "--out", out])).is_err());
+    }
 }

@@ -17,8 +17,8 @@ mod cmd_identify_periodic;
 mod cmd_info;
 mod cmd_linearize;
 mod cmd_simulate;
+mod cmd_sweep;
 mod plots;
-#[allow(dead_code)] // used by `sweep` and `merge` (their issue); tested here.
 mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
@@ -46,6 +46,10 @@ enum Command {
     /// The reference study end to end: per wind speed steady state, free decay,
     /// identification, exact modes; tracked modes, table, summary.json, figures.
     Analyze(cmd_analyze::AnalyzeArgs),
+    /// Run shard K of N of a case list (CASES.toml), one result file per case.
+    Sweep(cmd_sweep::SweepArgs),
+    /// Merge shard directories into one summary.json and campbell.csv.
+    Merge(cmd_sweep::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -58,6 +62,8 @@ fn main() -> ExitCode {
         Command::Linearize(args) => cmd_linearize::run(args),
         Command::Floquet(args) => cmd_floquet::run(&args),
         Command::Analyze(args) => cmd_analyze::run(args),
+        Command::Sweep(args) => cmd_sweep::run_sweep(&args),
+        Command::Merge(args) => cmd_sweep::run_merge(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,195 @@
+//! `rotorsid sweep CASES.toml --shard K/N --out DIR` and `rotorsid merge
+//! DIR... --out DIR`: a case list run as deterministic shards (one result
+//! file per case, e.g. one SLURM array task per shard), then merged into one
+//! `summary.json` and `campbell.csv`.
+//!
+//! A case is one operating point; its modes are labelled and numbered by its
+//! own exact linearization (frequency order), since tracking across wind
+//! speeds needs the shapes, which the result files do not carry.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use rotorsid_aeroelastic::study::run_operating_point;
+
+use crate::cmd_analyze::{PointSummary, Summary, load_blade, point_summary, study_options};
+use crate::cmd_blade::{InductionArg, WakeArg};
+use crate::cmd_simulate::write_atomic;
+use crate::sweep::{CaseResult, Shard, merge, parse_cases, run_shard};
+
+/// Arguments of `rotorsid sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// The case list (TOML, `[[study]]` tables).
+    pub cases: PathBuf,
+    /// Which shard to run: `K/N` (1-based K).
+    #[arg(long, default_value = "1/1")]
+    pub shard: String,
+    /// Output directory (one `case-NNNNNN.json` per case).
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Arguments of `rotorsid merge`.
+#[derive(Debug, Clone, Args)]
+pub struct MergeArgs {
+    /// Shard output directories.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output directory for summary.json and campbell.csv.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+fn parse_enum<T: ValueEnum>(s: &str, what: &str) -> Result<T> {
+    T::from_str(s, true).map_err(|e| anyhow::anyhow!("{what} `{s}`: {e}"))
+}
+
+/// Run one case.
+fn run_case(case: &crate::sweep::Case) -> Result<PointSummary> {
+    let blade = load_blade(&case.blade)?;
+    let wake: WakeArg = parse_enum(&case.wake, "wake")?;
+    let induction: InductionArg = parse_enum(&case.induction, "induction")?;
+    let o = study_options(wake, induction, case.duration_s, case.amplitude_scale)?;
+    let p = run_operating_point(&blade, case.wind_speed_m_s, &o, |_, _, _| {})?;
+    let tracks: Vec<(usize, String, usize)> = p
+        .exact_labels
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (i + 1, l.clone(), i))
+        .collect();
+    Ok(point_summary(&p, &tracks))
+}
+
+/// Run `rotorsid sweep`.
+pub fn run_sweep(args: &SweepArgs) -> Result<()> {
+    let text =
+        std::fs::read_to_string(&args.cases).with_context(|| args.cases.display().to_string())?;
+    let cases = parse_cases(&text, &args.cases.display().to_string())?;
+    let shard: Shard = args.shard.parse()?;
+    let written = run_shard(&cases, shard, &args.out, |c| {
+        eprintln!(
+            "case {}: {} {} m/s {} wake, {} induction, scale {}",
+            c.index, c.blade, c.wind_speed_m_s, c.wake, c.induction, c.amplitude_scale
+        );
+        run_case(c)
+    })?;
+    eprintln!(
+        "shard {}: {} of {} cases written to {}",
+        args.shard,
+        written.len(),
+        cases.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Group merged case results into one summary per (blade, wake, induction,
+/// amplitude scale, duration), in case order.
+pub fn summaries(results: Vec<CaseResult<PointSummary>>) -> Vec<Summary> {
+    let mut out: Vec<Summary> = Vec::new();
+    for r in results {
+        let c = &r.case;
+        let pos = out.iter().position(|s| {
+            s.blade == c.blade
+                && s.wake == c.wake
+                && s.induction == c.induction
+                && s.amplitude_scale == c.amplitude_scale
+                && s.duration_s == c.duration_s
+        });
+        let i = match pos {
+            Some(i) => i,
+            None => {
+                out.push(Summary {
+                    blade: c.blade.clone(),
+                    wake: c.wake.clone(),
+                    induction: c.induction.clone(),
+                    amplitude_scale: c.amplitude_scale,
+                    duration_s: c.duration_s,
+                    operating_points: Vec::new(),
+                });
+                out.len() - 1
+            }
+        };
+        out[i].operating_points.push(r.result);
+    }
+    out
+}
+
+/// Run `rotorsid merge`.
+pub fn run_merge(args: &MergeArgs) -> Result<()> {
+    let results: Vec<CaseResult<PointSummary>> = merge(&args.dirs)?;
+    if results.is_empty() {
+        bail!("no cases");
+    }
+    let n = results.len();
+    let s = summaries(results);
+    std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
+    let text = serde_json::to_string_pretty(&serde_json::json!({ "studies": s }))?;
+    write_atomic(&args.out.join("summary.json"), |w| {
+        w.write_all(text.as_bytes())?;
+        w.write_all(b"\n")
+    })?;
+    let refs: Vec<&Summary> = s.iter().collect();
+    crate::cmd_analyze::write_campbell(&args.out.join("campbell.csv"), &refs)?;
+    eprintln!(
+        "merged {n} cases into {} studies in {}",
+        s.len(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two shards merged give the same summary as one run of all cases
+    /// (short real cases: 2 s frozen-wake decays at 2 wind speeds × 2 scales).
+    #[test]
+    fn two_shards_merged_equal_one_run() {
+        let dir = tempfile::tempdir().unwrap();
+        let cases = dir.path().join("cases.toml");
+        std::fs::write(
+            &cases,
+            "[[study]]\nblade = [\"nm80\"]\nwinds = [7.0, 13.0]\nwake = [\"frozen\"]\n\
+             amplitude_scale = [0.01, 1.0]\nduration_s = 2.0\n",
+        )
+        .unwrap();
+        let sweep = |shard: &str, out: &str| {
+            run_sweep(&SweepArgs {
+                cases: cases.clone(),
+                shard: shard.into(),
+                out: dir.path().join(out),
+            })
+            .unwrap()
+        };
+        sweep("1/1", "one");
+        sweep("1/2", "s1");
+        sweep("2/2", "s2");
+        for (dirs, out) in [(vec!["one"], "m1"), (vec!["s1", "s2"], "m2")] {
+            run_merge(&MergeArgs {
+                dirs: dirs.iter().map(|d| dir.path().join(d)).collect(),
+                out: dir.path().join(out),
+            })
+            .unwrap();
+        }
+        for f in ["summary.json", "campbell.csv"] {
+            let a = std::fs::read(dir.path().join("m1").join(f)).unwrap();
+            let b = std::fs::read(dir.path().join("m2").join(f)).unwrap();
+            assert_eq!(a, b, "{f} differs");
+        }
+        let text = std::fs::read_to_string(dir.path().join("m1/summary.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // two studies (scale 0.01 and 1), two wind speeds each
+        assert_eq!(v["studies"].as_array().unwrap().len(), 2);
+        assert_eq!(
+            v["studies"][0]["operating_points"]
+                .as_array()
+                .unwrap()
+                .len(),
+            2
+        );
+    }
+}
