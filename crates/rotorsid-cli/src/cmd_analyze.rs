@@ -740,8 +740,11 @@ mod tests {
     }
 
     fn args(extra: &[&str]) -> AnalyzeArgs {
-        let mut v = vec!["analyze", "--winds", "7,13", "--duration", "2", "--quiet"];
+        let mut v = vec!["analyze", "--winds", "7,13", "--quiet"];
         v.extend_from_slice(extra);
+        if !extra.iter().any(|a| a.starts_with("--duration")) {
+            v.extend_from_slice(&["--duration", "2"]);
+        }
         Cli::parse_from(v).args
     }
 
