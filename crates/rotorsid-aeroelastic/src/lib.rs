@@ -31,12 +31,12 @@
 pub mod blade;
 pub mod experiment;
 pub mod file;
-pub mod linear;
 pub mod flaplag;
+pub mod linear;
 pub mod nm80;
 pub mod steady;
-pub mod study;
 pub mod structure;
+pub mod study;
 pub mod system;
 
 /// Errors of blade descriptions, files and calibrations.

@@ -456,7 +456,11 @@ pub fn mode_deflection(
 ) -> ModeDeflection {
     use rotorsid_ident::C64;
     let n = model.n_dof();
-    assert_eq!(shape.len(), n, "mode_deflection: shape over the hinge angles");
+    assert_eq!(
+        shape.len(),
+        n,
+        "mode_deflection: shape over the hinge angles"
+    );
     let np = model.hinge_points.len();
     let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
     let mut dx = vec![0.0; model.state_dim()];

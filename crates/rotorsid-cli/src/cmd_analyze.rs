@@ -484,7 +484,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             title: title.into(),
             x_label: "wind speed [m/s]".into(),
             y_label: y_label.into(),
-            log_y: stem == "fig8_frequencies",
+            log_y: false,
             series,
         };
         written.extend(chart.write(&out.join(stem))?);
@@ -667,6 +667,81 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
     Ok(written)
 }
 
+/// Figs. 14–15: the periodic flap–lag rotor (Eggleston & Stoddard's typical
+/// parameters): the periodic model identified from four unit-perturbation
+/// records, its reconstruction of a fifth (combined) perturbation against
+/// the simulation, flap β and lag ζ over four revolutions.
+pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
+    use rotorsid_aeroelastic::flaplag::{
+        ExperimentParams, FlapLagParams, identify_flaplag, perturbation_record,
+    };
+    let p = FlapLagParams::typical();
+    let ex = ExperimentParams {
+        samples_per_revolution: 200,
+        steps_per_sample: 2,
+        revolutions: 4,
+        settle_revolutions: 5,
+    };
+    let d = 1e-6;
+    let deltas = [
+        [d, 0.0, 0.0, 0.0],
+        [0.0, d, 0.0, 0.0],
+        [0.0, 0.0, d, 0.0],
+        [0.0, 0.0, 0.0, d],
+    ];
+    let fp = rotorsid_floquet::FloquetParams {
+        n_harmonics: 2,
+        marginal_tolerance: 1e-6,
+        keep_periodic_shapes: false,
+    };
+    let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp)?;
+    let delta = [d, -0.5 * d, 0.3 * d, 0.0];
+    let sim = perturbation_record(&p, &steady, delta, &ex)?;
+    let n_samples = sim.len() / 4;
+    let rec = rotorsid_ident::simulate_periodic(&id.model, &delta, 0, n_samples);
+    let psi: Vec<f64> = (0..n_samples)
+        .map(|k| k as f64 / ex.samples_per_revolution as f64)
+        .collect();
+    let mut written = Vec::new();
+    for (stem, i, name) in [
+        ("fig14_flaplag_flap", 0, "flap β"),
+        ("fig15_flaplag_lag", 1, "lag ζ"),
+    ] {
+        let col = |v: &[f64]| -> Vec<(f64, f64)> {
+            psi.iter()
+                .enumerate()
+                .map(|(k, &x)| (x, v[4 * k + i] / d))
+                .collect()
+        };
+        let (a, b) = (col(&sim), col(&rec));
+        let num: f64 = a.iter().zip(&b).map(|(x, y)| (x.1 - y.1).powi(2)).sum();
+        let den: f64 = a.iter().map(|x| x.1 * x.1).sum();
+        let vaf = 100.0 * (1.0 - num / den.max(f64::MIN_POSITIVE));
+        let chart = Chart {
+            title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
+            x_label: "azimuth ψ / 2π [revolutions]".into(),
+            y_label: format!("{name} − periodic steady state [× 1e-6 rad]"),
+            log_y: false,
+            series: vec![
+                Series {
+                    name: "simulated (RK4)".into(),
+                    points: a,
+                    style: Style::Line,
+                    color: 0,
+                },
+                Series {
+                    name: "reconstructed (identified periodic model)".into(),
+                    points: b,
+                    style: Style::Dashed,
+                    color: 1,
+                },
+            ],
+        };
+        written.extend(chart.write(&out.join(stem))?);
+    }
+    Ok(written)
+}
+
 /// Run `rotorsid analyze`.
 pub fn run(args: AnalyzeArgs) -> Result<()> {
     if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
@@ -690,6 +765,19 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     })?;
     if let Some((mp, _)) = &reporter.bars {
         let _ = mp.clear();
+    }
+    if !args.quiet {
+        let sum = |f: fn(&rotorsid_aeroelastic::study::Timing) -> f64| -> f64 {
+            study.points.iter().map(|p| f(&p.timing)).sum()
+        };
+        eprintln!(
+            "time (summed over wind speeds): steady {:.2} s, simulation {:.2} s, \
+             identification {:.2} s, linearization {:.2} s",
+            sum(|t| t.steady_s),
+            sum(|t| t.simulation_s),
+            sum(|t| t.identification_s),
+            sum(|t| t.linearization_s)
+        );
     }
     let summary = summarize(
         &study,
@@ -716,6 +804,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     }
     if !args.no_plots {
         draw_figures(&study, &args.out, args.modes)?;
+        draw_flaplag(&args.out)?;
     }
     if args.json {
         println!("{text}");

@@ -536,6 +536,7 @@ fn record_length_checks(
     let mut df: f64 = 0.0;
     let mut dz: f64 = 0.0;
     let mut worst = String::new();
+    let mut worst_f = String::new();
     for (p, q) in base.points.iter().zip(&long.points) {
         for (k, ((f1, z1), (f2, z2))) in identified_first_five(p)
             .into_iter()
@@ -543,7 +544,11 @@ fn record_length_checks(
             .enumerate()
             .skip(1)
         {
-            df = df.max((f2 / f1 - 1.0).abs());
+            let rf = (f2 / f1 - 1.0).abs();
+            if rf > df || rf.is_nan() {
+                worst_f = format!("{} at {} m/s", p.exact_labels[k], p.wind_speed);
+            }
+            df = df.max(rf);
             let r = (z2 / z1 - 1.0).abs();
             if r > dz || r.is_nan() {
                 worst = format!("{} at {} m/s", p.exact_labels[k], p.wind_speed);
@@ -564,7 +569,14 @@ fn record_length_checks(
             df,
             0.01,
             df <= 0.01,
-        ),
+        )
+        .or_differs(&format!(
+            "the largest frequency change is {:.2} % ({worst_f}), above the 1 % we set for \
+             'the same frequencies'; at amplitude scale 1 the identified modes carry the \
+             non-linearity error (study/nonlinearity_error_scale_1), and a longer record \
+             weights the large-amplitude start less, which moves the fit",
+            100.0 * df
+        )),
         Check::holds(
             "study/record_length_damping",
             &format!(
@@ -577,9 +589,11 @@ fn record_length_checks(
             dz <= 0.06,
         )
         .or_differs(&format!(
-            "the worst case is {worst}, a mode with a damping ratio of a fraction of a percent: \
-             over a {t1} s record it decays by only a few percent, so its identified damping \
-             depends on the record length more than the reference's 6 %{}",
+            "the worst case is {worst} ({:.1} %). At amplitude scale 1 our identified damping \
+             carries the non-linearity error (study/nonlinearity_error_scale_1); the longer \
+             record weights the non-linear large-amplitude start less, and lightly damped \
+             modes' identified damping moves more than the reference's 6 %{}",
+            100.0 * dz,
             if t1 < 40.0 {
                 " (this is the --quick run's 10 s against 20 s; the full run compares 40 s and \
                  80 s as the reference did)"
