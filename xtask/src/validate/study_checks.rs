@@ -194,7 +194,7 @@ fn trend_checks(s: &Study) -> Vec<Check> {
              NM80-class blade lies below its 3rd flap mode. The NM80's structural distributions \
              are not public; ours are the NREL 5-MW distributions scaled to 38.8 m and calibrated \
              to the NM80's mass, flap inertia and 0.955 Hz first flap frequency, keeping the NREL \
-             blade's edge-to-flap and torsion-to-flap ratios (docs/nm80.md). The higher \
+             blade's edge-to-flap and torsion-to-flap ratios (docs/nm80-blade.md). The higher \
              frequencies depend on those assumed distributions (the reference itself reports \
              ±15 % spread between tools for modes 3 and 5).",
             if consistent {
