@@ -29,6 +29,12 @@ pub struct SweepArgs {
     /// Output directory (one `case-NNNNNN.json` per case).
     #[arg(long)]
     pub out: PathBuf,
+    /// Worker threads for this shard's cases (results do not depend on it).
+    #[arg(long, default_value_t = 1)]
+    pub threads: usize,
+    /// No per-case lines.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Arguments of `rotorsid merge`.
@@ -68,12 +74,34 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         std::fs::read_to_string(&args.cases).with_context(|| args.cases.display().to_string())?;
     let cases = parse_cases(&text, &args.cases.display().to_string())?;
     let shard: Shard = args.shard.parse()?;
+    if args.threads == 0 {
+        bail!("--threads 0: need at least one");
+    }
+    // Run this shard's cases on a pool, then write them in case order.
+    let mine = crate::sweep::shard_cases(&cases, shard);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.threads)
+        .build()?;
+    let results: Vec<(usize, Result<PointSummary>)> = pool.install(|| {
+        use rayon::prelude::*;
+        mine.par_iter()
+            .map(|c| {
+                if !args.quiet {
+                    eprintln!(
+                        "case {}: {} {} m/s {} wake, {} induction, scale {}",
+                        c.index, c.blade, c.wind_speed_m_s, c.wake, c.induction, c.amplitude_scale
+                    );
+                }
+                (c.index, run_case(c))
+            })
+            .collect()
+    });
+    let mut results: std::collections::BTreeMap<usize, Result<PointSummary>> =
+        results.into_iter().collect();
     let written = run_shard(&cases, shard, &args.out, |c| {
-        eprintln!(
-            "case {}: {} {} m/s {} wake, {} induction, scale {}",
-            c.index, c.blade, c.wind_speed_m_s, c.wake, c.induction, c.amplitude_scale
-        );
-        run_case(c)
+        results
+            .remove(&c.index)
+            .unwrap_or_else(|| Err(anyhow::anyhow!("case {} was not run", c.index)))
     })?;
     eprintln!(
         "shard {}: {} of {} cases written to {}",
@@ -162,6 +190,8 @@ mod tests {
                 cases: cases.clone(),
                 shard: shard.into(),
                 out: dir.path().join(out),
+                threads: 2,
+                quiet: true,
             })
             .unwrap()
         };
