@@ -56,6 +56,7 @@ pub mod linear;
 pub mod nm80;
 pub mod steady;
 pub mod structure;
+pub mod study;
 pub mod system;
 
 /// Errors of blade descriptions, files and calibrations.
