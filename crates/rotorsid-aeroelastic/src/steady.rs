@@ -64,40 +64,6 @@ pub struct SteadyState {
     pub rotor_power: f64,
 }
 
-fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
-    for k in 0..n {
-        let piv = (k..n)
-            .max_by(|&i, &j| a[i * n + k].abs().total_cmp(&a[j * n + k].abs()))
-            .unwrap_or(k);
-        if !(a[piv * n + k].abs() > 0.0) {
-            return false;
-        }
-        if piv != k {
-            for j in 0..n {
-                a.swap(k * n + j, piv * n + j);
-            }
-            b.swap(k, piv);
-        }
-        for i in k + 1..n {
-            let f = a[i * n + k] / a[k * n + k];
-            if f != 0.0 {
-                for j in k..n {
-                    a[i * n + j] -= f * a[k * n + j];
-                }
-                b[i] -= f * b[k];
-            }
-        }
-    }
-    for k in (0..n).rev() {
-        let mut s = b[k];
-        for j in k + 1..n {
-            s -= a[k * n + j] * b[j];
-        }
-        b[k] = s / a[k * n + k];
-    }
-    b.iter().all(|v| v.is_finite())
-}
-
 /// The rigid rotor's steady induction on the strip-centre sections:
 /// (induction per element, a′ per section).
 pub fn rigid_induction(model: &AeroelasticModel) -> Result<(Vec<f64>, Vec<f64>), Error> {
@@ -200,7 +166,7 @@ pub fn steady_state(model: &AeroelasticModel, params: &SteadyParams) -> Result<S
             }
         }
         let mut dz: Vec<f64> = r.iter().map(|v| -v).collect();
-        if !lu_solve(&mut jac, &mut dz, nz) {
+        if !rotorsid_multibody::lu_solve(&mut jac, &mut dz, nz) {
             return Err(fail(it, res, "the residual Jacobian is singular"));
         }
         let m0 = merit(res);

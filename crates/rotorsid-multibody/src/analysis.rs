@@ -138,9 +138,18 @@ pub fn static_equilibrium<F: FnMut(&Model, &mut Data)>(
     })
 }
 
-/// Gaussian elimination with partial pivoting; `a` (row-major) is destroyed,
-/// `b` is overwritten with the solution. Returns false if singular.
-pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+/// Solve the dense `n × n` system `a x = b` by Gaussian elimination with
+/// partial pivoting (for Newton steps of equilibrium searches, not for the
+/// step loop). `a` (row-major) is destroyed and `b` is overwritten with the
+/// solution. Returns false if a pivot falls below 1e-14 of the largest
+/// entry (numerically singular) or the solution is not finite.
+pub fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
+    assert!(
+        a.len() == n * n && b.len() == n,
+        "lu_solve: a is {} long, b {}, n = {n}",
+        a.len(),
+        b.len()
+    );
     let scale = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
     for k in 0..n {
         let piv = (k..n)
@@ -172,7 +181,7 @@ pub(crate) fn lu_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
         }
         b[k] = s / a[k * n + k];
     }
-    true
+    b.iter().all(|v| v.is_finite())
 }
 
 /// Which state layout a linearization or simulation uses.

@@ -97,8 +97,8 @@ pub mod spatial;
 pub mod superelement;
 
 pub use analysis::{
-    EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize, modes,
-    static_equilibrium, static_residual,
+    EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize,
+    lu_solve, modes, static_equilibrium, static_residual,
 };
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;
