@@ -1,0 +1,1291 @@
+//! The rigid flap–lag rotor through the general crates: a rigid blade on a
+//! lag and a flap hinge built with `rotorsid-multibody`, loaded by
+//! `rotorsid-aero`, with gravity, yaw misalignment, yaw rate, wind shear and
+//! cross-flow; its periodic steady state, periodic identification and
+//! Floquet analysis against its own exact monodromy.
+//!
+//! # The model
+//! * **Structure** ([`RigidBlade`]): on a hub turning at constant Ω (cone from
+//!   the aerodynamic model, no tilt, prescribed yaw rate), a dummy body on a
+//!   lag hinge at radius e (axis −x of the coned root frame: ζ > 0 lags,
+//!   against the rotation), then the blade on a flap hinge at the same point
+//!   (axis +y of the dummy frame: β > 0 flaps downwind), each hinge with a
+//!   linear spring (and the lag hinge with a damper). The blade is one rigid
+//!   body: mass m, first and second mass moments S, I₂ about the hinge and the
+//!   spanwise integrals of the section inertias J_f (thickness spread, about
+//!   the chord) and J_e (chord spread) — a distributed blade lumped
+//!   ([`RigidBlade::from_table`]). Hinge springs from the blade's first flap
+//!   and edge frequencies or from chosen rotating frequencies ([`Springs`]).
+//! * **Aerodynamics**: at every strip-centre section point the relative flow
+//!   is formed here, in the deflected section frame, from the inertial section
+//!   velocity of the multibody kinematics and the free stream of
+//!   `rotorsid_aero::free_stream_in_blade_frame` evaluated at the section's
+//!   actual position (so shear sees the actual height, cross-flow and yaw are
+//!   projected on the flapped and lagged blade), minus a frozen induced
+//!   velocity (axial `a V cos γ` along the shaft, swirl `a′ Ω r`; from a steady
+//!   annular BEM at the axial wind, or a stated uniform `a`, [`InductionChoice`]).
+//!   `rotorsid_aero::blade_loads` then gives the section loads from that
+//!   relative flow: it is called with a still-air, non-rotating operating
+//!   point and the relative flow passed as the section motion, because its own
+//!   free stream is evaluated in the undeflected (coned) blade frame and the
+//!   flapping blade needs it in the deflected one (β·Ū₀ terms of the
+//!   reference equations). Loads are applied in the blade body frame.
+//! * **Periodicity**: the wind turns with the nacelle (constant misalignment γ
+//!   under a constant yaw rate, the reference equations' quasi-steady
+//!   assumption), and gravity is along the yaw axis, so the equations are
+//!   periodic in t with period T = 2π/Ω.
+//!
+//! State (flat, [`RigidRotorSystem`]): `x = [ζ, β, ζ̇, β̇]` [rad, rad, rad/s,
+//! rad/s], time t [s], azimuth ψ = Ω t (ψ = 0: blade up).
+//!
+//! Around it, as in [`crate::flaplag`]: the periodic steady state by
+//! integration ([`settle_periodic`]) and by shooting ([`shooting`]), the
+//! exact monodromy of the variational equations ([`exact_monodromy`]),
+//! perturbation records ([`perturbation_record`]), their periodic
+//! identification and Floquet analysis ([`identify_rigid_rotor`]), and the
+//! map to the reference equations' parameters ([`RigidRotorModel::to_flaplag`]).
+
+use nalgebra::{Matrix3, Rotation3, Vector3};
+use rotorsid_aero::{
+    AxialInduction, BladeInput, InductionModel, LoadFrame as AeroFrame, LoadParams,
+    Model as AeroModel, OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams,
+    bem_solve, blade_frame, free_stream_in_blade_frame,
+};
+use rotorsid_floquet::faer::Mat;
+use rotorsid_floquet::faer::linalg::solvers::Solve;
+use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
+use rotorsid_ident::{
+    LsqParams, PeriodicModel, PeriodicParams, PeriodicSeries, identify_periodic, reconstruction_vaf,
+};
+use rotorsid_integrate::{Rk4Work, System, rk4_step};
+use rotorsid_multibody::{
+    BodySpec, Data, Hub, Joint, LoadFrame, Model, ModelBuilder, add_point_load,
+    kinematics_second_order, second_order_rates,
+};
+use std::f64::consts::TAU;
+
+use crate::blade::{Blade, standstill_frequencies, strip_centre_model};
+use crate::flaplag::{FlapLagParams, strip_theory_a4};
+use crate::structure::StructuralTable;
+
+/// Errors of the rigid rotor.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A parameter out of range.
+    #[error("rigid rotor parameter {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// Field name.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why it is rejected.
+        reason: String,
+    },
+    /// The blade description failed.
+    #[error(transparent)]
+    Blade(#[from] crate::Error),
+    /// The multibody model rejected the structure.
+    #[error("structure: {0}")]
+    Multibody(rotorsid_multibody::Error),
+    /// The aerodynamic model or the steady BEM failed.
+    #[error("aerodynamics: {0}")]
+    Aero(rotorsid_aero::Error),
+    /// Integration until periodic did not reach the tolerance.
+    #[error(
+        "no periodic steady state after {revolutions} revolutions: one-revolution change \
+         {change:e} > tolerance {tolerance:e}"
+    )]
+    NotPeriodic {
+        /// Revolutions integrated.
+        revolutions: usize,
+        /// Last scaled one-revolution change.
+        change: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
+    /// Newton on the period map did not converge.
+    #[error("shooting did not converge in {iterations} iterations: residual {residual:e}")]
+    ShootingFailed {
+        /// Iterations made.
+        iterations: usize,
+        /// Last scaled residual.
+        residual: f64,
+    },
+    /// The state became non-finite (unstable rotor or bad parameters).
+    #[error("the state became non-finite at t = {time} s")]
+    BlowUp {
+        /// Time reached [s].
+        time: f64,
+    },
+    /// The exact monodromy did not converge by step halving.
+    #[error(
+        "exact monodromy not converged: error estimate {error_estimate:e} > {tolerance:e} with \
+         {steps_per_revolution} steps per revolution"
+    )]
+    MonodromyNotConverged {
+        /// Steps per revolution of the last integration.
+        steps_per_revolution: usize,
+        /// Its error estimate.
+        error_estimate: f64,
+        /// The tolerance.
+        tolerance: f64,
+    },
+    /// Identification failed.
+    #[error(transparent)]
+    Identification(#[from] rotorsid_ident::PeriodicError),
+    /// Floquet analysis failed.
+    #[error(transparent)]
+    Floquet(#[from] rotorsid_floquet::Error),
+}
+
+fn check(name: &'static str, value: f64, ok: bool, reason: &str) -> Result<(), Error> {
+    if value.is_finite() && ok {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter {
+            name,
+            value,
+            reason: reason.into(),
+        })
+    }
+}
+
+/// The rigid blade: lumped inertia about the (coincident) lag and flap
+/// hinges, hinge springs and dampers. Body frame: z along the span from the
+/// hinge, x downwind (flap direction), y against the rotation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RigidBlade {
+    /// Hinge offset e: distance of the hinges from the shaft axis along the blade [m].
+    pub hinge_radius: f64,
+    /// Blade mass m [kg].
+    pub mass: f64,
+    /// First mass moment about the hinge S = ∫ μ s ds [kg m].
+    pub first_moment: f64,
+    /// Second mass moment about the hinge I₂ = ∫ μ s² ds [kg m²].
+    pub second_moment: f64,
+    /// ∫ j_flap ds, section inertia about the chord (mass spread across the thickness, x) [kg m²].
+    pub flap_section_inertia: f64,
+    /// ∫ j_edge ds, section inertia about the flapwise axis (mass spread along the chord, y) [kg m²].
+    pub edge_section_inertia: f64,
+    /// Flap hinge spring K_β [N m/rad].
+    pub flap_spring: f64,
+    /// Lag hinge spring K_ζ [N m/rad].
+    pub lag_spring: f64,
+    /// Lag hinge damper D_ζ [N m s/rad].
+    pub lag_damper: f64,
+}
+
+/// How the hinge springs are chosen.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Springs {
+    /// Non-rotating (Ω = 0, no gravity) flap and lag frequencies [Hz]:
+    /// K_β = I_β (2π f_flap)², K_ζ = I_ζ (2π f_lag)².
+    NonRotatingHz {
+        /// Flap frequency [Hz].
+        flap: f64,
+        /// Lag frequency [Hz].
+        lag: f64,
+    },
+    /// Rotating frequencies squared in per-rev² at the operating Ω (the
+    /// reference equations' K and K2), including the centrifugal stiffness.
+    RotatingPerRevSquared {
+        /// ν_β² = K [-].
+        flap: f64,
+        /// ν_ζ² = K2 [-].
+        lag: f64,
+    },
+}
+
+impl RigidBlade {
+    /// The distributed blade of `table` (span 0 at the hinge, radius
+    /// `hinge_radius`) lumped into one rigid body, trapezoidal integrals; no
+    /// springs or damper yet.
+    pub fn from_table(table: &StructuralTable, hinge_radius: f64) -> Self {
+        let mi = table.mass_integrals();
+        let mut jf = 0.0;
+        let mut je = 0.0;
+        for w in table.stations().windows(2) {
+            let h = w[1].span_m - w[0].span_m;
+            jf += 0.5 * h * (w[0].flap_inertia_kg_m + w[1].flap_inertia_kg_m);
+            je += 0.5 * h * (w[0].edge_inertia_kg_m + w[1].edge_inertia_kg_m);
+        }
+        Self {
+            hinge_radius,
+            mass: mi.mass_kg,
+            first_moment: mi.first_moment_kg_m,
+            second_moment: mi.second_moment_kg_m2,
+            flap_section_inertia: jf,
+            edge_section_inertia: je,
+            flap_spring: 0.0,
+            lag_spring: 0.0,
+            lag_damper: 0.0,
+        }
+    }
+
+    /// Check the fields: finite, mass and moments positive, I₂ ≥ S²/m, springs ≥ 0.
+    pub fn validate(&self) -> Result<(), Error> {
+        check("hinge_radius", self.hinge_radius, self.hinge_radius >= 0.0, "must be >= 0")?;
+        check("mass", self.mass, self.mass > 0.0, "must be > 0")?;
+        check("first_moment", self.first_moment, self.first_moment > 0.0, "must be > 0")?;
+        check(
+            "second_moment",
+            self.second_moment,
+            self.second_moment >= self.first_moment.powi(2) / self.mass * (1.0 - 1e-12),
+            "must be >= S²/m (a real mass distribution)",
+        )?;
+        for (n, v) in [
+            ("flap_section_inertia", self.flap_section_inertia),
+            ("edge_section_inertia", self.edge_section_inertia),
+            ("flap_spring", self.flap_spring),
+            ("lag_spring", self.lag_spring),
+            ("lag_damper", self.lag_damper),
+        ] {
+            check(n, v, v >= 0.0, "must be >= 0")?;
+        }
+        Ok(())
+    }
+
+    /// Flap inertia about the hinge I_β = I₂ + J_f [kg m²].
+    pub fn flap_inertia(&self) -> f64 {
+        self.second_moment + self.flap_section_inertia
+    }
+
+    /// Lag inertia about the hinge I_ζ = I₂ + J_e [kg m²].
+    pub fn lag_inertia(&self) -> f64 {
+        self.second_moment + self.edge_section_inertia
+    }
+
+    /// Centrifugal hinge stiffnesses per Ω² [kg m²] at β = ζ = 0 (no cone):
+    /// flap e S + I₂ − J_f, lag e S (docs/theory.md).
+    pub fn centrifugal_stiffness_per_omega2(&self) -> (f64, f64) {
+        let es = self.hinge_radius * self.first_moment;
+        (es + self.second_moment - self.flap_section_inertia, es)
+    }
+
+    /// Rotating frequencies squared, per rev², in vacuum at rotor speed `omega` [rad/s]:
+    /// (ν_β², ν_ζ²) = ((K_cf,β Ω² + K_β)/(I_β Ω²), (K_cf,ζ Ω² + K_ζ)/(I_ζ Ω²)).
+    pub fn rotating_frequencies_squared(&self, omega: f64) -> (f64, f64) {
+        let (cf, cl) = self.centrifugal_stiffness_per_omega2();
+        let w2 = omega * omega;
+        (
+            (cf * w2 + self.flap_spring) / (self.flap_inertia() * w2),
+            (cl * w2 + self.lag_spring) / (self.lag_inertia() * w2),
+        )
+    }
+
+    /// The same blade with springs chosen by `springs` at rotor speed `omega` [rad/s].
+    pub fn with_springs(&self, springs: Springs, omega: f64) -> Result<Self, Error> {
+        let mut b = self.clone();
+        match springs {
+            Springs::NonRotatingHz { flap, lag } => {
+                check("flap frequency [Hz]", flap, flap > 0.0, "must be > 0")?;
+                check("lag frequency [Hz]", lag, lag > 0.0, "must be > 0")?;
+                b.flap_spring = self.flap_inertia() * (TAU * flap).powi(2);
+                b.lag_spring = self.lag_inertia() * (TAU * lag).powi(2);
+            }
+            Springs::RotatingPerRevSquared { flap, lag } => {
+                check("omega", omega, omega > 0.0, "must be > 0")?;
+                let (cf, cl) = self.centrifugal_stiffness_per_omega2();
+                let w2 = omega * omega;
+                let kb = self.flap_inertia() * flap * w2 - cf * w2;
+                let kz = self.lag_inertia() * lag * w2 - cl * w2;
+                let min_flap = cf / self.flap_inertia();
+                let min_lag = cl / self.lag_inertia();
+                check(
+                    "K (flap per-rev²)",
+                    flap,
+                    kb >= 0.0,
+                    &format!("must be at least the centrifugal {min_flap:.6} (no negative spring)"),
+                )?;
+                check(
+                    "K2 (lag per-rev²)",
+                    lag,
+                    kz >= 0.0,
+                    &format!("must be at least the centrifugal {min_lag:.6} (no negative spring)"),
+                )?;
+                b.flap_spring = kb;
+                b.lag_spring = kz;
+            }
+        }
+        Ok(b)
+    }
+}
+
+/// Wind and rotor state of the rigid rotor (no defaults: [`RigidOperation::axial`]).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct RigidOperation {
+    /// Free-stream wind speed at hub height [m/s].
+    pub wind_speed: f64,
+    /// Rotor speed Ω [rad/s].
+    pub rotor_speed: f64,
+    /// Collective pitch, positive towards feather [rad].
+    pub pitch: f64,
+    /// Yaw misalignment γ: the wind blows along (cos γ, sin γ, 0) of the nacelle frame [rad].
+    pub yaw: f64,
+    /// Prescribed yaw rate of the nacelle about the vertical [rad/s].
+    pub yaw_rate: f64,
+    /// Power-law shear exponent α, V(h) = V (h/h_hub)^α [-].
+    pub shear_exponent: f64,
+    /// Extra uniform in-plane cross-flow, (y_H horizontal, z_H vertical) [m/s].
+    pub crossflow: [f64; 2],
+    /// Gravitational acceleration (0: gravity off) [m/s²].
+    pub gravity: f64,
+}
+
+impl RigidOperation {
+    /// Uniform axial wind, no yaw, shear or cross-flow, gravity off.
+    pub fn axial(wind_speed: f64, rotor_speed: f64, pitch: f64) -> Self {
+        Self {
+            wind_speed,
+            rotor_speed,
+            pitch,
+            yaw: 0.0,
+            yaw_rate: 0.0,
+            shear_exponent: 0.0,
+            crossflow: [0.0, 0.0],
+            gravity: 0.0,
+        }
+    }
+
+    /// Standard gravity on (9.81 m/s²).
+    pub fn with_gravity(mut self) -> Self {
+        self.gravity = 9.81;
+        self
+    }
+
+    /// The aerodynamic operating point of the free stream.
+    pub fn aero_point(&self) -> OperatingPoint {
+        OperatingPoint {
+            wind_speed: self.wind_speed,
+            rotor_speed: self.rotor_speed,
+            pitch: self.pitch,
+            shear_exponent: self.shear_exponent,
+            yaw: self.yaw,
+            crossflow: self.crossflow,
+        }
+    }
+
+    fn validate(&self) -> Result<(), Error> {
+        check("wind_speed", self.wind_speed, self.wind_speed >= 0.0, "must be >= 0")?;
+        check("rotor_speed", self.rotor_speed, self.rotor_speed > 0.0, "must be > 0")?;
+        for (n, v) in [
+            ("pitch", self.pitch),
+            ("yaw", self.yaw),
+            ("yaw_rate", self.yaw_rate),
+            ("shear_exponent", self.shear_exponent),
+            ("crossflow_y", self.crossflow[0]),
+            ("crossflow_z", self.crossflow[1]),
+        ] {
+            check(n, v, true, "must be finite")?;
+        }
+        check("gravity", self.gravity, self.gravity >= 0.0, "must be >= 0")
+    }
+}
+
+/// Where the frozen induction comes from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InductionChoice {
+    /// A steady annular BEM (tip and hub loss) of the rigid, undeflected rotor
+    /// at the axial wind V cos γ: a and a′ per section.
+    SteadyBem,
+    /// A stated uniform axial induction a, no swirl (a′ = 0).
+    Uniform(f64),
+}
+
+/// The immutable rigid-rotor model.
+#[derive(Debug, Clone)]
+pub struct RigidRotorModel {
+    /// Blade name.
+    pub name: String,
+    /// The rigid blade.
+    pub blade: RigidBlade,
+    /// The operating point.
+    pub op: RigidOperation,
+    /// The multibody structure (DOF 0 lag on the dummy body, DOF 1 flap on the blade).
+    pub structure: Model,
+    /// The aerodynamic sections (and hub height for shear).
+    pub aero: AeroModel,
+    /// Frozen axial induction per section [-].
+    pub induction: Vec<f64>,
+    /// Frozen tangential induction per section [-].
+    pub a_prime: Vec<f64>,
+    section_points: Vec<usize>,
+}
+
+/// Body index of the blade in the multibody model.
+const BLADE_BODY: usize = 1;
+
+/// Rebuild `aero` with another spec (hub height), same sections and weights.
+fn rebuilt(aero: &AeroModel, hub_height: Option<f64>) -> Result<AeroModel, Error> {
+    let mut spec = *aero.spec();
+    if hub_height.is_some() {
+        spec.hub_height = hub_height;
+    }
+    let mut b = RotorBuilder::new(spec, aero.interpolation());
+    for p in aero.polars() {
+        b = b.airfoil(p.clone());
+    }
+    let mut w = Vec::with_capacity(aero.n_sections());
+    for s in aero.sections() {
+        b = b.section(SectionSpec {
+            radius: s.radius,
+            chord: s.chord,
+            twist: s.twist,
+            airfoil: SectionAirfoil::Index(s.polar),
+            aero_centre: s.aero_centre,
+            load_point: s.load_point,
+        });
+        w.push(s.span_weight);
+    }
+    b.span_weights(w).build().map_err(Error::Aero)
+}
+
+impl RigidRotorModel {
+    /// Build the model: `blade` on the hub, loaded at the sections of `aero`
+    /// (used as given: pass strip centres, [`strip_centre_model`]), at `op`.
+    /// `hub_height` [m] overrides the aerodynamic model's (needed for shear
+    /// when it has none).
+    pub fn new(
+        name: impl Into<String>,
+        blade: RigidBlade,
+        aero: &AeroModel,
+        op: RigidOperation,
+        induction: InductionChoice,
+        hub_height: Option<f64>,
+    ) -> Result<Self, Error> {
+        blade.validate()?;
+        op.validate()?;
+        if let Some(h) = hub_height {
+            check("hub_height", h, h > 0.0, "must be > 0")?;
+        }
+        let aero = rebuilt(aero, hub_height)?;
+        let spec = *aero.spec();
+        check("aero tilt", spec.tilt, spec.tilt == 0.0, "shaft tilt is not supported")?;
+        if op.shear_exponent != 0.0 && spec.hub_height.is_none() {
+            return Err(Error::InvalidParameter {
+                name: "shear_exponent",
+                value: op.shear_exponent,
+                reason: "wind shear needs a hub height (the blade has none: give one)".into(),
+            });
+        }
+        let e = blade.hinge_radius;
+        if let Some(s) = aero.sections().iter().find(|s| s.radius <= e) {
+            return Err(Error::InvalidParameter {
+                name: "hinge_radius",
+                value: e,
+                reason: format!("an aerodynamic section at {} m is not outboard of it", s.radius),
+            });
+        }
+        let mut hub = Hub::spinning(op.rotor_speed);
+        hub.cone = spec.cone;
+        hub.yaw_rate = op.yaw_rate;
+        let mut b = ModelBuilder::new(hub, Vector3::new(0.0, 0.0, -op.gravity));
+        let dm = 1e-6 * blade.mass;
+        let sc = blade.first_moment / blade.mass;
+        let msc2 = blade.mass * sc * sc;
+        let polar = (blade.flap_section_inertia + blade.edge_section_inertia)
+            .max(1e-9 * blade.second_moment);
+        b.body(BodySpec {
+            name: "lag".into(),
+            parent: None,
+            mass: dm,
+            com: Vector3::zeros(),
+            inertia: Matrix3::identity() * (dm * 1e-2),
+            joint: Joint::revolute(-Vector3::x(), Vector3::new(0.0, 0.0, e))
+                .with_spring(blade.lag_spring, 0.0)
+                .with_damper(blade.lag_damper),
+        });
+        b.body(BodySpec {
+            name: "blade".into(),
+            parent: Some("lag".into()),
+            mass: blade.mass,
+            com: Vector3::new(0.0, 0.0, sc),
+            inertia: Matrix3::from_diagonal(&Vector3::new(
+                (blade.lag_inertia() - msc2).max(0.0) + 1e-9 * blade.second_moment,
+                (blade.flap_inertia() - msc2).max(0.0) + 1e-9 * blade.second_moment,
+                polar,
+            )),
+            joint: Joint::revolute(Vector3::y(), Vector3::zeros())
+                .with_spring(blade.flap_spring, 0.0),
+        });
+        for (i, s) in aero.sections().iter().enumerate() {
+            b.point(
+                &format!("aero{i}"),
+                Some("blade"),
+                Vector3::new(0.0, 0.0, s.radius - e),
+            );
+        }
+        let structure = b.build().map_err(Error::Multibody)?;
+        let section_points = (0..aero.n_sections())
+            .map(|i| structure.point_index(&format!("aero{i}")).expect("point exists"))
+            .collect();
+        let n = aero.n_sections();
+        let (induction, a_prime) = match induction {
+            InductionChoice::Uniform(a) => {
+                check("induction", a, (0.0..0.5).contains(&a), "must be in [0, 0.5)")?;
+                (vec![a; n], vec![0.0; n])
+            }
+            InductionChoice::SteadyBem => {
+                let mut d = rotorsid_aero::Data::new(&aero);
+                let axial = OperatingPoint::axial(
+                    op.wind_speed * op.yaw.cos(),
+                    op.rotor_speed,
+                    op.pitch,
+                );
+                bem_solve(
+                    &aero,
+                    &mut d,
+                    &axial,
+                    &SolveParams::tight(InductionModel::Annular, true, true),
+                )
+                .map_err(Error::Aero)?;
+                (
+                    d.sections.iter().map(|s| s.a).collect(),
+                    d.sections.iter().map(|s| s.a_prime).collect(),
+                )
+            }
+        };
+        Ok(Self {
+            name: name.into(),
+            blade,
+            op,
+            structure,
+            aero,
+            induction,
+            a_prime,
+            section_points,
+        })
+    }
+
+    /// A [`Blade`] made rigid ([`RigidBlade::from_table`], hinges at its root
+    /// radius), its strip-centre sections, and hinge springs: by default
+    /// (`springs = None`) from the blade's first flap and edge standstill
+    /// frequencies of the 3-element super-element model
+    /// ([`standstill_frequencies`]), so the rigid blade's non-rotating flap
+    /// and lag frequencies equal them.
+    pub fn from_blade(
+        blade: &Blade,
+        springs: Option<Springs>,
+        op: RigidOperation,
+        induction: InductionChoice,
+        hub_height: Option<f64>,
+    ) -> Result<Self, Error> {
+        let rigid = RigidBlade::from_table(&blade.structure, blade.root_radius());
+        let springs = match springs {
+            Some(s) => s,
+            None => {
+                let f = standstill_frequencies(&blade.structure, blade.root_radius(), 3)?;
+                Springs::NonRotatingHz {
+                    flap: f.flap_hz,
+                    lag: f.edge_hz,
+                }
+            }
+        };
+        let rigid = rigid.with_springs(springs, op.rotor_speed)?;
+        let aero = strip_centre_model(&blade.aero)?;
+        Self::new(blade.name.clone(), rigid, &aero, op, induction, hub_height)
+    }
+
+    /// The period T = 2π/Ω [s].
+    pub fn period(&self) -> f64 {
+        TAU / self.op.rotor_speed
+    }
+
+    /// Whether every periodic term is absent (gravity, yaw, yaw rate, shear,
+    /// cross-flow): then the equations have constant coefficients.
+    pub fn is_axisymmetric(&self) -> bool {
+        self.op.gravity == 0.0
+            && self.op.yaw == 0.0
+            && self.op.yaw_rate == 0.0
+            && self.op.shear_exponent == 0.0
+            && self.op.crossflow == [0.0, 0.0]
+    }
+
+    /// The reference equations' parameters ([`FlapLagParams`]) of this rotor
+    /// (docs/theory.md, "The rigid flap–lag rotor through the general crates"):
+    /// γ = 4ρ Σ w_i c_i a_i r_i (r_i − e)² / I_β with the local lift slopes a_i at
+    /// the steady undeflected angle of attack; K, K2 the vacuum rotating
+    /// frequencies²; B = g S/(2 I_β Ω²); V̄0 = V cos γ/(ΩR); Ū0 the horizontal
+    /// in-plane wind / (ΩR); q̄ = yaw rate/Ω; K1 = −α R/h_hub (ψ = 0 down there);
+    /// λ = V̄0 (1 − ā) (ā span-weighted); θp and c_d0/a at 0.75 R (θp = −(pitch + twist));
+    /// ζ_s = D_ζ/(2 I_ζ Ω ν_ζ).
+    pub fn to_flaplag(&self) -> FlapLagParams {
+        let op = &self.op;
+        let omega = op.rotor_speed;
+        let r_tip = self.aero.tip_radius();
+        let e = self.blade.hinge_radius;
+        let rho = self.aero.spec().air_density;
+        let v_ax = op.wind_speed * op.yaw.cos();
+        let interp = self.aero.interpolation();
+        let alpha_of = |i: usize| {
+            let s = &self.aero.sections()[i];
+            let un = v_ax * (1.0 - self.induction[i]);
+            let ut = omega * s.radius * (1.0 + self.a_prime[i]);
+            un.atan2(ut) - (s.twist + op.pitch)
+        };
+        let slope = |i: usize, alpha: f64| {
+            let d = 0.25f64.to_radians();
+            let p = self.aero.section_polar(i);
+            (p.eval(alpha + d, interp).cl - p.eval(alpha - d, interp).cl) / (2.0 * d)
+        };
+        let mut num = 0.0;
+        let (mut a_sum, mut w_sum) = (0.0, 0.0);
+        for (i, s) in self.aero.sections().iter().enumerate() {
+            let a = slope(i, alpha_of(i));
+            num += s.span_weight * s.chord * a * s.radius * (s.radius - e).powi(2);
+            a_sum += s.span_weight * self.induction[i];
+            w_sum += s.span_weight;
+        }
+        let i_b = self.blade.flap_inertia();
+        let i75 = (0..self.aero.n_sections())
+            .min_by(|&a, &b| {
+                let da = (self.aero.sections()[a].radius - 0.75 * r_tip).abs();
+                let db = (self.aero.sections()[b].radius - 0.75 * r_tip).abs();
+                da.total_cmp(&db)
+            })
+            .expect("at least one section");
+        let s75 = &self.aero.sections()[i75];
+        let al75 = alpha_of(i75);
+        let a75 = slope(i75, al75);
+        let cd75 = self.aero.section_polar(i75).eval(al75, interp).cd;
+        let (k, k2) = self.blade.rotating_frequencies_squared(omega);
+        let wind = op.wind_speed / (omega * r_tip);
+        let inflow = wind * op.yaw.cos() * (1.0 - a_sum / w_sum);
+        let pitch = -(op.pitch + s75.twist);
+        let shear = match self.aero.spec().hub_height {
+            Some(h) => -op.shear_exponent * r_tip / h,
+            None => 0.0,
+        };
+        FlapLagParams {
+            lock_number: 4.0 * rho * num / i_b,
+            flap_stiffness: k,
+            lag_stiffness: k2,
+            gravity: op.gravity * self.blade.first_moment / (2.0 * i_b * omega * omega),
+            shear_gradient: shear,
+            wind_speed: wind * op.yaw.cos(),
+            crossflow: (op.wind_speed * op.yaw.sin() + op.crossflow[0]) / (omega * r_tip),
+            yaw_rate: op.yaw_rate / omega,
+            yaw_crossflow: 0.0,
+            pitch,
+            inflow_ratio: inflow,
+            axisymmetric_flow: strip_theory_a4(pitch, inflow),
+            drag_ratio: cd75 / a75,
+            lag_structural_damping: self.blade.lag_damper
+                / (2.0 * self.blade.lag_inertia() * omega * k2.sqrt()),
+        }
+    }
+}
+
+/// The rigid rotor as a [`System`] in t [s], state `[ζ, β, ζ̇, β̇]`; every
+/// buffer preallocated.
+#[derive(Debug, Clone)]
+pub struct RigidRotorSystem<'m> {
+    model: &'m RigidRotorModel,
+    /// Multibody scratch (kinematics of the last evaluation).
+    pub mb: Data,
+    /// Aerodynamic scratch (section states of the last evaluation).
+    pub aero: rotorsid_aero::Data,
+    input: BladeInput,
+    zeros: Vec<f64>,
+    still_air: OperatingPoint,
+    free_stream: OperatingPoint,
+}
+
+impl<'m> RigidRotorSystem<'m> {
+    /// The system of `model`.
+    pub fn new(model: &'m RigidRotorModel) -> Self {
+        let n = model.aero.n_sections();
+        Self {
+            model,
+            mb: Data::new(&model.structure),
+            aero: rotorsid_aero::Data::new(&model.aero),
+            input: BladeInput::new(&model.aero, 0.0),
+            zeros: vec![0.0; n],
+            still_air: OperatingPoint::axial(0.0, 0.0, model.op.pitch),
+            free_stream: model.op.aero_point(),
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m RigidRotorModel {
+        self.model
+    }
+}
+
+impl System for RigidRotorSystem<'_> {
+    fn dim(&self) -> usize {
+        4
+    }
+
+    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        let m = self.model;
+        let omega = m.op.rotor_speed;
+        kinematics_second_order(&m.structure, &mut self.mb, t, x);
+        // Rotating hub components -> nacelle (yawing, non-rotating) components.
+        let psi = m.structure.hub().azimuth0 + omega * t;
+        let rx = *Rotation3::from_axis_angle(&Vector3::x_axis(), psi).matrix();
+        let rb = rx * self.mb.body_rotation_hub(BLADE_BODY);
+        let s_y = -(rb * Vector3::y());
+        let s_z = rb * Vector3::x();
+        let v_ax = m.op.wind_speed * m.op.yaw.cos();
+        for (i, &k) in m.section_points.iter().enumerate() {
+            let p = rx * self.mb.point_position_hub(k);
+            let v = rx * self.mb.point_velocity_hub(k);
+            let r = p.norm();
+            let xh = p / r;
+            let cone = xh.x.clamp(-1.0, 1.0).asin();
+            let az = (-xh.y).atan2(xh.z);
+            let f = blade_frame(az, cone);
+            let vb = free_stream_in_blade_frame(&m.aero, &self.free_stream, &f, r);
+            let to = |u: [f64; 3]| Vector3::new(u[0], u[1], u[2]);
+            let wind = to(f.x) * vb[0] + to(f.y) * vb[1] + to(f.z) * vb[2];
+            // e_t of the undeflected frame at this azimuth, in-plane radius.
+            let e_t = Vector3::new(0.0, -az.cos(), -az.sin());
+            let r_plane = p.y.hypot(p.z);
+            let induced =
+                -Vector3::x() * (m.induction[i] * v_ax) - e_t * (m.a_prime[i] * omega * r_plane);
+            let w = wind + induced - v;
+            let u_n = w.dot(&s_z);
+            let u_t = -w.dot(&s_y);
+            self.input.velocity[i] = [0.0, u_t, -u_n];
+            self.input.radius[i] = r;
+        }
+        rotorsid_aero::blade_loads(
+            &m.aero,
+            &mut self.aero,
+            &self.still_air,
+            &self.input,
+            AxialInduction::Uniform(0.0),
+            &self.zeros,
+            &LoadParams {
+                tip_loss: false,
+                hub_loss: false,
+                frame: AeroFrame::Blade,
+            },
+        );
+        for (i, sec) in m.aero.sections().iter().enumerate() {
+            let s = &self.aero.sections[i];
+            let w = sec.span_weight;
+            // Blade frame B (x span, y rotation, z downwind) = body (z, −y, x).
+            let force = Vector3::new(s.force[2], -s.force[1], 0.0) * w;
+            let moment = Vector3::new(0.0, 0.0, s.moment[0] * w);
+            add_point_load(
+                &m.structure,
+                &mut self.mb,
+                m.section_points[i],
+                &force,
+                &moment,
+                LoadFrame::Body,
+            );
+        }
+        second_order_rates(&m.structure, &mut self.mb, dxdt);
+    }
+}
+
+/// The state names of the records.
+pub const STATE_NAMES: [&str; 4] = ["zeta", "beta", "zeta_rate", "beta_rate"];
+
+/// Scaled max-norm of a state difference: angles [rad], rates / Ω [rad/rad].
+fn scaled_norm(d: &[f64], omega: f64) -> f64 {
+    d[0].abs()
+        .max(d[1].abs())
+        .max(d[2].abs() / omega)
+        .max(d[3].abs() / omega)
+}
+
+/// Integrate one revolution from t0 with `n_steps` RK4 steps, in place.
+pub fn rk4_revolution(
+    model: &RigidRotorModel,
+    x: &mut [f64; 4],
+    t0: f64,
+    n_steps: usize,
+) -> Result<(), Error> {
+    let mut sys = RigidRotorSystem::new(model);
+    let mut work = Rk4Work::new(4);
+    let h = model.period() / n_steps as f64;
+    for i in 0..n_steps {
+        rk4_step(&mut sys, &mut work, t0 + i as f64 * h, h, x);
+    }
+    if x.iter().any(|v| !v.is_finite()) {
+        return Err(Error::BlowUp {
+            time: t0 + model.period(),
+        });
+    }
+    Ok(())
+}
+
+/// The state with its variational equations `Ψ̇ = J(t, x) Ψ` (4 + 16 states,
+/// Ψ column-major), J by central differences of the derivative with steps
+/// 1e-6 rad for the angles and 1e-6 Ω rad/s for the rates (truncation
+/// O(h²) ≈ 1e-12, round-off ≈ 1e-10 relative).
+struct Variational<'m> {
+    sys: RigidRotorSystem<'m>,
+    steps: [f64; 4],
+    xp: [f64; 4],
+    fp: [f64; 4],
+    fm: [f64; 4],
+    j: [f64; 16],
+}
+
+impl<'m> Variational<'m> {
+    fn new(model: &'m RigidRotorModel) -> Self {
+        let w = model.op.rotor_speed;
+        Self {
+            sys: RigidRotorSystem::new(model),
+            steps: [1e-6, 1e-6, 1e-6 * w, 1e-6 * w],
+            xp: [0.0; 4],
+            fp: [0.0; 4],
+            fm: [0.0; 4],
+            j: [0.0; 16],
+        }
+    }
+
+    fn jacobian(&mut self, t: f64, x: &[f64]) {
+        for c in 0..4 {
+            self.xp.copy_from_slice(&x[..4]);
+            self.xp[c] += self.steps[c];
+            let xp = self.xp;
+            self.sys.derivative(t, &xp, &mut self.fp);
+            self.xp[c] = x[c] - self.steps[c];
+            let xm = self.xp;
+            self.sys.derivative(t, &xm, &mut self.fm);
+            for r in 0..4 {
+                self.j[r * 4 + c] = (self.fp[r] - self.fm[r]) / (2.0 * self.steps[c]);
+            }
+        }
+    }
+}
+
+impl System for Variational<'_> {
+    fn dim(&self) -> usize {
+        20
+    }
+    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        self.jacobian(t, x);
+        self.sys.derivative(t, &x[..4], &mut dxdt[..4]);
+        for col in 0..4 {
+            for row in 0..4 {
+                let mut acc = 0.0;
+                for k in 0..4 {
+                    acc += self.j[row * 4 + k] * x[4 + col * 4 + k];
+                }
+                dxdt[4 + col * 4 + row] = acc;
+            }
+        }
+    }
+}
+
+/// The Jacobian `∂f/∂x` (row-major 4 × 4) of [`RigidRotorSystem`] at `(t, x)`
+/// by the central differences of the variational equations.
+pub fn jacobian(model: &RigidRotorModel, t: f64, x: &[f64; 4]) -> [f64; 16] {
+    let mut v = Variational::new(model);
+    v.jacobian(t, x);
+    v.j
+}
+
+/// The period map from `x0` at t = 0 and its Jacobian (the monodromy of the
+/// RK4 map of the variational equations), `n_steps` RK4 steps per revolution.
+pub fn period_map_with_jacobian(
+    model: &RigidRotorModel,
+    x0: &[f64; 4],
+    n_steps: usize,
+) -> Result<([f64; 4], Mat<f64>), Error> {
+    let mut sys = Variational::new(model);
+    let mut work = Rk4Work::new(20);
+    let mut z = [0.0; 20];
+    z[..4].copy_from_slice(x0);
+    for i in 0..4 {
+        z[4 + i * 4 + i] = 1.0;
+    }
+    let h = model.period() / n_steps as f64;
+    for i in 0..n_steps {
+        rk4_step(&mut sys, &mut work, i as f64 * h, h, &mut z);
+    }
+    if z.iter().any(|v| !v.is_finite()) {
+        return Err(Error::BlowUp {
+            time: model.period(),
+        });
+    }
+    let phi = Mat::from_fn(4, 4, |i, j| z[4 + j * 4 + i]);
+    Ok(([z[0], z[1], z[2], z[3]], phi))
+}
+
+/// A periodic steady state and how it was found.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PeriodicState {
+    /// The state at t = 0 (mod T), `[ζ, β, ζ̇, β̇]`.
+    pub x0: [f64; 4],
+    /// Scaled max |P(x0) − x0| (angles [rad], rates / Ω) of the one-revolution map.
+    pub residual: f64,
+    /// Revolutions integrated ([`settle_periodic`]) or Newton iterations ([`shooting`]).
+    pub iterations: usize,
+}
+
+/// From zero initial conditions, integrate revolution by revolution until the
+/// scaled one-revolution change is at most `tolerance`.
+pub fn settle_periodic(
+    model: &RigidRotorModel,
+    steps_per_revolution: usize,
+    tolerance: f64,
+    max_revolutions: usize,
+) -> Result<PeriodicState, Error> {
+    let mut x = [0.0; 4];
+    let mut change = f64::INFINITY;
+    let w = model.op.rotor_speed;
+    for rev in 1..=max_revolutions {
+        let prev = x;
+        rk4_revolution(model, &mut x, 0.0, steps_per_revolution)?;
+        let d: Vec<f64> = (0..4).map(|i| x[i] - prev[i]).collect();
+        change = scaled_norm(&d, w);
+        if change <= tolerance {
+            return Ok(PeriodicState {
+                x0: x,
+                residual: change,
+                iterations: rev,
+            });
+        }
+    }
+    Err(Error::NotPeriodic {
+        revolutions: max_revolutions,
+        change,
+        tolerance,
+    })
+}
+
+/// The periodic steady state by shooting: Newton on `P(x0) − x0 = 0` with the
+/// Jacobian `Φ − I` from the variational equations, from `start`.
+pub fn shooting(
+    model: &RigidRotorModel,
+    start: [f64; 4],
+    steps_per_revolution: usize,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<PeriodicState, Error> {
+    shooting_with_monodromy(model, start, steps_per_revolution, tolerance, max_iterations)
+        .map(|(s, _)| s)
+}
+
+/// [`shooting`], also returning the monodromy of the RK4 map at the solution.
+fn shooting_with_monodromy(
+    model: &RigidRotorModel,
+    start: [f64; 4],
+    steps_per_revolution: usize,
+    tolerance: f64,
+    max_iterations: usize,
+) -> Result<(PeriodicState, Mat<f64>), Error> {
+    let mut x = start;
+    let mut residual = f64::INFINITY;
+    let w = model.op.rotor_speed;
+    for it in 0..=max_iterations {
+        let (px, phi) = period_map_with_jacobian(model, &x, steps_per_revolution)?;
+        let r: Vec<f64> = (0..4).map(|i| px[i] - x[i]).collect();
+        residual = scaled_norm(&r, w);
+        if residual <= tolerance {
+            return Ok((
+                PeriodicState {
+                    x0: x,
+                    residual,
+                    iterations: it,
+                },
+                phi,
+            ));
+        }
+        if it == max_iterations {
+            break;
+        }
+        let jm = Mat::from_fn(4, 4, |i, j| phi[(i, j)] - if i == j { 1.0 } else { 0.0 });
+        let rhs = Mat::from_fn(4, 1, |i, _| -r[i]);
+        let dx = jm.partial_piv_lu().solve(&rhs);
+        for i in 0..4 {
+            x[i] += dx[(i, 0)];
+        }
+    }
+    Err(Error::ShootingFailed {
+        iterations: max_iterations,
+        residual,
+    })
+}
+
+/// The exact monodromy of the variational equations about the periodic
+/// steady state, converged by step halving.
+#[derive(Debug, Clone)]
+pub struct ExactMonodromy {
+    /// The periodic state at t = 0 (shooting at the final step).
+    pub periodic: PeriodicState,
+    /// The monodromy (4 × 4, state `[ζ, β, ζ̇, β̇]`).
+    pub monodromy: Mat<f64>,
+    /// RK4 steps per revolution of the accepted result.
+    pub steps_per_revolution: usize,
+    /// max |Φ_h − Φ_2h| / 15 / max(1, max|Φ|) (Richardson estimate for RK4).
+    pub error_estimate: f64,
+}
+
+impl ExactMonodromy {
+    /// Its eigenvalues (Floquet multipliers), largest magnitude first.
+    pub fn multipliers(&self) -> Result<Vec<rotorsid_floquet::faer::c64>, Error> {
+        let mut mu = self.monodromy.eigenvalues().map_err(|e| {
+            Error::Floquet(rotorsid_floquet::Error::InvalidParams(format!(
+                "eigenvalues of the exact monodromy: {e:?}"
+            )))
+        })?;
+        mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
+        Ok(mu)
+    }
+}
+
+/// Shooting tolerance (scaled residual) of the analyses here: round-off of a
+/// revolution of a few hundred RK4 steps is ~1e-14.
+pub const SHOOTING_TOLERANCE: f64 = 1e-11;
+
+/// Exact monodromy: shooting + variational equations with RK4, halving the
+/// step from `steps_per_revolution` until the error estimate is at most `tolerance`.
+pub fn exact_monodromy(
+    model: &RigidRotorModel,
+    steps_per_revolution: usize,
+    tolerance: f64,
+    max_halvings: usize,
+) -> Result<ExactMonodromy, Error> {
+    let mut n = steps_per_revolution;
+    let (mut periodic, mut phi) =
+        shooting_with_monodromy(model, [0.0; 4], n, SHOOTING_TOLERANCE, 20)?;
+    let mut error_estimate = f64::INFINITY;
+    for _ in 0..max_halvings {
+        n *= 2;
+        let (p, fine) = shooting_with_monodromy(model, periodic.x0, n, SHOOTING_TOLERANCE, 20)?;
+        periodic = p;
+        let mut change = 0.0f64;
+        let mut scale = 1.0f64;
+        for i in 0..4 {
+            for j in 0..4 {
+                change = change.max((fine[(i, j)] - phi[(i, j)]).abs());
+                scale = scale.max(fine[(i, j)].abs());
+            }
+        }
+        error_estimate = change / 15.0 / scale;
+        phi = fine;
+        if error_estimate <= tolerance {
+            return Ok(ExactMonodromy {
+                periodic,
+                monodromy: phi,
+                steps_per_revolution: n,
+                error_estimate,
+            });
+        }
+    }
+    Err(Error::MonodromyNotConverged {
+        steps_per_revolution: n,
+        error_estimate,
+        tolerance,
+    })
+}
+
+/// Knobs of the perturbation experiment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExperimentParams {
+    /// Samples per revolution N.
+    pub samples_per_revolution: usize,
+    /// RK4 steps between samples.
+    pub steps_per_sample: usize,
+    /// Revolutions recorded after the perturbation.
+    pub revolutions: usize,
+    /// Revolutions of steady operation before the perturbation (the reference study: 5).
+    pub settle_revolutions: usize,
+}
+
+/// One perturbation experiment: the periodic steady state, perturbed by
+/// `delta` (added to `[ζ, β, ζ̇, β̇]`) at t = T·settle_revolutions,
+/// integrated for `revolutions`, minus the steady periodic response at the
+/// same azimuths. Sample-major, N·revolutions + 1 samples, the first at
+/// azimuth step 0.
+pub fn perturbation_record(
+    model: &RigidRotorModel,
+    steady: &PeriodicState,
+    delta: [f64; 4],
+    ex: &ExperimentParams,
+) -> Result<Vec<f64>, Error> {
+    let n_per = ex.samples_per_revolution;
+    let h = model.period() / (n_per * ex.steps_per_sample) as f64;
+    let mut sys = RigidRotorSystem::new(model);
+    let mut work = Rk4Work::new(4);
+    let mut steady_samples = Vec::with_capacity(4 * n_per);
+    let mut x = steady.x0;
+    for k in 0..n_per {
+        steady_samples.extend_from_slice(&x);
+        for s in 0..ex.steps_per_sample {
+            let t = (k * ex.steps_per_sample + s) as f64 * h;
+            rk4_step(&mut sys, &mut work, t, h, &mut x);
+        }
+    }
+    let t_start = model.period() * ex.settle_revolutions as f64;
+    let mut x = [0.0; 4];
+    for i in 0..4 {
+        x[i] = steady.x0[i] + delta[i];
+    }
+    let n_samples = n_per * ex.revolutions + 1;
+    let mut out = Vec::with_capacity(4 * n_samples);
+    for sample in 0..n_samples {
+        let k = sample % n_per;
+        for i in 0..4 {
+            out.push(x[i] - steady_samples[4 * k + i]);
+        }
+        if sample + 1 == n_samples {
+            break;
+        }
+        for s in 0..ex.steps_per_sample {
+            let step = (sample * ex.steps_per_sample + s) as f64;
+            rk4_step(&mut sys, &mut work, t_start + step * h, h, &mut x);
+        }
+        if x.iter().any(|v| !v.is_finite()) {
+            return Err(Error::BlowUp {
+                time: t_start + (sample + 1) as f64 * h * ex.steps_per_sample as f64,
+            });
+        }
+    }
+    Ok(out)
+}
+
+/// The four perturbations of the experiment: `size` rad on each angle and
+/// `size`·Ω rad/s on each rate.
+pub fn unit_perturbations(model: &RigidRotorModel, size: f64) -> [[f64; 4]; 4] {
+    let w = model.op.rotor_speed;
+    [
+        [size, 0.0, 0.0, 0.0],
+        [0.0, size, 0.0, 0.0],
+        [0.0, 0.0, size * w, 0.0],
+        [0.0, 0.0, 0.0, size * w],
+    ]
+}
+
+/// Identified periodic model, its Floquet analysis and the reconstruction VAF.
+#[derive(Debug, Clone)]
+pub struct RigidIdentification {
+    /// The periodic steady state (shooting) the records are taken about.
+    pub steady: PeriodicState,
+    /// The identified `A_k`.
+    pub model: PeriodicModel,
+    /// Floquet analysis of the identified model (dt = T/N [s]).
+    pub floquet: FloquetAnalysis,
+    /// VAF [%] of `[ζ, β, ζ̇, β̇]` reconstructed from each record's initial state.
+    pub vaf_percent: Vec<f64>,
+}
+
+/// Run the perturbation experiments `deltas` about the periodic steady state
+/// (shooting with the record's step), identify the periodic model and analyse it.
+pub fn identify_rigid_rotor(
+    model: &RigidRotorModel,
+    deltas: &[[f64; 4]],
+    ex: &ExperimentParams,
+    floquet_params: &FloquetParams,
+) -> Result<RigidIdentification, Error> {
+    let n_steps = ex.samples_per_revolution * ex.steps_per_sample;
+    let steady = shooting(model, [0.0; 4], n_steps, SHOOTING_TOLERANCE, 20)?;
+    let records: Vec<Vec<f64>> = deltas
+        .iter()
+        .map(|d| perturbation_record(model, &steady, *d, ex))
+        .collect::<Result<_, _>>()?;
+    let series: Vec<PeriodicSeries> = records
+        .iter()
+        .map(|r| PeriodicSeries {
+            samples: r,
+            first_azimuth_step: 0,
+        })
+        .collect();
+    let names: Vec<String> = STATE_NAMES.iter().map(|s| s.to_string()).collect();
+    let pm = identify_periodic(
+        &series,
+        &names,
+        &PeriodicParams {
+            period_samples: ex.samples_per_revolution,
+            lsq: LsqParams::qr(1e12),
+        },
+    )?;
+    let vaf_percent = reconstruction_vaf(&pm, &series);
+    let floquet = floquet_analysis(
+        &pm.a,
+        model.period() / ex.samples_per_revolution as f64,
+        floquet_params,
+    )?;
+    Ok(RigidIdentification {
+        steady,
+        model: pm,
+        floquet,
+        vaf_percent,
+    })
+}
+
+/// Max over `a` of the distance to the nearest of `b`.
+pub fn multiplier_distance(
+    a: &[rotorsid_floquet::faer::c64],
+    b: &[rotorsid_floquet::faer::c64],
+) -> f64 {
+    a.iter()
+        .map(|x| {
+            b.iter()
+                .map(|y| (x - y).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// A simple aerodynamic rotor for tests and examples: 3 blades, untwisted,
+/// constant `chord` [m], `n_sections` strip-centre sections between
+/// `root_radius` and `tip_radius` [m] (span weights = strip widths), one
+/// polar with cl = `lift_slope` α exactly for |α| ≤ 20° (linear
+/// interpolation, falling linearly to 0 at ±180°), constant cd = `drag`,
+/// cm = 0; air density 1.225 kg/m³, no cone or tilt, `hub_height` [m].
+pub fn uniform_rotor_aero(
+    root_radius: f64,
+    tip_radius: f64,
+    chord: f64,
+    n_sections: usize,
+    lift_slope: f64,
+    drag: f64,
+    hub_height: Option<f64>,
+) -> Result<AeroModel, Error> {
+    use rotorsid_aero::{Interpolation, Polar, RotorSpec};
+    let a20 = 20f64.to_radians();
+    let pi = std::f64::consts::PI;
+    let alpha = vec![-pi, -a20, a20, pi];
+    let cl = vec![0.0, -lift_slope * a20, lift_slope * a20, 0.0];
+    let polar = Polar::new("linear", alpha, cl, vec![drag; 4], vec![0.0; 4]).map_err(Error::Aero)?;
+    let spec = RotorSpec {
+        n_blades: 3,
+        hub_radius: root_radius,
+        tip_radius,
+        cone: 0.0,
+        tilt: 0.0,
+        air_density: 1.225,
+        hub_height,
+    };
+    let mut b = RotorBuilder::new(spec, Interpolation::Linear).airfoil(polar);
+    let dr = (tip_radius - root_radius) / n_sections as f64;
+    for i in 0..n_sections {
+        b = b.section(SectionSpec {
+            radius: root_radius + (i as f64 + 0.5) * dr,
+            chord,
+            twist: 0.0,
+            airfoil: SectionAirfoil::Index(0),
+            aero_centre: 0.25,
+            load_point: 0.25,
+        });
+    }
+    b.span_weights(vec![dr; n_sections]).build().map_err(Error::Aero)
+}
+
+/// A uniform rigid blade from `hinge_radius` to `tip_radius` [m] of mass per
+/// length `mass_per_length` [kg/m]: m, S, I₂ in closed form, section
+/// inertias 0, no springs.
+pub fn uniform_blade(hinge_radius: f64, tip_radius: f64, mass_per_length: f64) -> RigidBlade {
+    let l = tip_radius - hinge_radius;
+    RigidBlade {
+        hinge_radius,
+        mass: mass_per_length * l,
+        first_moment: mass_per_length * l * l / 2.0,
+        second_moment: mass_per_length * l.powi(3) / 3.0,
+        flap_section_inertia: 0.0,
+        edge_section_inertia: 0.0,
+        flap_spring: 0.0,
+        lag_spring: 0.0,
+        lag_damper: 0.0,
+    }
+}
