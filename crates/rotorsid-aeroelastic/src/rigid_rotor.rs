@@ -224,9 +224,19 @@ impl RigidBlade {
 
     /// Check the fields: finite, mass and moments positive, I₂ ≥ S²/m, springs ≥ 0.
     pub fn validate(&self) -> Result<(), Error> {
-        check("hinge_radius", self.hinge_radius, self.hinge_radius >= 0.0, "must be >= 0")?;
+        check(
+            "hinge_radius",
+            self.hinge_radius,
+            self.hinge_radius >= 0.0,
+            "must be >= 0",
+        )?;
         check("mass", self.mass, self.mass > 0.0, "must be > 0")?;
-        check("first_moment", self.first_moment, self.first_moment > 0.0, "must be > 0")?;
+        check(
+            "first_moment",
+            self.first_moment,
+            self.first_moment > 0.0,
+            "must be > 0",
+        )?;
         check(
             "second_moment",
             self.second_moment,
@@ -330,6 +340,8 @@ pub struct RigidOperation {
     pub crossflow: [f64; 2],
     /// Gravitational acceleration (0: gravity off) [m/s²].
     pub gravity: f64,
+    /// Aerodynamic loads on (false: the rotor in vacuum).
+    pub aerodynamics: bool,
 }
 
 impl RigidOperation {
@@ -344,6 +356,7 @@ impl RigidOperation {
             shear_exponent: 0.0,
             crossflow: [0.0, 0.0],
             gravity: 0.0,
+            aerodynamics: true,
         }
     }
 
@@ -366,8 +379,18 @@ impl RigidOperation {
     }
 
     fn validate(&self) -> Result<(), Error> {
-        check("wind_speed", self.wind_speed, self.wind_speed >= 0.0, "must be >= 0")?;
-        check("rotor_speed", self.rotor_speed, self.rotor_speed > 0.0, "must be > 0")?;
+        check(
+            "wind_speed",
+            self.wind_speed,
+            self.wind_speed >= 0.0,
+            "must be >= 0",
+        )?;
+        check(
+            "rotor_speed",
+            self.rotor_speed,
+            self.rotor_speed > 0.0,
+            "must be > 0",
+        )?;
         for (n, v) in [
             ("pitch", self.pitch),
             ("yaw", self.yaw),
@@ -460,7 +483,12 @@ impl RigidRotorModel {
         }
         let aero = rebuilt(aero, hub_height)?;
         let spec = *aero.spec();
-        check("aero tilt", spec.tilt, spec.tilt == 0.0, "shaft tilt is not supported")?;
+        check(
+            "aero tilt",
+            spec.tilt,
+            spec.tilt == 0.0,
+            "shaft tilt is not supported",
+        )?;
         if op.shear_exponent != 0.0 && spec.hub_height.is_none() {
             return Err(Error::InvalidParameter {
                 name: "shear_exponent",
@@ -473,7 +501,10 @@ impl RigidRotorModel {
             return Err(Error::InvalidParameter {
                 name: "hinge_radius",
                 value: e,
-                reason: format!("an aerodynamic section at {} m is not outboard of it", s.radius),
+                reason: format!(
+                    "an aerodynamic section at {} m is not outboard of it",
+                    s.radius
+                ),
             });
         }
         let mut hub = Hub::spinning(op.rotor_speed);
@@ -517,21 +548,27 @@ impl RigidRotorModel {
         }
         let structure = b.build().map_err(Error::Multibody)?;
         let section_points = (0..aero.n_sections())
-            .map(|i| structure.point_index(&format!("aero{i}")).expect("point exists"))
+            .map(|i| {
+                structure
+                    .point_index(&format!("aero{i}"))
+                    .expect("point exists")
+            })
             .collect();
         let n = aero.n_sections();
         let (induction, a_prime) = match induction {
             InductionChoice::Uniform(a) => {
-                check("induction", a, (0.0..0.5).contains(&a), "must be in [0, 0.5)")?;
+                check(
+                    "induction",
+                    a,
+                    (0.0..0.5).contains(&a),
+                    "must be in [0, 0.5)",
+                )?;
                 (vec![a; n], vec![0.0; n])
             }
             InductionChoice::SteadyBem => {
                 let mut d = rotorsid_aero::Data::new(&aero);
-                let axial = OperatingPoint::axial(
-                    op.wind_speed * op.yaw.cos(),
-                    op.rotor_speed,
-                    op.pitch,
-                );
+                let axial =
+                    OperatingPoint::axial(op.wind_speed * op.yaw.cos(), op.rotor_speed, op.pitch);
                 bem_solve(
                     &aero,
                     &mut d,
@@ -727,6 +764,10 @@ impl System for RigidRotorSystem<'_> {
         let rb = rx * self.mb.body_rotation_hub(BLADE_BODY);
         let s_y = -(rb * Vector3::y());
         let s_z = rb * Vector3::x();
+        if !m.op.aerodynamics {
+            second_order_rates(&m.structure, &mut self.mb, dxdt);
+            return;
+        }
         let v_ax = m.op.wind_speed * m.op.yaw.cos();
         for (i, &k) in m.section_points.iter().enumerate() {
             let p = rx * self.mb.point_position_hub(k);
@@ -961,8 +1002,14 @@ pub fn shooting(
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<PeriodicState, Error> {
-    shooting_with_monodromy(model, start, steps_per_revolution, tolerance, max_iterations)
-        .map(|(s, _)| s)
+    shooting_with_monodromy(
+        model,
+        start,
+        steps_per_revolution,
+        tolerance,
+        max_iterations,
+    )
+    .map(|(s, _)| s)
 }
 
 /// [`shooting`], also returning the monodromy of the RK4 map at the solution.
@@ -1247,7 +1294,8 @@ pub fn uniform_rotor_aero(
     let pi = std::f64::consts::PI;
     let alpha = vec![-pi, -a20, a20, pi];
     let cl = vec![0.0, -lift_slope * a20, lift_slope * a20, 0.0];
-    let polar = Polar::new("linear", alpha, cl, vec![drag; 4], vec![0.0; 4]).map_err(Error::Aero)?;
+    let polar =
+        Polar::new("linear", alpha, cl, vec![drag; 4], vec![0.0; 4]).map_err(Error::Aero)?;
     let spec = RotorSpec {
         n_blades: 3,
         hub_radius: root_radius,
@@ -1269,7 +1317,9 @@ pub fn uniform_rotor_aero(
             load_point: 0.25,
         });
     }
-    b.span_weights(vec![dr; n_sections]).build().map_err(Error::Aero)
+    b.span_weights(vec![dr; n_sections])
+        .build()
+        .map_err(Error::Aero)
 }
 
 /// A uniform rigid blade from `hinge_radius` to `tip_radius` [m] of mass per
