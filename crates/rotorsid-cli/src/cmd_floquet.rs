@@ -1,10 +1,17 @@
-//! `rotorsid floquet --case flaplag`: the reference flap–lag rotor, periodic identification against its exact monodromy.
+//! `rotorsid floquet --case flaplag | --blade B`: the reference flap–lag rotor, or a blade made rigid through the general crates; periodic identification against the exact monodromy.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
+use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
+use rotorsid_aeroelastic::file::read_blade_file;
 use rotorsid_aeroelastic::flaplag::{
     ExperimentParams, FlapLagParams, STATE_NAMES, exact_monodromy, identify_flaplag,
+};
+use rotorsid_aeroelastic::rigid_rotor::{
+    ExperimentParams as RigidExperiment, InductionChoice, RigidOperation, RigidRotorModel,
+    STATE_NAMES as RIGID_STATES, Springs, exact_monodromy as rigid_exact, identify_rigid_rotor,
+    multiplier_distance, unit_perturbations,
 };
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::FloquetParams;
@@ -18,12 +25,55 @@ pub enum Case {
     Flaplag,
 }
 
+/// Gravity on or off.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// On (9.81 m/s²).
+    On,
+    /// Off.
+    Off,
+}
+
 /// Arguments of `rotorsid floquet`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct FloquetArgs {
     /// The built-in case.
-    #[arg(long, value_enum)]
-    pub case: Case,
+    #[arg(
+        long,
+        value_enum,
+        required_unless_present = "blade",
+        conflicts_with = "blade"
+    )]
+    pub case: Option<Case>,
+    /// A blade made rigid (lag + flap hinge at its root, springs from its
+    /// first flap and edge frequencies): `nm80`, `nrel5mw` or a blade file.
+    #[arg(long)]
+    pub blade: Option<String>,
+    /// Wind speed at hub height [m/s] (with --blade; rotor speed and pitch from the blade's schedule).
+    #[arg(long, requires = "blade")]
+    pub wind: Option<f64>,
+    /// Yaw misalignment [deg].
+    #[arg(long, default_value_t = 0.0)]
+    pub yaw: f64,
+    /// Prescribed yaw rate [deg/s].
+    #[arg(long, default_value_t = 0.0)]
+    pub yaw_rate: f64,
+    /// Power-law wind shear exponent [-].
+    #[arg(long, default_value_t = 0.0)]
+    pub shear: f64,
+    /// Hub height [m] for shear (default: the blade's; the built-in nm80 has none).
+    #[arg(long)]
+    pub hub_height: Option<f64>,
+    /// Extra in-plane cross-flow `VY[,VZ]` [m/s] (horizontal, vertical).
+    #[arg(long, value_name = "VY[,VZ]")]
+    pub crossflow: Option<String>,
+    /// Gravity.
+    #[arg(long, value_enum, default_value_t = OnOff::On)]
+    pub gravity: OnOff,
+    /// Instead of the blade's frequencies, hinge springs giving these rotating
+    /// flap and lag frequencies² `K,K2` [per rev²] (the reference equations' K, K2).
+    #[arg(long, value_name = "K,K2")]
+    pub per_rev_squared: Option<String>,
     /// Override a parameter of the typical set, e.g. `--param gamma=6 --param K=1.2`
     /// (names: gamma, K, K2, B, K1, V0, U0, q, q_prime, theta_p, lambda, A4, cd_over_a, zeta_s).
     #[arg(long = "param", value_name = "NAME=VALUE")]
@@ -58,7 +108,12 @@ pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
 
 fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     use std::fmt::Write;
-    let Case::Flaplag = args.case;
+    if let Some(b) = &args.blade {
+        return analyse_blade(args, b);
+    }
+    let Some(Case::Flaplag) = args.case else {
+        bail!("--case or --blade is required");
+    };
     let mut p = FlapLagParams::typical();
     for kv in &args.params {
         let Some((k, v)) = kv.split_once('=') else {
@@ -71,28 +126,7 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
         p.set(k.trim(), value)?;
     }
     p.validate()?;
-    if args.samples_per_rev < 8 || args.steps_per_sample == 0 || args.revolutions == 0 {
-        bail!("--samples-per-rev must be >= 8, --steps-per-sample and --revolutions >= 1");
-    }
-    // Four records of revolutions · N samples, and N one-sample maps: a bound
-    // that keeps a typo from asking for terabytes (10⁸ RK4 steps per record
-    // take about a minute).
-    let steps = args
-        .samples_per_rev
-        .checked_mul(args.steps_per_sample)
-        .and_then(|s| s.checked_mul(args.revolutions));
-    if !matches!(steps, Some(s) if s <= MAX_STEPS_PER_RECORD) {
-        bail!(
-            "--samples-per-rev × --steps-per-sample × --revolutions must be at most \
-             {MAX_STEPS_PER_RECORD} RK4 steps per record"
-        );
-    }
-    if !(args.perturbation.is_finite() && args.perturbation > 0.0) {
-        bail!(
-            "--perturbation {} must be finite and > 0",
-            args.perturbation
-        );
-    }
+    check_sizes(args)?;
     let d = args.perturbation;
     let deltas = [
         [d, 0.0, 0.0, 0.0],
@@ -206,6 +240,214 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     Ok((doc, text))
 }
 
+fn load_blade(spec: &str) -> anyhow::Result<Blade> {
+    match builtin_blade(spec) {
+        Some(b) => Ok(b?),
+        None => {
+            let p = std::path::Path::new(spec);
+            if !p.exists() {
+                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
+            }
+            Ok(read_blade_file(p)?)
+        }
+    }
+}
+
+fn numbers(flag: &str, text: &str, min: usize, max: usize) -> anyhow::Result<Vec<f64>> {
+    let v: Vec<f64> = text
+        .split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .with_context(|| format!("{flag} {text}: '{t}' is not a number"))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    if v.len() < min || v.len() > max {
+        bail!("{flag} {text}: expected {min} to {max} comma-separated numbers");
+    }
+    Ok(v)
+}
+
+/// `--blade`: the blade made rigid, identified and exact.
+fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, String)> {
+    use std::fmt::Write;
+    if !args.params.is_empty() {
+        bail!("--param belongs to --case flaplag, not to --blade");
+    }
+    check_sizes(args)?;
+    let Some(wind) = args.wind else {
+        bail!("--blade needs --wind U [m/s]");
+    };
+    if !(wind.is_finite() && wind > 0.0) {
+        bail!("--wind {wind} must be finite and > 0");
+    }
+    let blade = load_blade(spec)?;
+    let sched = blade.schedule.at(&blade.aero, wind)?;
+    let mut op = RigidOperation::axial(wind, sched.point.rotor_speed, sched.point.pitch);
+    op.yaw = args.yaw.to_radians();
+    op.yaw_rate = args.yaw_rate.to_radians();
+    op.shear_exponent = args.shear;
+    if let Some(c) = &args.crossflow {
+        let v = numbers("--crossflow", c, 1, 2)?;
+        op.crossflow = [v[0], v.get(1).copied().unwrap_or(0.0)];
+    }
+    if args.gravity == OnOff::On {
+        op.gravity = 9.81;
+    }
+    let springs = match &args.per_rev_squared {
+        Some(t) => {
+            let v = numbers("--per-rev-squared", t, 2, 2)?;
+            Some(Springs::RotatingPerRevSquared {
+                flap: v[0],
+                lag: v[1],
+            })
+        }
+        None => None,
+    };
+    let model = RigidRotorModel::from_blade(
+        &blade,
+        springs,
+        op,
+        InductionChoice::SteadyBem,
+        args.hub_height,
+    )?;
+    let deltas = unit_perturbations(&model, args.perturbation);
+    let ex = RigidExperiment {
+        samples_per_revolution: args.samples_per_rev,
+        steps_per_sample: args.steps_per_sample,
+        revolutions: args.revolutions,
+        settle_revolutions: 5,
+    };
+    let fp = FloquetParams {
+        n_harmonics: 2,
+        marginal_tolerance: 1e-6,
+        keep_periodic_shapes: false,
+    };
+    let id = identify_rigid_rotor(&model, &deltas, &ex, &fp)?;
+    let n_steps = args.samples_per_rev * args.steps_per_sample;
+    let exact = rigid_exact(&model, n_steps, 1e-5, 3)?;
+    let exact_mu = exact.multipliers()?;
+    let exact_rho = exact_mu.first().map_or(0.0, |m| m.norm());
+    let period = model.period();
+    let (k, k2) = model.blade.rotating_frequencies_squared(op.rotor_speed);
+
+    let mut text = String::new();
+    let _ = writeln!(
+        text,
+        "rigid {} rotor at {wind} m/s: Omega = {:.4} rad/s, pitch {:.3} deg, vacuum K = {k:.4}, \
+         K2 = {k2:.4} per rev^2; yaw {} deg, yaw rate {} deg/s, shear {}, crossflow {:?} m/s, \
+         gravity {:?}",
+        model.name,
+        op.rotor_speed,
+        op.pitch.to_degrees(),
+        args.yaw,
+        args.yaw_rate,
+        args.shear,
+        op.crossflow,
+        args.gravity
+    );
+    let _ = writeln!(
+        text,
+        "periodic steady state by shooting: residual {:.2e} ({} Newton iterations); zeta0 = {:.6} \
+         rad, beta0 = {:.6} rad at psi = 0",
+        id.steady.residual, id.steady.iterations, id.steady.x0[0], id.steady.x0[1]
+    );
+    let _ = writeln!(
+        text,
+        "identified from 4 perturbation records of {} revolutions, N = {} per revolution",
+        args.revolutions, args.samples_per_rev
+    );
+    let _ = writeln!(
+        text,
+        "{:>4} {:>10} {:>10} {:>10} {:>9} {:>4} {:>8}",
+        "mode", "|mu|", "f [Hz]", "f [/rev]", "zeta [%]", "h*", "share"
+    );
+    for (i, m) in id.floquet.modes.iter().enumerate() {
+        let _ = writeln!(
+            text,
+            "{:>4} {:>10.6} {:>10.5} {:>10.5} {:>9.4} {:>4} {:>8.4}",
+            i + 1,
+            m.multiplier.norm(),
+            m.frequency_hz,
+            m.frequency_hz * period,
+            100.0 * m.damping_ratio,
+            m.dominant_harmonic,
+            m.dominant_participation
+        );
+    }
+    let max_dist = multiplier_distance(&id.floquet.multipliers, &exact_mu);
+    let _ = writeln!(
+        text,
+        "spectral radius: identified {:.8}, exact {:.8} ({} RK4 steps/rev, error estimate \
+         {:.1e}); max |mu_id - mu_exact| = {:.2e}; {:?}",
+        id.floquet.spectral_radius,
+        exact_rho,
+        exact.steps_per_revolution,
+        exact.error_estimate,
+        max_dist,
+        id.floquet.verdict
+    );
+    let vaf: Vec<String> = RIGID_STATES
+        .iter()
+        .zip(&id.vaf_percent)
+        .map(|(s, v)| format!("{s} {v:.4}"))
+        .collect();
+    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
+
+    let mut doc = crate::cmd_identify_periodic::document(
+        &id.floquet,
+        &id.model,
+        &id.vaf_percent,
+        period / args.samples_per_rev as f64,
+    );
+    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
+        for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {
+            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
+        }
+    }
+    doc["time"] = json!("t [s]: dt in s, frequency_hz in Hz");
+    doc["case"] = json!("rigid_blade");
+    doc["blade"] = json!(model.name);
+    doc["operation"] = serde_json::to_value(op)?;
+    doc["rigid_blade"] = serde_json::to_value(&model.blade)?;
+    doc["vacuum_per_rev_squared"] = json!({"K": k, "K2": k2});
+    doc["reference_parameters"] = serde_json::to_value(model.to_flaplag())?;
+    doc["steady_state"] = serde_json::to_value(&id.steady)?;
+    doc["exact"] = json!({
+        "multipliers": exact_mu.iter().map(|c| json!([c.re, c.im])).collect::<Vec<_>>(),
+        "spectral_radius": exact_rho,
+        "steps_per_revolution": exact.steps_per_revolution,
+        "error_estimate": exact.error_estimate,
+    });
+    Ok((doc, text))
+}
+
+fn check_sizes(args: &FloquetArgs) -> anyhow::Result<()> {
+    if args.samples_per_rev < 8 || args.steps_per_sample == 0 || args.revolutions == 0 {
+        bail!("--samples-per-rev must be >= 8, --steps-per-sample and --revolutions >= 1");
+    }
+    // Four records of revolutions · N samples, and N one-sample maps: a bound
+    // that keeps a typo from asking for terabytes (10⁸ RK4 steps per record
+    // take about a minute).
+    let steps = args
+        .samples_per_rev
+        .checked_mul(args.steps_per_sample)
+        .and_then(|s| s.checked_mul(args.revolutions));
+    if !matches!(steps, Some(s) if s <= MAX_STEPS_PER_RECORD) {
+        bail!(
+            "--samples-per-rev × --steps-per-sample × --revolutions must be at most \
+             {MAX_STEPS_PER_RECORD} RK4 steps per record"
+        );
+    }
+    if !(args.perturbation.is_finite() && args.perturbation > 0.0) {
+        bail!(
+            "--perturbation {} must be finite and > 0",
+            args.perturbation
+        );
+    }
+    Ok(())
+}
+
 /// The largest number of RK4 steps of one perturbation record.
 const MAX_STEPS_PER_RECORD: usize = 100_000_000;
 
@@ -215,7 +457,16 @@ mod tests {
 
     fn args(params: Vec<String>, json: Option<PathBuf>) -> FloquetArgs {
         FloquetArgs {
-            case: Case::Flaplag,
+            case: Some(Case::Flaplag),
+            blade: None,
+            wind: None,
+            yaw: 0.0,
+            yaw_rate: 0.0,
+            shear: 0.0,
+            hub_height: None,
+            crossflow: None,
+            gravity: OnOff::On,
+            per_rev_squared: None,
             params,
             samples_per_rev: 200,
             steps_per_sample: 2,

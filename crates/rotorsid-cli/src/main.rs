@@ -41,7 +41,7 @@ enum Command {
     Simulate(cmd_simulate::SimulateArgs),
     /// Static equilibrium and exact modes of a multibody model file (modal JSON).
     Linearize(cmd_linearize::LinearizeArgs),
-    /// Floquet stability of a built-in periodic case, identified and exact.
+    /// Floquet stability of a periodic rotor (built-in case or a blade made rigid), identified and exact.
     Floquet(cmd_floquet::FloquetArgs),
     /// The reference study end to end: per wind speed steady state, free decay,
     /// identification, exact modes; tracked modes, table, summary.json, figures.
