@@ -227,7 +227,8 @@ fn log_per_rev(mu: &[c64]) -> Vec<f64> {
 }
 
 fn reference_multipliers(p: &flaplag::FlapLagParams) -> Vec<c64> {
-    let e = flaplag::exact_monodromy(p, 400, 1e-10, 4).unwrap();
+    // 1e-9: far below the 1e-3 scale of the compared decay rates and ρ − 1.
+    let e = flaplag::exact_monodromy(p, 400, 1e-9, 4).unwrap();
     let mut mu = e.monodromy.eigenvalues().unwrap();
     mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
     mu
@@ -308,7 +309,8 @@ fn the_rigid_rotor_follows_the_reference_equations_axisymmetric_and_through_the_
     let bisect = |f: &dyn Fn(f64) -> f64| {
         let (mut lo, mut hi) = (2.0, 8.0);
         assert!(f(lo) < 0.0 && f(hi) > 0.0);
-        for _ in 0..14 {
+        // 12 halvings of [2, 8]: g* to 0.0015 m/s², 0.03 %.
+        for _ in 0..12 {
             let mid = 0.5 * (lo + hi);
             if f(mid) < 0.0 { lo = mid } else { hi = mid }
         }
