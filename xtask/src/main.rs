@@ -3,7 +3,8 @@
 //! * `cargo xtask tidy` runs the tidy checks (they also run as ordinary
 //!   tests under `cargo test`, so CI enforces them);
 //! * `cargo xtask validate [--quick]` runs the validation checks, writes
-//!   `target/validation/report.json` and regenerates `docs/validation.md`;
+//!   `target/validation/report.json`, regenerates `docs/validation.md` and
+//!   its figures (`docs/validation/*.svg`);
 //!   it exits non-zero if any check fails.
 
 mod tidy;

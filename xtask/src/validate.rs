@@ -1,6 +1,8 @@
 //! `cargo xtask validate [--quick]`: every experiment of the reference study
 //! and every exact cross-check, as a list of [`Check`]s written to
-//! `target/validation/report.json` and rendered as `docs/validation.md`.
+//! `target/validation/report.json` and rendered as `docs/validation.md`,
+//! with the reference study's figures redrawn from the run's data as SVG in
+//! `docs/validation/` ([`figures`]) and linked from the checks they illustrate.
 //!
 //! A check states a claim, the reference value it is judged against (a
 //! published number, an analytic answer or an independent algorithm), what we
@@ -17,7 +19,10 @@ use serde::Serialize;
 
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
+pub mod figures;
 mod study_checks;
+
+use figures::Figure;
 
 /// One validated claim.
 #[derive(Debug, Clone, Serialize)]
@@ -104,6 +109,9 @@ pub struct Report {
     pub quick: bool,
     /// Every check, in run order.
     pub checks: Vec<Check>,
+    /// The figures (written to `docs/validation/`, not to report.json).
+    #[serde(skip)]
+    pub figures: Vec<Figure>,
 }
 
 /// Options of a validation run.
@@ -115,13 +123,15 @@ pub struct Options {
 
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
+    let mut figures = Vec::new();
     let mut checks = vec![rk4_order()];
     checks.extend(beam_checks());
-    checks.extend(flaplag_checks());
-    checks.extend(study_checks::study_checks(opts.quick));
+    checks.extend(flaplag_checks(&mut figures));
+    checks.extend(study_checks::study_checks(opts.quick, &mut figures));
     Report {
         quick: opts.quick,
         checks,
+        figures,
     }
 }
 
@@ -260,11 +270,25 @@ fn beam_checks() -> Vec<Check> {
     checks
 }
 
+/// A figure that could not be drawn: a failing check naming it.
+pub fn figure_failed(what: &str, e: &anyhow::Error) -> Check {
+    Check::holds(
+        &format!("figures/{what}"),
+        &format!("the {what} figure of docs/validation.md is drawn"),
+        &format!("{e:#}"),
+        f64::NAN,
+        0.0,
+        false,
+    )
+}
+
 /// Check 12: the periodic flap–lag rotor (reference equations): identified
-/// Floquet multipliers against the exact monodromy, and the reconstruction.
-fn flaplag_checks() -> Vec<Check> {
+/// Floquet multipliers against the exact monodromy, and the reconstruction;
+/// Figs. 14–15 (a fifth, combined perturbation, simulated against the
+/// identified model's reconstruction) into `figures`.
+fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
     use rotorsid_aeroelastic::flaplag::{
-        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag,
+        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag, perturbation_record,
     };
     use rotorsid_floquet::FloquetParams;
 
@@ -289,7 +313,7 @@ fn flaplag_checks() -> Vec<Check> {
         marginal_tolerance: 1e-6,
         keep_periodic_shapes: false,
     };
-    let (_, id) = identify_flaplag(&p, &deltas, &ex, &fp).expect("identification");
+    let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp).expect("identification");
     let distance = id
         .floquet
         .multipliers
@@ -307,7 +331,23 @@ fn flaplag_checks() -> Vec<Check> {
         .take(2)
         .copied()
         .fold(f64::INFINITY, f64::min);
-    vec![
+    let mut out = Vec::new();
+    // Figs. 14–15: a combined perturbation the identification has not seen
+    let d = 1e-6;
+    let delta = [d, -0.5 * d, 0.3 * d, 0.0];
+    let drawn = perturbation_record(&p, &steady, delta, &ex)
+        .map_err(anyhow::Error::from)
+        .and_then(|sim| {
+            let n = sim.len() / 4;
+            let rec = rotorsid_ident::simulate_periodic(&id.model, &delta, 0, n);
+            let per_unit = |v: &[f64]| v.iter().map(|x| x / d).collect::<Vec<_>>();
+            figures::flaplag_figures(&per_unit(&sim), &per_unit(&rec), ex.samples_per_revolution)
+        });
+    match drawn {
+        Ok(f) => figures.extend(f),
+        Err(e) => out.push(figure_failed("flaplag", &e)),
+    }
+    out.extend([
         Check::near(
             "flaplag/floquet_multipliers",
             "periodic flap–lag rotor: identified Floquet multipliers equal the exact ones (max distance)",
@@ -324,10 +364,16 @@ fn flaplag_checks() -> Vec<Check> {
             min_vaf,
             0.1,
         ),
-    ]
+    ]);
+    out
 }
 
-/// Write `report.json` atomically and regenerate `docs/validation.md`.
+/// The figures' directory, relative to `docs/`.
+pub const FIGURE_DIR: &str = "validation";
+
+/// Write `report.json` atomically, the figures as `docs/validation/*.svg`
+/// (removing SVGs there that this run did not draw) and regenerate
+/// `docs/validation.md`.
 pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
     let dir = root.join("target/validation");
     fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
@@ -335,6 +381,22 @@ pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
         &dir.join("report.json"),
         &serde_json::to_string_pretty(report)?,
     )?;
+    let figs = root.join("docs").join(FIGURE_DIR);
+    fs::create_dir_all(&figs).with_context(|| figs.display().to_string())?;
+    for f in &report.figures {
+        write_atomic(&figs.join(format!("{}.svg", f.stem)), &f.svg)?;
+    }
+    for entry in fs::read_dir(&figs).with_context(|| figs.display().to_string())? {
+        let path = entry?.path();
+        let stale = path.extension().is_some_and(|e| e == "svg")
+            && !report
+                .figures
+                .iter()
+                .any(|f| path.file_stem().is_some_and(|s| s == f.stem.as_str()));
+        if stale {
+            fs::remove_file(&path).with_context(|| path.display().to_string())?;
+        }
+    }
     write_atomic(&root.join("docs/validation.md"), &render_markdown(report))?;
     Ok(())
 }
@@ -367,12 +429,21 @@ pub fn render_markdown(report: &Report) -> String {
         if report.quick { " --quick" } else { "" },
         report.checks.len()
     );
-    let _ = writeln!(s, "| id | claim | reference | ours | tolerance | pass |");
-    let _ = writeln!(s, "|---|---|---|---|---|---|");
+    let _ = writeln!(
+        s,
+        "| id | claim | reference | ours | tolerance | pass | figures |"
+    );
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for c in &report.checks {
+        let links: Vec<String> = report
+            .figures
+            .iter()
+            .filter(|f| f.checks.contains(&c.id))
+            .map(|f| format!("[{}](#{})", link_text(f), f.stem))
+            .collect();
         let _ = writeln!(
             s,
-            "| `{}` | {} | {} | {} | {:.3e} | {} |",
+            "| `{}` | {} | {} | {} | {:.3e} | {} | {} |",
             c.id,
             c.claim,
             c.reference,
@@ -384,7 +455,8 @@ pub fn render_markdown(report: &Report) -> String {
                 "differs (note)"
             } else {
                 "**NO**"
-            }
+            },
+            links.join(", ")
         );
     }
     let notes: Vec<_> = report
@@ -401,8 +473,36 @@ pub fn render_markdown(report: &Report) -> String {
             let _ = writeln!(s, "- `{id}`: {why}");
         }
     }
+    if !report.figures.is_empty() {
+        let _ = writeln!(
+            s,
+            "\n## Figures\n\nThe reference study's figures redrawn from this run's data \
+             (SVG in `docs/{FIGURE_DIR}/`, written by the same command).\n"
+        );
+        for f in &report.figures {
+            let checks: Vec<String> = f.checks.iter().map(|c| format!("`{c}`")).collect();
+            let _ = writeln!(
+                s,
+                "<a id=\"{stem}\"></a>\n### {text}\n\n{caption} Checks: {checks}.\n\n\
+                 ![{text}]({FIGURE_DIR}/{stem}.svg)\n",
+                stem = f.stem,
+                text = link_text(f),
+                caption = f.caption,
+                checks = checks.join(", ")
+            );
+        }
+    }
     s.push_str(study_checks::METHOD_NOTE);
     s
+}
+
+/// "Fig. 4 (q2)" style text of a figure: the reference figure, and the
+/// part of the stem after the figure number when one figure has several files.
+fn link_text(f: &Figure) -> String {
+    match f.stem.strip_prefix("fig4_response_") {
+        Some(state) => format!("{} ({state})", f.reference_figure),
+        None => f.reference_figure.clone(),
+    }
 }
 
 #[cfg(test)]
@@ -418,6 +518,93 @@ mod tests {
         for c in &report.checks {
             assert!(md.contains(&c.id), "{} missing from the table", c.id);
         }
+        // the reference study's Figs. 3, 4 (three hinges), 5, 6, 7, 8, 9, 14, 15
+        let stems: Vec<&str> = report.figures.iter().map(|f| f.stem.as_str()).collect();
+        for want in [
+            "fig3_singular_values",
+            "fig4_response_q1",
+            "fig4_response_q2",
+            "fig4_response_q3",
+            "fig5_induction",
+            "fig6_first_flap",
+            "fig7_first_lag",
+            "fig8_frequencies",
+            "fig9_damping",
+            "fig14_flaplag_flap",
+            "fig15_flaplag_lag",
+        ] {
+            assert!(stems.contains(&want), "{want} missing: {stems:?}");
+        }
+        for f in &report.figures {
+            // an SVG with its title and axis units, small enough for git
+            assert!(
+                f.svg.starts_with("<svg") && f.svg.contains("</svg>"),
+                "{}",
+                f.stem
+            );
+            assert!(
+                f.svg.contains('['),
+                "{}: no unit in the axis labels",
+                f.stem
+            );
+            assert!(f.svg.len() < 100_000, "{}: {} bytes", f.stem, f.svg.len());
+            // linked from the table under each of its checks, and shown
+            assert!(!f.checks.is_empty(), "{}", f.stem);
+            for c in &f.checks {
+                assert!(
+                    report.checks.iter().any(|k| &k.id == c),
+                    "{}: no check `{c}`",
+                    f.stem
+                );
+                let row = md
+                    .lines()
+                    .find(|l| l.starts_with(&format!("| `{c}` |")))
+                    .unwrap();
+                assert!(row.contains(&format!("(#{})", f.stem)), "{row}");
+            }
+            assert!(md.contains(&format!("](validation/{}.svg)", f.stem)));
+        }
+    }
+
+    #[test]
+    fn write_outputs_writes_the_figures_and_removes_stale_ones() {
+        let root = std::env::temp_dir().join(format!("xtask-validate-{}", std::process::id()));
+        let figs = root.join("docs").join(FIGURE_DIR);
+        fs::create_dir_all(&figs).unwrap();
+        fs::write(figs.join("old.svg"), "<svg/>").unwrap();
+        fs::write(figs.join("keep.txt"), "not a figure").unwrap();
+        let chart = figures::Chart {
+            title: "t".into(),
+            x_label: "x [m]".into(),
+            y_label: "y [m]".into(),
+            log_y: false,
+            legend: figures::Legend::UpperRight,
+            series: vec![figures::Series {
+                name: "s".into(),
+                points: vec![(0.0, 0.0), (1.0, 1.0)],
+                style: figures::Style::Line,
+                color: 0,
+            }],
+        };
+        let report = Report {
+            quick: true,
+            checks: vec![Check::near("x/y", "c", "r", 1.0, 1.0, 0.1)],
+            figures: vec![Figure {
+                stem: "fig8_frequencies".into(),
+                reference_figure: "Fig. 8".into(),
+                caption: "A caption.".into(),
+                checks: vec!["x/y".into()],
+                svg: chart.to_svg().unwrap(),
+            }],
+        };
+        write_outputs(&root, &report).unwrap();
+        assert!(figs.join("fig8_frequencies.svg").exists());
+        assert!(!figs.join("old.svg").exists());
+        assert!(figs.join("keep.txt").exists());
+        let md = fs::read_to_string(root.join("docs/validation.md")).unwrap();
+        assert!(md.contains("| `x/y` |") && md.contains("[Fig. 8](#fig8_frequencies)"));
+        assert!(md.contains("![Fig. 8](validation/fig8_frequencies.svg)"));
+        fs::remove_dir_all(&root).unwrap();
     }
 
     #[test]

@@ -13,7 +13,8 @@ use rotorsid_aeroelastic::study::{
 };
 use rotorsid_aeroelastic::system::{Induction, Wake};
 
-use super::Check;
+use super::figures::{self, Figure};
+use super::{Check, figure_failed};
 
 /// The method note appended to docs/validation.md.
 pub const METHOD_NOTE: &str = "
@@ -115,7 +116,7 @@ fn failed(id: &str, claim: &str, why: &str) -> Check {
 }
 
 /// All blade checks.
-pub fn study_checks(quick: bool) -> Vec<Check> {
+pub fn study_checks(quick: bool, figures: &mut Vec<Figure>) -> Vec<Check> {
     let blade = match nm80() {
         Ok(b) => b,
         Err(e) => {
@@ -149,11 +150,15 @@ pub fn study_checks(quick: bool) -> Vec<Check> {
             return checks;
         }
     };
+    match figures::study_figures(&base, FIRST_FIVE) {
+        Ok(f) => figures.extend(f),
+        Err(e) => checks.push(figure_failed("study", &e)),
+    }
     checks.extend(trend_checks(&base));
     checks.extend(vaf_checks(&base));
     checks.extend(conditioning_checks(&base));
     checks.extend(small_amplitude_checks(&setup, &base, &run));
-    checks.extend(dynamic_inflow_checks(&setup));
+    checks.extend(dynamic_inflow_checks(&setup, figures));
     checks.extend(record_length_checks(&setup, &base, &run));
     checks.extend(amplitude_checks(&setup, &base));
     checks.extend(annular_checks(&setup));
@@ -453,8 +458,8 @@ fn small_amplitude_checks(
     out
 }
 
-/// Check 6: dynamic inflow with a as an added state.
-fn dynamic_inflow_checks(setup: &Setup) -> Vec<Check> {
+/// Check 6: dynamic inflow with a as an added state; Fig. 5 into `figures`.
+fn dynamic_inflow_checks(setup: &Setup, figures: &mut Vec<Figure>) -> Vec<Check> {
     let wake = Wake::DynamicInflow(DynamicInflowModel::PittPeters);
     let wind = 13.0;
     let with_a = options(wake, setup.duration, 1.0);
@@ -473,6 +478,11 @@ fn dynamic_inflow_checks(setup: &Setup) -> Vec<Check> {
             )];
         }
     };
+    let mut out = Vec::new();
+    match figures::induction_figure(&a) {
+        Ok(f) => figures.push(f),
+        Err(e) => out.push(figure_failed("induction", &e)),
+    }
     let va = hinge_vaf(&a);
     let vb = hinge_vaf(&b);
     let gain = va.iter().zip(&vb).map(|(x, y)| x - y).collect::<Vec<_>>();
@@ -484,7 +494,7 @@ fn dynamic_inflow_checks(setup: &Setup) -> Vec<Check> {
         .iter()
         .find(|(n, _)| n == "a")
         .map_or(f64::NAN, |(_, v)| *v);
-    vec![
+    out.extend([
         Check::holds(
             "study/inflow_state_raises_vaf",
             &format!(
@@ -514,7 +524,8 @@ fn dynamic_inflow_checks(setup: &Setup) -> Vec<Check> {
             75.0,
             vaf_a >= 75.0,
         ),
-    ]
+    ]);
+    out
 }
 
 /// Check 7: a record twice as long.

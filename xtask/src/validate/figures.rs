@@ -1,0 +1,745 @@
+//! The figures of `docs/validation.md`: the reference study's Figs. 3, 4,
+//! 5, 6–7, 8, 9 and 14–15 redrawn from the validation run's own data, as
+//! small SVG files (`docs/validation/*.svg`, written by
+//! [`super::write_outputs`]).
+//!
+//! The charts are drawn here, not with `rotorsid-cli`'s `plots` module:
+//! `docs/architecture.md`'s layer table does not let `xtask` depend on the
+//! CLI crate. This is an SVG-only chart in the same style (plotters, axis
+//! labels with units, legends, the same colour-blind-safe palette), rendered
+//! to a string so that the checks stay free of file I/O and the unit test can
+//! inspect it. Long time series are thinned to at most [`MAX_POINTS`] points
+//! per series to keep the files small (the thinning is for drawing only;
+//! every VAF is computed on the full record).
+
+use std::sync::Once;
+
+use anyhow::{Result, bail};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use rotorsid_aeroelastic::study::{OperatingPointResult, Study, mode_deflection};
+
+/// At most this many points per drawn series.
+pub const MAX_POINTS: usize = 1000;
+
+/// Image size [px].
+const SIZE: (u32, u32) = (900, 560);
+
+/// One figure of the validation document.
+#[derive(Debug, Clone)]
+pub struct Figure {
+    /// File stem in `docs/validation/` (`fig8_frequencies`).
+    pub stem: String,
+    /// The reference study's figure, e.g. `Fig. 8`.
+    pub reference_figure: String,
+    /// What it shows (one sentence).
+    pub caption: String,
+    /// Ids of the checks it illustrates.
+    pub checks: Vec<String>,
+    /// The SVG document.
+    pub svg: String,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Style {
+    /// A solid line.
+    Line,
+    /// Markers only (identified values).
+    Markers,
+    /// A line with markers.
+    LineMarkers,
+    /// A dashed line (the exact reference; for a few points only: every
+    /// dash is an SVG element).
+    Dashed,
+    /// A thin solid line drawn over a [`Style::Line`] (a model's response
+    /// over the simulated one: compact where a dashed line over a long
+    /// oscillating record would be thousands of dashes).
+    Thin,
+}
+
+/// One named series.
+#[derive(Debug, Clone)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
+    /// Drawing style.
+    pub style: Style,
+    /// Palette index.
+    pub color: usize,
+}
+
+/// A chart: title, axis labels with units, series.
+#[derive(Debug, Clone)]
+pub struct Chart {
+    /// Title.
+    pub title: String,
+    /// x-axis label with unit.
+    pub x_label: String,
+    /// y-axis label with unit.
+    pub y_label: String,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+    /// Where the legend goes (where the data leave room).
+    pub legend: Legend,
+    /// The data.
+    pub series: Vec<Series>,
+}
+
+/// Legend corner.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Legend {
+    /// Upper left.
+    UpperLeft,
+    /// Upper right.
+    UpperRight,
+    /// Middle right.
+    MiddleRight,
+}
+
+/// Okabe & Ito (2008), as `rotorsid-cli`'s plots.
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // plotters lays out text with this font's metrics (ab_glyph)
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+    });
+}
+
+fn range(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return None;
+    }
+    if log {
+        return Some((lo / 2.0, hi * 2.0));
+    }
+    if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
+        let w = lo.abs().max(1.0) * 0.1;
+        return Some((lo - w, hi + w));
+    }
+    let pad = 0.05 * (hi - lo);
+    Some((lo - pad, hi + pad))
+}
+
+fn err(e: impl std::fmt::Debug) -> anyhow::Error {
+    anyhow::anyhow!("{e:?}")
+}
+
+impl Chart {
+    /// The chart as an SVG document.
+    pub fn to_svg(&self) -> Result<String> {
+        register_font();
+        let pts = || self.series.iter().flat_map(|s| s.points.iter());
+        let (Some((x0, x1)), Some((y0, y1))) = (
+            range(pts().map(|p| p.0), false),
+            range(pts().map(|p| p.1), self.log_y),
+        ) else {
+            bail!("chart `{}` has no finite points to draw", self.title);
+        };
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+            self.draw(&root, (x0, x1), (y0, y1))?;
+        }
+        Ok(svg)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (x0, x1): (f64, f64),
+        (y0, y1): (f64, f64),
+    ) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE).map_err(err)?;
+        let mut builder = ChartBuilder::on(root);
+        builder
+            .caption(&self.title, ("sans-serif", 22))
+            .margin(14)
+            .x_label_area_size(48)
+            .y_label_area_size(72);
+        if self.log_y {
+            let mut chart = builder
+                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+                .map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc(&self.x_label)
+                .y_desc(&self.y_label)
+                .label_style(("sans-serif", 14))
+                .max_light_lines(0)
+                .y_label_formatter(&|v| format!("{v:.0e}"))
+                .draw()
+                .map_err(err)?;
+            self.draw_series(&mut chart)?;
+            legend(&mut chart, self.legend)?;
+        } else {
+            let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
+            chart
+                .configure_mesh()
+                .x_desc(&self.x_label)
+                .y_desc(&self.y_label)
+                .label_style(("sans-serif", 14))
+                .max_light_lines(0)
+                .draw()
+                .map_err(err)?;
+            self.draw_series(&mut chart)?;
+            legend(&mut chart, self.legend)?;
+        }
+        root.present().map_err(err)?;
+        Ok(())
+    }
+
+    fn draw_series<'a, DB, CT>(&self, chart: &mut ChartContext<'a, DB, CT>) -> Result<()>
+    where
+        DB: DrawingBackend + 'a,
+        CT: CoordTranslate<From = (f64, f64)>,
+    {
+        for s in &self.series {
+            let color = PALETTE[s.color % PALETTE.len()];
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            // a series without a name gets no legend entry
+            let labelled = !s.name.is_empty();
+            match s.style {
+                Style::Line | Style::LineMarkers | Style::Thin => {
+                    let width = if s.style == Style::Thin { 1 } else { 3 };
+                    let a = chart
+                        .draw_series(LineSeries::new(pts.clone(), color.stroke_width(width)))
+                        .map_err(err)?;
+                    if labelled {
+                        a.label(&s.name).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(width))
+                        });
+                    }
+                    if s.style == Style::LineMarkers {
+                        chart
+                            .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))
+                            .map_err(err)?;
+                    }
+                }
+                Style::Markers => {
+                    let a = chart
+                        .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
+                        .map_err(err)?;
+                    if labelled {
+                        a.label(&s.name)
+                            .legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled()));
+                    }
+                }
+                Style::Dashed => {
+                    let a = chart
+                        .draw_series(DashedLineSeries::new(pts, 8, 5, color.stroke_width(2)))
+                        .map_err(err)?;
+                    if labelled {
+                        a.label(&s.name).legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(1))
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn legend<'a, DB, CT>(chart: &mut ChartContext<'a, DB, CT>, at: Legend) -> Result<()>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate<From = (f64, f64)>,
+{
+    chart
+        .configure_series_labels()
+        .position(match at {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+        })
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(err)
+}
+
+/// At most [`MAX_POINTS`] evenly strided points of `(t, y)`.
+fn thinned(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
+    let every = t.len().div_ceil(MAX_POINTS).max(1);
+    t.iter()
+        .zip(y)
+        .step_by(every)
+        .map(|(&a, &b)| (a, b))
+        .collect()
+}
+
+fn figure(
+    stem: &str,
+    reference_figure: &str,
+    caption: String,
+    checks: &[&str],
+    chart: &Chart,
+) -> Result<Figure> {
+    Ok(Figure {
+        stem: stem.into(),
+        reference_figure: reference_figure.into(),
+        caption,
+        checks: checks.iter().map(|c| c.to_string()).collect(),
+        svg: chart.to_svg()?,
+    })
+}
+
+/// "lag 1", "flap 2", "torsion 1" for DOF `i`.
+fn hinge_name(p: &OperatingPointResult, i: usize) -> String {
+    let l = &p.model.layout;
+    for (g, idx) in [("lag", &l.lag), ("flap", &l.flap), ("torsion", &l.torsion)] {
+        if let Some(k) = idx.iter().position(|&j| j == i) {
+            return format!("{g} {}", k + 1);
+        }
+    }
+    format!("DOF {}", i + 1)
+}
+
+/// The free response of the identified model from the record's initial
+/// state: (time [s], states sample-major).
+fn identified_response(p: &OperatingPointResult) -> Result<(Vec<f64>, Vec<f64>)> {
+    let rec = &p.record;
+    let nk = rec.n_samples();
+    let x0: Vec<f64> = p
+        .states
+        .iter()
+        .map(|s| rec.channel(s).map(|c| c[0]))
+        .collect::<Result<_, _>>()?;
+    let mut sim = vec![0.0; nk * p.states.len()];
+    rotorsid_ident::simulate(p.identified.a_d.as_ref(), &x0, &mut sim);
+    Ok(((0..nk).map(|k| rec.time(k)).collect(), sim))
+}
+
+/// Figs. 3, 4, 6, 7, 8 and 9 from the frozen-wake study at amplitude scale 1
+/// (`n_modes` tracked modes in Figs. 8–9).
+pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
+    let mut out = Vec::new();
+    let winds = || {
+        base.points
+            .iter()
+            .map(|p| format!("{}", p.wind_speed))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    // Figs. 8 and 9
+    // modes followed by their exact labels (as the checks do), not by the
+    // study's MAC tracks: the labels of the first wind speed's first modes
+    let labels: Vec<String> = base
+        .points
+        .first()
+        .map(|p| p.exact_labels.iter().take(n_modes).cloned().collect())
+        .unwrap_or_default();
+    type Value = fn(&rotorsid_ident::Mode) -> f64;
+    /// (stem, reference figure, title, y label, plotted value, checks)
+    type Case<'a> = (&'a str, &'a str, &'a str, &'a str, Value, &'a [&'a str]);
+    let cases: [Case<'_>; 2] = [
+        (
+            "fig8_frequencies",
+            "Fig. 8",
+            "Natural frequencies against wind speed",
+            "frequency [Hz]",
+            |m| m.frequency_hz,
+            &["study/mode_order", "study/frequencies_nearly_constant"],
+        ),
+        (
+            "fig9_damping",
+            "Fig. 9",
+            "Damping ratios against wind speed",
+            "damping ratio ζ [%]",
+            |m| 100.0 * m.damping_ratio,
+            &[
+                "study/flap_damping_dip_at_rated",
+                "study/lag_damping_small",
+                "study/lag_damping_negative_13_19",
+            ],
+        ),
+    ];
+    for (stem, fig, title, y_label, value, checks) in cases {
+        let mut series = Vec::new();
+        for (c, label) in labels.iter().enumerate() {
+            let (mut id, mut ex) = (Vec::new(), Vec::new());
+            for p in &base.points {
+                if let Some(e) = p.exact_labels.iter().position(|l| l == label) {
+                    ex.push((p.wind_speed, value(&p.exact_modes[e])));
+                    if let Some((m, _)) = p.identified_for_exact(e) {
+                        id.push((p.wind_speed, value(m)));
+                    }
+                }
+            }
+            series.push(Series {
+                name: label.clone(),
+                points: id,
+                style: Style::Markers,
+                color: c,
+            });
+            series.push(Series {
+                name: String::new(),
+                points: ex,
+                style: Style::Dashed,
+                color: c,
+            });
+        }
+        let chart = Chart {
+            title: format!("{title}: identified (markers), exact (dashed)"),
+            x_label: "wind speed [m/s]".into(),
+            y_label: y_label.into(),
+            log_y: false,
+            legend: Legend::MiddleRight,
+            series,
+        };
+        out.push(figure(
+            stem,
+            fig,
+            format!(
+                "{title} of the first {} modes (by the exact linearization's labels): identified \
+                 (markers) and exact linearization (dashed), frozen wake, amplitude scale 1, at \
+                 {} m/s.",
+                labels.len(),
+                winds()
+            ),
+            checks,
+            &chart,
+        )?);
+    }
+    // Fig. 3
+    let series = base
+        .points
+        .iter()
+        .enumerate()
+        .map(|(c, p)| Series {
+            name: format!(
+                "{} m/s (condition {:.2e})",
+                p.wind_speed, p.condition_number
+            ),
+            points: p
+                .singular_values
+                .iter()
+                .enumerate()
+                .map(|(i, &s)| ((i + 1) as f64, s))
+                .collect(),
+            style: Style::LineMarkers,
+            color: c,
+        })
+        .collect();
+    let chart = Chart {
+        title: "Singular values of the data matrix".into(),
+        x_label: "index [-]".into(),
+        y_label: "singular value [-]".into(),
+        log_y: true,
+        legend: Legend::UpperRight,
+        series,
+    };
+    out.push(figure(
+        "fig3_singular_values",
+        "Fig. 3",
+        format!(
+            "Singular values of the data matrix [q, q̇] of each free decay (frozen wake, \
+             amplitude scale 1) at {} m/s; their ratio is the condition number.",
+            winds()
+        ),
+        &["study/condition_number"],
+        &chart,
+    )?);
+    let Some(p) = base.points.first() else {
+        return Ok(out);
+    };
+    // Fig. 4: the first three hinges at the first wind speed (7 m/s, as the
+    // reference), the first 5 s (the 1st flap mode is over in 2 s; 5 s at
+    // 200 points per second still resolve the 3rd flap mode), one panel each
+    let (t, sim) = identified_response(p)?;
+    let ns = p.states.len();
+    let k_end = t.len().min((5.0 / p.record.dt()).round() as usize + 1);
+    let u = p.wind_speed;
+    for i in 0..3.min(p.model.n_dof()) {
+        let name = &p.states[i];
+        let orig: Vec<f64> = p
+            .record
+            .channel(name)?
+            .iter()
+            .map(|v| v.to_degrees())
+            .collect();
+        let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + i].to_degrees()).collect();
+        let vaf = p.vaf_percent[i].1;
+        let hinge = hinge_name(p, i);
+        let chart = Chart {
+            title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
+            x_label: "time [s]".into(),
+            y_label: "hinge angle − steady [deg]".into(),
+            log_y: false,
+            legend: Legend::UpperRight,
+            series: vec![
+                Series {
+                    name: "original (simulation)".into(),
+                    points: thinned(&t[..k_end], &orig[..k_end]),
+                    style: Style::Line,
+                    color: 0,
+                },
+                Series {
+                    name: "identified model".into(),
+                    points: thinned(&t[..k_end], &idv[..k_end]),
+                    style: Style::Thin,
+                    color: 1,
+                },
+            ],
+        };
+        out.push(figure(
+            &format!("fig4_response_{name}"),
+            "Fig. 4",
+            format!(
+                "Hinge {name} ({hinge}) at {u} m/s, amplitude scale 1: the simulated free decay \
+                 against the free response of the identified model (VAF {vaf:.2} %)."
+            ),
+            &[
+                "study/vaf_above_99_most_hinges",
+                "study/vaf_lowest_outboard_lag_torsion",
+            ],
+            &chart,
+        )?);
+    }
+    // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
+    let n = p.model.n_dof();
+    for (stem, fig, want) in [
+        ("fig6_first_flap", "Fig. 6", "1st flap"),
+        ("fig7_first_lag", "Fig. 7", "1st lag"),
+    ] {
+        let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
+            bail!("no exact `{want}` mode at {u} m/s");
+        };
+        let along = |d: &[f64], r: &[f64]| r.iter().copied().zip(d.iter().copied()).collect();
+        let ex = mode_deflection(&p.model, &p.steady, &p.exact_modes[e].shape);
+        let mut series = vec![
+            Series {
+                name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
+                points: along(&ex.flap, &ex.radius),
+                style: Style::Dashed,
+                color: 0,
+            },
+            Series {
+                name: "exact lagwise".into(),
+                points: along(&ex.lag, &ex.radius),
+                style: Style::Dashed,
+                color: 1,
+            },
+        ];
+        let mut mac_text = String::from("no identified partner");
+        if let Some((m, mac)) = p.identified_for_exact(e) {
+            let id = mode_deflection(&p.model, &p.steady, &m.shape[..n]);
+            mac_text = format!("MAC {mac:.4}");
+            series.push(Series {
+                name: format!(
+                    "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
+                    id.coupling_percent
+                ),
+                points: along(&id.flap, &id.radius),
+                style: Style::LineMarkers,
+                color: 0,
+            });
+            series.push(Series {
+                name: "identified lagwise".into(),
+                points: along(&id.lag, &id.radius),
+                style: Style::LineMarkers,
+                color: 1,
+            });
+        }
+        let chart = Chart {
+            title: format!(
+                "{want} mode at {u} m/s ({:.3} Hz), tip deflection 1 m",
+                p.exact_modes[e].frequency_hz
+            ),
+            x_label: "radius [m]".into(),
+            y_label: "deflection [m]".into(),
+            log_y: false,
+            legend: Legend::UpperLeft,
+            series,
+        };
+        out.push(figure(
+            stem,
+            fig,
+            format!(
+                "The {want} mode at {u} m/s drawn as the deflection of the hinge points along \
+                 the span, scaled to 1 m at the tip; exact and identified ({mac_text}), with the \
+                 flap/lag coupling."
+            ),
+            &["study/mode_order"],
+            &chart,
+        )?);
+    }
+    Ok(out)
+}
+
+/// Fig. 5: the identified against the original induction factor of a
+/// dynamic-inflow decay identified with `a` as a state.
+pub fn induction_figure(p: &OperatingPointResult) -> Result<Figure> {
+    let Some(ia) = p.states.iter().position(|s| s == "a") else {
+        bail!("the induction is not an identified state");
+    };
+    let (t, sim) = identified_response(p)?;
+    let ns = p.states.len();
+    let orig = p.record.channel("a")?.to_vec();
+    let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + ia]).collect();
+    let vaf = p.vaf_percent[ia].1;
+    let u = p.wind_speed;
+    let chart = Chart {
+        title: format!("Axial induction factor at {u} m/s (dynamic inflow)"),
+        x_label: "time [s]".into(),
+        y_label: "a − steady a [-]".into(),
+        log_y: false,
+        legend: Legend::UpperRight,
+        series: vec![
+            Series {
+                name: "original (simulation)".into(),
+                points: thinned(&t, &orig),
+                style: Style::Line,
+                color: 0,
+            },
+            Series {
+                name: format!("identified (VAF {vaf:.1} %)"),
+                points: thinned(&t, &idv),
+                style: Style::Thin,
+                color: 1,
+            },
+        ],
+    };
+    figure(
+        "fig5_induction",
+        "Fig. 5",
+        format!(
+            "The axial induction factor (Pitt–Peters dynamic inflow, uniform induction) of the \
+             free decay at {u} m/s, amplitude scale 1, against the identified model's, with `a` \
+             as an added state (VAF {vaf:.1} %)."
+        ),
+        &[
+            "study/identified_induction_vaf",
+            "study/inflow_state_raises_vaf",
+        ],
+        &chart,
+    )
+}
+
+/// Figs. 14–15: simulated against reconstructed flap and lag of the
+/// periodic flap–lag rotor; `sim` and `rec` are sample-major `[β, ζ, β̇, ζ̇]`
+/// (4 per sample) divided by the perturbation size.
+pub fn flaplag_figures(
+    sim: &[f64],
+    rec: &[f64],
+    samples_per_revolution: usize,
+) -> Result<Vec<Figure>> {
+    let n = sim.len().min(rec.len()) / 4;
+    let psi: Vec<f64> = (0..n)
+        .map(|k| k as f64 / samples_per_revolution as f64)
+        .collect();
+    let mut out = Vec::new();
+    for (stem, fig, i, name) in [
+        ("fig14_flaplag_flap", "Fig. 14", 0, "flap β"),
+        ("fig15_flaplag_lag", "Fig. 15", 1, "lag ζ"),
+    ] {
+        let a: Vec<f64> = (0..n).map(|k| sim[4 * k + i]).collect();
+        let b: Vec<f64> = (0..n).map(|k| rec[4 * k + i]).collect();
+        let vaf = rotorsid_ident::vaf_percent(&a, &b);
+        let chart = Chart {
+            title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
+            x_label: "azimuth ψ / 2π [revolutions]".into(),
+            y_label: format!("{name} − periodic steady state [per unit perturbation]"),
+            log_y: false,
+            legend: Legend::MiddleRight,
+            series: vec![
+                Series {
+                    name: "simulated (RK4)".into(),
+                    points: thinned(&psi, &a),
+                    style: Style::Line,
+                    color: 0,
+                },
+                Series {
+                    name: "reconstructed (identified periodic model)".into(),
+                    points: thinned(&psi, &b),
+                    style: Style::Thin,
+                    color: 1,
+                },
+            ],
+        };
+        out.push(figure(
+            stem,
+            fig,
+            format!(
+                "The periodic flap–lag rotor: {name} after a combined perturbation, simulated \
+                 against the reconstruction by the periodic model identified from four other \
+                 perturbations (VAF {vaf:.4} %)."
+            ),
+            &["flaplag/reconstruction_vaf", "flaplag/floquet_multipliers"],
+            &chart,
+        )?);
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_chart_renders_to_svg_with_its_labels_and_an_empty_one_is_an_error() {
+        let chart = Chart {
+            title: "Campbell".into(),
+            x_label: "wind speed [m/s]".into(),
+            y_label: "frequency [Hz]".into(),
+            log_y: false,
+            legend: Legend::MiddleRight,
+            series: vec![Series {
+                name: "1st flap exact".into(),
+                points: (0..5000).map(|i| (i as f64, (i as f64).sin())).collect(),
+                style: Style::Dashed,
+                color: 0,
+            }],
+        };
+        let svg = chart.to_svg().unwrap();
+        assert!(svg.starts_with("<svg"), "{}", &svg[..40]);
+        for label in [
+            "Campbell",
+            "wind speed [m/s]",
+            "frequency [Hz]",
+            "1st flap exact",
+        ] {
+            assert!(svg.contains(label), "SVG lacks `{label}`");
+        }
+        let e = Chart {
+            series: vec![],
+            ..chart
+        }
+        .to_svg()
+        .unwrap_err();
+        assert!(e.to_string().contains("no finite points"), "{e}");
+        assert!(thinned(&[0.0; 5000], &[1.0; 5000]).len() <= MAX_POINTS);
+    }
+}
