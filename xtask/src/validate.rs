@@ -479,14 +479,17 @@ pub fn render_markdown(report: &Report) -> String {
             "\n## Figures\n\nThe reference study's figures redrawn from this run's data \
              (SVG in `docs/{FIGURE_DIR}/`, written by the same command).\n"
         );
-        for f in &report.figures {
+        let mut ordered: Vec<&Figure> = report.figures.iter().collect();
+        ordered.sort_by_key(|f| figures::figure_number(f));
+        for f in ordered {
             let checks: Vec<String> = f.checks.iter().map(|c| format!("`{c}`")).collect();
             let _ = writeln!(
                 s,
-                "<a id=\"{stem}\"></a>\n### {text}\n\n{caption} Checks: {checks}.\n\n\
+                "<a id=\"{stem}\"></a>\n### {text}: {title}\n\n{caption} Checks: {checks}.\n\n\
                  ![{text}]({FIGURE_DIR}/{stem}.svg)\n",
                 stem = f.stem,
                 text = link_text(f),
+                title = f.title,
                 caption = f.caption,
                 checks = checks.join(", ")
             );
@@ -592,6 +595,7 @@ mod tests {
             figures: vec![Figure {
                 stem: "fig8_frequencies".into(),
                 reference_figure: "Fig. 8".into(),
+                title: "t".into(),
                 caption: "A caption.".into(),
                 checks: vec!["x/y".into()],
                 svg: chart.to_svg().unwrap(),

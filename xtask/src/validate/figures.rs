@@ -22,6 +22,14 @@ use rotorsid_aeroelastic::study::{OperatingPointResult, Study, mode_deflection};
 /// At most this many points per drawn series.
 pub const MAX_POINTS: usize = 1000;
 
+/// The number of a reference figure (`Fig. 14` → 14), for ordering.
+pub fn figure_number(f: &Figure) -> u32 {
+    f.reference_figure
+        .trim_start_matches("Fig. ")
+        .parse()
+        .unwrap_or(u32::MAX)
+}
+
 /// Image size [px].
 const SIZE: (u32, u32) = (900, 560);
 
@@ -32,6 +40,8 @@ pub struct Figure {
     pub stem: String,
     /// The reference study's figure, e.g. `Fig. 8`.
     pub reference_figure: String,
+    /// The chart's title.
+    pub title: String,
     /// What it shows (one sentence).
     pub caption: String,
     /// Ids of the checks it illustrates.
@@ -310,6 +320,7 @@ fn figure(
     Ok(Figure {
         stem: stem.into(),
         reference_figure: reference_figure.into(),
+        title: chart.title.clone(),
         caption,
         checks: checks.iter().map(|c| c.to_string()).collect(),
         svg: chart.to_svg()?,
