@@ -435,10 +435,14 @@ pub fn render_markdown(report: &Report) -> String {
     );
     let _ = writeln!(s, "|---|---|---|---|---|---|---|");
     for c in &report.checks {
-        let links: Vec<String> = report
+        let mut linked: Vec<&Figure> = report
             .figures
             .iter()
             .filter(|f| f.checks.contains(&c.id))
+            .collect();
+        linked.sort_by_key(|f| figures::figure_number(f));
+        let links: Vec<String> = linked
+            .iter()
             .map(|f| format!("[{}](#{})", link_text(f), f.stem))
             .collect();
         let _ = writeln!(
