@@ -12,9 +12,9 @@
 //! are noise-free, so what the least squares needs is a data matrix of full
 //! rank, not averaging: 10 s at 2 kHz is 20,000 samples for at most 51
 //! states, about 10 cycles of the 1st flap mode (decayed to nothing after
-//! 2 s at ζ ≈ 0.3) and 15 of the 1st lag mode. Measured (this file's
-//! printout at 10 s against 40 s): (a) 1st-flap errors 1.8e-5 against
-//! 3.3e-5 in f, every other mode below 1e-6; the lengths are
+//! 2 s at ζ ≈ 0.3) and 15 of the 1st lag mode. Measured (these checks
+//! run at 10 s and at 40 s): (a) 1st-flap errors 1.8e-5 against
+//! 3.3e-5 in f, every other mode below 3e-6; the lengths are
 //! indistinguishable at this tolerance, and the 10 s runs keep the file at a
 //! few seconds.
 
