@@ -11,8 +11,9 @@
 //! Record length: 10 s instead of the reference study's 40 s. The records
 //! are noise-free, so what the least squares needs is a data matrix of full
 //! rank, not averaging: 10 s at 2 kHz is 20,000 samples for at most 51
-//! states, about 10 cycles of the 1st flap mode (decayed to nothing after
-//! 2 s at ζ ≈ 0.3) and 15 of the 1st lag mode. Measured (these checks
+//! states; the 1st flap mode (ζ ≈ 0.3) has decayed to nothing after 2 s
+//! whatever the length, and 10 s hold 15 cycles of the 1st lag mode and 54
+//! of the 2nd lag mode. Measured (these checks
 //! run at 10 s and at 40 s): (a) 1st-flap errors 1.8e-5 against
 //! 3.3e-5 in f, every other mode below 3e-6; the lengths are
 //! indistinguishable at this tolerance, and the 10 s runs keep the file at a
