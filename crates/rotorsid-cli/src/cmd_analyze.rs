@@ -673,7 +673,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
 /// the simulation, flap β and lag ζ over four revolutions.
 pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
     use rotorsid_aeroelastic::flaplag::{
-        ExperimentParams, FlapLagParams, identify_flaplag, perturbation_record,
+        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag, perturbation_record,
     };
     let p = FlapLagParams::typical();
     let ex = ExperimentParams {
@@ -703,6 +703,7 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
         .map(|k| k as f64 / ex.samples_per_revolution as f64)
         .collect();
     let mut written = Vec::new();
+    let mut reconstruction = BTreeMap::new();
     for (stem, i, name) in [
         ("fig14_flaplag_flap", 0, "flap β"),
         ("fig15_flaplag_lag", 1, "lag ζ"),
@@ -717,6 +718,7 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
         let num: f64 = a.iter().zip(&b).map(|(x, y)| (x.1 - y.1).powi(2)).sum();
         let den: f64 = a.iter().map(|x| x.1 * x.1).sum();
         let vaf = 100.0 * (1.0 - num / den.max(f64::MIN_POSITIVE));
+        reconstruction.insert(if i == 0 { "beta" } else { "zeta" }, vaf);
         let chart = Chart {
             title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
             x_label: "azimuth ψ / 2π [revolutions]".into(),
@@ -739,6 +741,38 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
         };
         written.extend(chart.write(&out.join(stem))?);
     }
+    // the numbers behind the figures: reconstruction VAF and the spectral
+    // radius identified against the exact monodromy
+    let exact = exact_monodromy(&p, 2 * ex.samples_per_revolution, 1e-10, 6)?;
+    let exact_radius = exact
+        .monodromy
+        .eigenvalues()
+        .map_err(|e| anyhow::anyhow!("eigenvalues of the flap–lag exact monodromy: {e:?}"))?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    let doc = serde_json::json!({
+        "case": "flaplag (typical parameters)",
+        "samples_per_revolution": ex.samples_per_revolution,
+        "reconstruction_vaf_percent": reconstruction,
+        "identification_vaf_percent": rotorsid_aeroelastic::flaplag::STATE_NAMES
+            .iter()
+            .zip(&id.vaf_percent)
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect::<BTreeMap<_, _>>(),
+        "spectral_radius": {
+            "identified": id.floquet.spectral_radius,
+            "exact": exact_radius,
+            "exact_error_estimate": exact.error_estimate,
+        },
+    });
+    let path = out.join("flaplag.json");
+    let text = serde_json::to_string_pretty(&doc)?;
+    write_atomic(&path, |w| {
+        w.write_all(text.as_bytes())?;
+        w.write_all(b"\n")
+    })?;
+    written.push(path);
     Ok(written)
 }
 

@@ -156,6 +156,22 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
         let v = number_after(&svg, "reconstructed (VAF ").unwrap();
         assert!(v >= 99.9, "{stem}: reconstruction VAF {v}");
     }
+    // ... and the numbers behind them: reconstruction VAF and the
+    // identified spectral radius against the exact monodromy (issue 7: 1e-4)
+    let fl: serde_json::Value = serde_json::from_str(&read(&out.join("flaplag.json"))).unwrap();
+    for ch in ["beta", "zeta"] {
+        let v = fl["reconstruction_vaf_percent"][ch].as_f64().unwrap();
+        assert!(v >= 99.9, "flaplag.json: {ch} reconstruction VAF {v}");
+    }
+    let rho = &fl["spectral_radius"];
+    let (id, ex) = (
+        rho["identified"].as_f64().unwrap(),
+        rho["exact"].as_f64().unwrap(),
+    );
+    assert!(
+        (id - ex).abs() <= 1e-4,
+        "spectral radius {id} vs exact {ex}"
+    );
     // no temporary files left behind
     for e in std::fs::read_dir(&out).unwrap() {
         let name = e.unwrap().file_name().into_string().unwrap();
