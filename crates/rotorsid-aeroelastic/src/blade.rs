@@ -358,15 +358,12 @@ pub fn derive_nm80_structure() -> Result<Derivation, Error> {
     })
 }
 
-/// The NM80 schedule rule of `data/nm80/facts.md`: λ = 7.6, 17.24 rpm rated,
-/// 0.1° fine pitch, 2.75 MW rated aerodynamic power.
-pub fn nm80_schedule() -> Schedule {
-    Schedule::Rule {
-        tip_speed_ratio: 7.6,
-        rated_rotor_speed: 1140.0 / 66.12 * std::f64::consts::PI / 30.0,
-        fine_pitch: 0.1f64.to_radians(),
-        rated_power: 2.75e6,
-    }
+/// The NM80 schedule of `data/nm80/facts.md` for the rigid rotor `aero`:
+/// λ = 7.6, 17.24 rpm rated, 0.1° fine pitch, rated at the reference study's
+/// 13 m/s (rated aerodynamic power from the BEM there; see
+/// [`crate::nm80::nm80_schedule`]).
+pub fn nm80_schedule(aero: &AeroModel) -> Result<Schedule, Error> {
+    crate::nm80::nm80_schedule(aero, &crate::nm80::Nm80Operation::PUBLISHED)
 }
 
 /// The NREL 5-MW schedule rule (Jonkman et al. 2009): λ = 7.55, 12.1 rpm
@@ -384,7 +381,8 @@ pub fn nrel5mw_schedule() -> Schedule {
 /// aerodynamics `rotorsid_aero::builtin::nm80` with smooth polars).
 pub fn nm80() -> Result<Blade, Error> {
     let aero = builtin::nm80(Interpolation::Smooth).map_err(|e| Error::Aero(e.to_string()))?;
-    Blade::new("nm80", nm80_structure()?, aero, nm80_schedule())
+    let schedule = nm80_schedule(&aero)?;
+    Blade::new("nm80", nm80_structure()?, aero, schedule)
 }
 
 /// The built-in NREL 5-MW blade (structure from its ElastoDyn + BeamDyn

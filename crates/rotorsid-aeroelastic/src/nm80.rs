@@ -24,8 +24,86 @@
 //!    one used for the analysis (a frequency oracle passed in by the caller), so
 //!    the 0.955 Hz holds by construction for that model.
 
+//!
+//! The module also holds the NM80 **operating schedule** ([`nm80_schedule`]):
+//! variable speed at λ = 7.6 up to 17.24 rpm, fine pitch 0.1°, and rated at
+//! the reference study's rated wind speed of 13 m/s. The published 2.75 MW
+//! is the *electrical* rating; the schedule holds the *aerodynamic* power,
+//! which at rated must exceed it by the drivetrain and generator losses. Their
+//! efficiency is not public, so the rated aerodynamic power is the rigid
+//! rotor's BEM power at 13 m/s, 17.24 rpm and fine pitch (implied
+//! 2.75 MW / P_aero ≈ 0.88; `docs/nm80-blade.md`, "Operating schedule").
+
+use rotorsid_aero::Model as AeroModel;
+
 use crate::Error;
+use crate::blade::Schedule;
 use crate::structure::{Station, StructuralTable};
+
+/// The NM80 operating facts the schedule is built from.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Nm80Operation {
+    /// Tip-speed ratio below rated rotor speed [-] (NM80.m: λ_n = 7.6).
+    pub tip_speed_ratio: f64,
+    /// Rated rotor speed [rad/s] (generator 1140 rpm / gearbox 66.12 = 17.24 rpm).
+    pub rated_rotor_speed_rad_s: f64,
+    /// Fine pitch below rated, positive towards feather [rad] (NM80.m: 0.1°).
+    pub fine_pitch_rad: f64,
+    /// Rated wind speed [m/s]: where the rotor at rated speed and fine pitch
+    /// reaches rated power (reference study §4.3: "rated wind speed (i.e. 13 m/s)").
+    pub rated_wind_speed_m_s: f64,
+    /// Rated electrical power [W] (2.75 MW), for the implied efficiency.
+    pub rated_electrical_power_w: f64,
+}
+
+impl Nm80Operation {
+    /// The values of `data/nm80/facts.md` and the reference study.
+    pub const PUBLISHED: Nm80Operation = Nm80Operation {
+        tip_speed_ratio: 7.6,
+        rated_rotor_speed_rad_s: 1140.0 / 66.12 * std::f64::consts::PI / 30.0,
+        fine_pitch_rad: 0.1 * std::f64::consts::PI / 180.0,
+        rated_wind_speed_m_s: 13.0,
+        rated_electrical_power_w: 2.75e6,
+    };
+}
+
+/// The rated aerodynamic power of the rigid rotor `aero` [W]: its steady
+/// power (the schedule's own BEM: annular, Prandtl tip and hub loss) at the
+/// rated wind speed, rated rotor speed and fine pitch of `op`.
+pub fn rated_aerodynamic_power(aero: &AeroModel, op: &Nm80Operation) -> Result<f64, Error> {
+    // The same rule with an unreachable rated power: the fine-pitch point,
+    // evaluated by exactly the code that evaluates the schedule itself.
+    let probe = Schedule::Rule {
+        tip_speed_ratio: op.tip_speed_ratio,
+        rated_rotor_speed: op.rated_rotor_speed_rad_s,
+        fine_pitch: op.fine_pitch_rad,
+        rated_power: f64::INFINITY,
+    };
+    let s = probe.at(aero, op.rated_wind_speed_m_s)?;
+    if s.point.rotor_speed < op.rated_rotor_speed_rad_s {
+        return Err(Error::Calibration {
+            what: "NM80 rated power".into(),
+            why: format!(
+                "at the rated wind speed {} m/s the rotor is below its rated speed",
+                op.rated_wind_speed_m_s
+            ),
+        });
+    }
+    Ok(s.power)
+}
+
+/// The NM80 schedule for the rigid rotor `aero`: Ω = min(λ·U/R, Ω_rated),
+/// fine pitch below rated, and above rated the pitch that holds the rated
+/// aerodynamic power of [`rated_aerodynamic_power`] (so rated is reached at
+/// exactly [`Nm80Operation::rated_wind_speed_m_s`]).
+pub fn nm80_schedule(aero: &AeroModel, op: &Nm80Operation) -> Result<Schedule, Error> {
+    Ok(Schedule::Rule {
+        tip_speed_ratio: op.tip_speed_ratio,
+        rated_rotor_speed: op.rated_rotor_speed_rad_s,
+        fine_pitch: op.fine_pitch_rad,
+        rated_power: rated_aerodynamic_power(aero, op)?,
+    })
+}
 
 /// The public NM80 facts the derivation meets.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]

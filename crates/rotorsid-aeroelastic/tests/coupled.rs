@@ -3,7 +3,9 @@
 //! non-linear simulation.
 
 use rotorsid_aero::{InductionModel, OperatingPoint, SolveParams, bem_solve};
-use rotorsid_aeroelastic::blade::{self, Blade, derive_nm80_structure, standstill_frequencies};
+use rotorsid_aeroelastic::blade::{
+    self, Blade, Schedule, derive_nm80_structure, standstill_frequencies,
+};
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, perturbed_state};
 use rotorsid_aeroelastic::linear::{linearize, structural_modes};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
@@ -100,16 +102,27 @@ fn nrel5mw_from_openfast_files_has_published_frequencies_and_stiffens_with_speed
 fn schedule_follows_the_rule_and_holds_rated_power() {
     let b = blade::nm80().unwrap();
     let rated = 1140.0 / 66.12 * std::f64::consts::PI / 30.0;
+    let Schedule::Rule { rated_power, .. } = b.schedule else {
+        panic!("the NM80 schedule is a rule")
+    };
+    // rated at the reference study's 13 m/s: the fine-pitch power there
+    let p13 = b.schedule.at(&b.aero, 13.0).unwrap();
+    assert_eq!(p13.point.pitch, 0.1f64.to_radians());
+    assert_eq!(p13.power, rated_power);
+    // 2.75 MW electrical: the implied drivetrain + generator efficiency is
+    // plausible (0.85–0.95)
+    let eta = 2.75e6 / rated_power;
+    assert!((0.85..0.95).contains(&eta), "{eta}");
     let mut last_pitch = -1.0;
-    for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
+    for u in [7.0, 10.0, 13.0, 13.5, 16.0, 19.0] {
         let s = b.schedule.at(&b.aero, u).unwrap();
         let omega = (7.6 * u / 40.04_f64).min(rated);
         assert!((s.point.rotor_speed - omega).abs() < 1e-12);
         if s.point.pitch > 0.1f64.to_radians() + 1e-9 {
-            // bisection to 1e-10 rad in pitch: power within a few W of 2.75 MW
-            assert!((s.power - 2.75e6).abs() < 10.0, "{u}: {}", s.power);
+            // bisection to 1e-10 rad in pitch: power within a few W of rated
+            assert!((s.power - rated_power).abs() < 10.0, "{u}: {}", s.power);
         } else {
-            assert!(s.power <= 2.75e6);
+            assert!(s.power <= rated_power);
         }
         assert!(s.point.pitch >= last_pitch);
         last_pitch = s.point.pitch;
@@ -121,6 +134,7 @@ fn schedule_follows_the_rule_and_holds_rated_power() {
             s.thrust / 1e3
         );
     }
+    assert!(b.schedule.at(&b.aero, 13.5).unwrap().point.pitch > 0.5f64.to_radians());
     // 7 and 10 m/s below rated (fine pitch), 16 and 19 above
     assert_eq!(
         b.schedule.at(&b.aero, 7.0).unwrap().point.pitch,
@@ -132,6 +146,9 @@ fn schedule_follows_the_rule_and_holds_rated_power() {
 #[test]
 fn steady_state_converges_at_all_five_wind_speeds() {
     let b = blade::nm80().unwrap();
+    let Schedule::Rule { rated_power, .. } = b.schedule else {
+        panic!("the NM80 schedule is a rule")
+    };
     for induction in [Induction::Uniform, Induction::Annular] {
         for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
             let mut c = CouplingParams::reference(Wake::Frozen);
@@ -146,8 +163,12 @@ fn steady_state_converges_at_all_five_wind_speeds() {
                 "{u}: {s:?}"
             );
             assert!(s.iterations <= 10, "{u}: {} iterations", s.iterations);
+            // the schedule holds the annular rigid-rotor power at rated; the
+            // uniform induction (lower a than the annular mean) and the
+            // deflections give up to ~9 % more (rigid BEM at 13 m/s: 3.42
+            // against 3.13 MW)
             assert!(
-                s.rotor_power > 0.3e6 && s.rotor_power < 3.2e6,
+                s.rotor_power > 0.3e6 && s.rotor_power < 1.15 * rated_power,
                 "{u}: {}",
                 s.rotor_power
             );
