@@ -316,6 +316,46 @@ mod tests {
     }
 
     #[test]
+    fn rated_power_is_the_fine_pitch_power_at_the_rated_wind_speed() {
+        let aero = rotorsid_aero::builtin::nm80(rotorsid_aero::Interpolation::Smooth).unwrap();
+        let op = Nm80Operation::PUBLISHED;
+        let p = rated_aerodynamic_power(&aero, &op).unwrap();
+        // an independent evaluation: the annular BEM at 13 m/s, 17.24 rpm, 0.1°
+        let mut data = rotorsid_aero::Data::new(&aero);
+        let point = rotorsid_aero::OperatingPoint::axial(
+            13.0,
+            op.rated_rotor_speed_rad_s,
+            op.fine_pitch_rad,
+        );
+        let params =
+            rotorsid_aero::SolveParams::tight(rotorsid_aero::InductionModel::Annular, true, true);
+        let s = rotorsid_aero::bem_solve(&aero, &mut data, &point, &params).unwrap();
+        assert_eq!(p, s.power);
+        // above the 2.75 MW electrical rating by a plausible loss (5–15 %)
+        let eta = op.rated_electrical_power_w / p;
+        assert!((0.85..0.95).contains(&eta), "{eta}");
+        // the schedule holds it: fine pitch at 13 m/s, pitched just above
+        let sched = nm80_schedule(&aero, &op).unwrap();
+        assert_eq!(
+            sched.at(&aero, 13.0).unwrap().point.pitch,
+            op.fine_pitch_rad
+        );
+        assert!(sched.at(&aero, 13.2).unwrap().point.pitch > op.fine_pitch_rad);
+    }
+
+    #[test]
+    fn rated_wind_speed_below_rated_rotor_speed_is_a_calibration_error() {
+        let aero = rotorsid_aero::builtin::nm80(rotorsid_aero::Interpolation::Smooth).unwrap();
+        // 17.24 rpm at λ = 7.6 needs 9.5 m/s: at 8 m/s the rotor is slower
+        let op = Nm80Operation {
+            rated_wind_speed_m_s: 8.0,
+            ..Nm80Operation::PUBLISHED
+        };
+        let e = rated_aerodynamic_power(&aero, &op).unwrap_err().to_string();
+        assert!(e.contains("below its rated speed"), "{e}");
+    }
+
+    #[test]
     fn unreachable_inertia_ratio_is_a_calibration_error() {
         // J/(M L²) of a physical beam is at most 1 (all mass at the tip).
         let t = Nm80Targets {
