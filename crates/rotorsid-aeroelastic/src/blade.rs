@@ -359,9 +359,9 @@ pub fn derive_nm80_structure() -> Result<Derivation, Error> {
 }
 
 /// The NM80 schedule of `data/nm80/facts.md` for the rigid rotor `aero`:
-/// λ = 7.6, 17.24 rpm rated, 0.1° fine pitch, rated at the reference study's
-/// 13 m/s (rated aerodynamic power from the BEM there; see
-/// [`crate::nm80::nm80_schedule`]).
+/// λ = 7.6, 17.24 rpm rated, 0.1° fine pitch, 2.75 MW rated aerodynamic
+/// power ([`crate::nm80::Nm80Operation::PUBLISHED`]; the reference study's
+/// rated wind speed is the alternative [`crate::nm80::Nm80Operation::REFERENCE_RATED_WIND`]).
 pub fn nm80_schedule(aero: &AeroModel) -> Result<Schedule, Error> {
     crate::nm80::nm80_schedule(aero, &crate::nm80::Nm80Operation::PUBLISHED)
 }

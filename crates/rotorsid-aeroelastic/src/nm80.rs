@@ -26,19 +26,32 @@
 
 //!
 //! The module also holds the NM80 **operating schedule** ([`nm80_schedule`]):
-//! variable speed at λ = 7.6 up to 17.24 rpm, fine pitch 0.1°, and rated at
-//! the reference study's rated wind speed of 13 m/s. The published 2.75 MW
-//! is the *electrical* rating; the schedule holds the *aerodynamic* power,
-//! which at rated must exceed it by the drivetrain and generator losses. Their
-//! efficiency is not public, so the rated aerodynamic power is the rigid
-//! rotor's BEM power at 13 m/s, 17.24 rpm and fine pitch (implied
-//! 2.75 MW / P_aero ≈ 0.88; `docs/nm80-blade.md`, "Operating schedule").
+//! variable speed at λ = 7.6 up to 17.24 rpm, fine pitch 0.1°, and above
+//! rated the pitch that holds the rated aerodynamic power. Where rated lies
+//! is a choice ([`Rated`]): the built-in blade follows the project's rule,
+//! 2.75 MW *aerodynamic* power ([`Nm80Operation::PUBLISHED`]; rated then falls
+//! at about 12.3 m/s with our BEM and stand-in polars). The published 2.75 MW
+//! is the *electrical* rating, and the reference study puts rated at 13 m/s;
+//! [`Nm80Operation::REFERENCE_RATED_WIND`] places rated there, its rated
+//! aerodynamic power being the rigid rotor's BEM power at 13 m/s, 17.24 rpm
+//! and fine pitch (3.13 MW, an implied drivetrain efficiency of 0.88;
+//! `docs/nm80-blade.md`, "Operating schedule").
 
 use rotorsid_aero::Model as AeroModel;
 
 use crate::Error;
 use crate::blade::Schedule;
 use crate::structure::{Station, StructuralTable};
+
+/// Where the schedule's rated point lies.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub enum Rated {
+    /// Rated aerodynamic power [W]: above rated the pitch holds it.
+    AerodynamicPower(f64),
+    /// Rated wind speed [m/s]: the rated aerodynamic power is the rotor's
+    /// fine-pitch power at this wind speed and the rated rotor speed.
+    WindSpeed(f64),
+}
 
 /// The NM80 operating facts the schedule is built from.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -49,28 +62,39 @@ pub struct Nm80Operation {
     pub rated_rotor_speed_rad_s: f64,
     /// Fine pitch below rated, positive towards feather [rad] (NM80.m: 0.1°).
     pub fine_pitch_rad: f64,
-    /// Rated wind speed [m/s]: where the rotor at rated speed and fine pitch
-    /// reaches rated power (reference study §4.3: "rated wind speed (i.e. 13 m/s)").
-    pub rated_wind_speed_m_s: f64,
+    /// Where rated lies.
+    pub rated: Rated,
     /// Rated electrical power [W] (2.75 MW), for the implied efficiency.
     pub rated_electrical_power_w: f64,
 }
 
 impl Nm80Operation {
-    /// The values of `data/nm80/facts.md` and the reference study.
+    /// The values of `data/nm80/facts.md` with the project's rule: rated
+    /// aerodynamic power 2.75 MW (the built-in blade `nm80`).
     pub const PUBLISHED: Nm80Operation = Nm80Operation {
         tip_speed_ratio: 7.6,
         rated_rotor_speed_rad_s: 1140.0 / 66.12 * std::f64::consts::PI / 30.0,
         fine_pitch_rad: 0.1 * std::f64::consts::PI / 180.0,
-        rated_wind_speed_m_s: 13.0,
+        rated: Rated::AerodynamicPower(2.75e6),
         rated_electrical_power_w: 2.75e6,
+    };
+
+    /// The same facts with rated at the reference study's rated wind speed
+    /// (§4.3: "rated wind speed (i.e. 13 m/s)"), 2.75 MW being electrical.
+    pub const REFERENCE_RATED_WIND: Nm80Operation = Nm80Operation {
+        rated: Rated::WindSpeed(13.0),
+        ..Nm80Operation::PUBLISHED
     };
 }
 
-/// The rated aerodynamic power of the rigid rotor `aero` [W]: its steady
-/// power (the schedule's own BEM: annular, Prandtl tip and hub loss) at the
-/// rated wind speed, rated rotor speed and fine pitch of `op`.
+/// The rated aerodynamic power of the rigid rotor `aero` [W]: given, or its
+/// steady power (the schedule's own BEM: annular, Prandtl tip and hub loss)
+/// at the rated wind speed, rated rotor speed and fine pitch of `op`.
 pub fn rated_aerodynamic_power(aero: &AeroModel, op: &Nm80Operation) -> Result<f64, Error> {
+    let wind = match op.rated {
+        Rated::AerodynamicPower(p) => return Ok(p),
+        Rated::WindSpeed(w) => w,
+    };
     // The same rule with an unreachable rated power: the fine-pitch point,
     // evaluated by exactly the code that evaluates the schedule itself.
     let probe = Schedule::Rule {
@@ -79,14 +103,11 @@ pub fn rated_aerodynamic_power(aero: &AeroModel, op: &Nm80Operation) -> Result<f
         fine_pitch: op.fine_pitch_rad,
         rated_power: f64::INFINITY,
     };
-    let s = probe.at(aero, op.rated_wind_speed_m_s)?;
+    let s = probe.at(aero, wind)?;
     if s.point.rotor_speed < op.rated_rotor_speed_rad_s {
         return Err(Error::Calibration {
             what: "NM80 rated power".into(),
-            why: format!(
-                "at the rated wind speed {} m/s the rotor is below its rated speed",
-                op.rated_wind_speed_m_s
-            ),
+            why: format!("at the rated wind speed {wind} m/s the rotor is below its rated speed"),
         });
     }
     Ok(s.power)
@@ -94,8 +115,7 @@ pub fn rated_aerodynamic_power(aero: &AeroModel, op: &Nm80Operation) -> Result<f
 
 /// The NM80 schedule for the rigid rotor `aero`: Ω = min(λ·U/R, Ω_rated),
 /// fine pitch below rated, and above rated the pitch that holds the rated
-/// aerodynamic power of [`rated_aerodynamic_power`] (so rated is reached at
-/// exactly [`Nm80Operation::rated_wind_speed_m_s`]).
+/// aerodynamic power of [`rated_aerodynamic_power`].
 pub fn nm80_schedule(aero: &AeroModel, op: &Nm80Operation) -> Result<Schedule, Error> {
     Ok(Schedule::Rule {
         tip_speed_ratio: op.tip_speed_ratio,
@@ -103,6 +123,47 @@ pub fn nm80_schedule(aero: &AeroModel, op: &Nm80Operation) -> Result<Schedule, E
         fine_pitch: op.fine_pitch_rad,
         rated_power: rated_aerodynamic_power(aero, op)?,
     })
+}
+
+/// The rated wind speed of a [`Schedule::Rule`] [m/s]: where the rated rotor
+/// speed at fine pitch first gives the rated power (bisection on the fine-pitch
+/// power to 1e-6 m/s between `lo` and `hi`); `None` for a table, or when rated
+/// is not reached in the bracket.
+pub fn rated_wind_speed(
+    aero: &AeroModel,
+    schedule: &Schedule,
+    lo: f64,
+    hi: f64,
+) -> Result<Option<f64>, Error> {
+    let Schedule::Rule {
+        tip_speed_ratio,
+        rated_rotor_speed,
+        fine_pitch,
+        rated_power,
+    } = *schedule
+    else {
+        return Ok(None);
+    };
+    let probe = Schedule::Rule {
+        tip_speed_ratio,
+        rated_rotor_speed,
+        fine_pitch,
+        rated_power: f64::INFINITY,
+    };
+    let excess = |u: f64| probe.at(aero, u).map(|s| s.power - rated_power);
+    let (mut a, mut b) = (lo, hi);
+    if excess(a)? >= 0.0 || excess(b)? < 0.0 {
+        return Ok(None);
+    }
+    while b - a > 1e-6 {
+        let m = 0.5 * (a + b);
+        if excess(m)? < 0.0 {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Ok(Some(0.5 * (a + b)))
 }
 
 /// The public NM80 facts the derivation meets.
@@ -318,7 +379,7 @@ mod tests {
     #[test]
     fn rated_power_is_the_fine_pitch_power_at_the_rated_wind_speed() {
         let aero = rotorsid_aero::builtin::nm80(rotorsid_aero::Interpolation::Smooth).unwrap();
-        let op = Nm80Operation::PUBLISHED;
+        let op = Nm80Operation::REFERENCE_RATED_WIND;
         let p = rated_aerodynamic_power(&aero, &op).unwrap();
         // an independent evaluation: the annular BEM at 13 m/s, 17.24 rpm, 0.1°
         let mut data = rotorsid_aero::Data::new(&aero);
@@ -334,13 +395,39 @@ mod tests {
         // above the 2.75 MW electrical rating by a plausible loss (5–15 %)
         let eta = op.rated_electrical_power_w / p;
         assert!((0.85..0.95).contains(&eta), "{eta}");
-        // the schedule holds it: fine pitch at 13 m/s, pitched just above
+        // the schedule holds it: fine pitch at 13 m/s, pitched just above,
+        // and its rated wind speed found back by bisection
         let sched = nm80_schedule(&aero, &op).unwrap();
         assert_eq!(
             sched.at(&aero, 13.0).unwrap().point.pitch,
             op.fine_pitch_rad
         );
         assert!(sched.at(&aero, 13.2).unwrap().point.pitch > op.fine_pitch_rad);
+        let u = rated_wind_speed(&aero, &sched, 9.6, 20.0).unwrap().unwrap();
+        assert!((u - 13.0).abs() < 1e-5, "{u}");
+    }
+
+    #[test]
+    fn published_rule_holds_2_75_mw_aerodynamic_and_is_rated_below_13_m_s() {
+        let aero = rotorsid_aero::builtin::nm80(rotorsid_aero::Interpolation::Smooth).unwrap();
+        let sched = nm80_schedule(&aero, &Nm80Operation::PUBLISHED).unwrap();
+        assert!(matches!(sched, Schedule::Rule { rated_power, .. } if rated_power == 2.75e6));
+        let u = rated_wind_speed(&aero, &sched, 9.6, 20.0).unwrap().unwrap();
+        // the fine-pitch power is below 2.75 MW just under u and above it at u
+        let p = |w: f64| {
+            Schedule::Rule {
+                tip_speed_ratio: 7.6,
+                rated_rotor_speed: Nm80Operation::PUBLISHED.rated_rotor_speed_rad_s,
+                fine_pitch: Nm80Operation::PUBLISHED.fine_pitch_rad,
+                rated_power: f64::INFINITY,
+            }
+            .at(&aero, w)
+            .unwrap()
+            .power
+        };
+        assert!(p(u - 1e-5) < 2.75e6 && p(u + 1e-5) > 2.75e6, "{u}");
+        // facts.md's estimate puts it at about 12.7 m/s (±2° in pitch)
+        assert!((11.5..13.0).contains(&u), "{u}");
     }
 
     #[test]
@@ -348,7 +435,7 @@ mod tests {
         let aero = rotorsid_aero::builtin::nm80(rotorsid_aero::Interpolation::Smooth).unwrap();
         // 17.24 rpm at λ = 7.6 needs 9.5 m/s: at 8 m/s the rotor is slower
         let op = Nm80Operation {
-            rated_wind_speed_m_s: 8.0,
+            rated: Rated::WindSpeed(8.0),
             ..Nm80Operation::PUBLISHED
         };
         let e = rated_aerodynamic_power(&aero, &op).unwrap_err().to_string();

@@ -105,14 +105,8 @@ fn schedule_follows_the_rule_and_holds_rated_power() {
     let Schedule::Rule { rated_power, .. } = b.schedule else {
         panic!("the NM80 schedule is a rule")
     };
-    // rated at the reference study's 13 m/s: the fine-pitch power there
-    let p13 = b.schedule.at(&b.aero, 13.0).unwrap();
-    assert_eq!(p13.point.pitch, 0.1f64.to_radians());
-    assert_eq!(p13.power, rated_power);
-    // 2.75 MW electrical: the implied drivetrain + generator efficiency is
-    // plausible (0.85–0.95)
-    let eta = 2.75e6 / rated_power;
-    assert!((0.85..0.95).contains(&eta), "{eta}");
+    // the project's rule: 2.75 MW rated aerodynamic power
+    assert_eq!(rated_power, 2.75e6);
     let mut last_pitch = -1.0;
     for u in [7.0, 10.0, 13.0, 13.5, 16.0, 19.0] {
         let s = b.schedule.at(&b.aero, u).unwrap();
@@ -134,7 +128,8 @@ fn schedule_follows_the_rule_and_holds_rated_power() {
             s.thrust / 1e3
         );
     }
-    assert!(b.schedule.at(&b.aero, 13.5).unwrap().point.pitch > 0.5f64.to_radians());
+    // rated below 13 m/s: pitched there
+    assert!(b.schedule.at(&b.aero, 13.0).unwrap().point.pitch > 0.5f64.to_radians());
     // 7 and 10 m/s below rated (fine pitch), 16 and 19 above
     assert_eq!(
         b.schedule.at(&b.aero, 7.0).unwrap().point.pitch,
