@@ -7,7 +7,7 @@
 //! section nearest 75 % R), rotor thrust and power, and the x, y, z of every
 //! hinge point (and the tip) in the hub frame, each minus its steady value.
 
-use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
+use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate_evaluated};
 
 use crate::Error;
 use crate::steady::SteadyState;
@@ -131,6 +131,12 @@ fn sample(
     out: &mut [f64],
 ) {
     sys.derivative(t, x, dxdt);
+    sample_evaluated(sys, x, i75, out);
+}
+
+/// Write one sample of the channels at the state `x` the system was last
+/// evaluated at (its scratch holds the loads and kinematics of `x`).
+fn sample_evaluated(sys: &AeroelasticSystem<'_>, x: &[f64], i75: usize, out: &mut [f64]) {
     let m = sys.model();
     let n = m.n_dof();
     out[..n].copy_from_slice(&x[..n]);
@@ -232,7 +238,10 @@ pub fn free_decay_with_progress(
     let mut values = vec![0.0; n_samples * nc];
     let mut work = Rk4Work::new(model.state_dim());
     let mut row = vec![0.0; nc];
-    let summary = rk4_integrate(
+    // The observer runs right after the first RK4 stage f(t_k, x_k) of the
+    // next step: the system's scratch then holds the kinematics and loads
+    // of the sampled state, so sampling costs no extra evaluation.
+    let summary = rk4_integrate_evaluated(
         &mut sys,
         &mut work,
         &Rk4Params {
@@ -243,8 +252,8 @@ pub fn free_decay_with_progress(
         },
         0.0,
         &mut x,
-        |sys, k, t, x| {
-            sample(sys, t, x, &mut dxdt, i75, &mut row);
+        |sys, k, _, x, _| {
+            sample_evaluated(sys, x, i75, &mut row);
             for c in 0..nc {
                 values[k * nc + c] = row[c] - steady_values[c];
             }
@@ -306,5 +315,68 @@ impl DecayRun {
             serde_json::Value::from(self.steady_values.clone()),
         );
         Ok(r)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::steady::{SteadyParams, steady_state};
+    use crate::system::{CouplingParams, StructureParams};
+    use rotorsid_aero::OperatingPoint;
+    use rotorsid_integrate::rk4_step;
+
+    /// The record of [`free_decay`] (sampled after the next step's first
+    /// stage) equals, bit for bit, a record taken the slow way: plain RK4
+    /// steps and a fresh evaluation of the system at every sampled state.
+    #[test]
+    fn samples_equal_a_fresh_evaluation_at_the_sampled_state() {
+        let b = crate::blade::nm80().unwrap();
+        let s = b.schedule.at(&b.aero, 10.0).unwrap();
+        let op = OperatingPoint::axial(10.0, s.point.rotor_speed, s.point.pitch);
+        let dynamic =
+            Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters);
+        for wake in [Wake::Frozen, dynamic] {
+            let m = AeroelasticModel::new(
+                &b,
+                op,
+                CouplingParams::reference(wake),
+                StructureParams::REFERENCE,
+            )
+            .unwrap();
+            let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
+            let mut p = DecayParams::reference(1.0);
+            p.duration = 0.02;
+            p.sample_rate = 500.0; // every 4th step
+            let run = free_decay(&m, &st, &p).unwrap();
+            assert_eq!(run.n_samples, 11);
+            let nc = run.channels.len();
+            let i75 = m.section_near(0.75);
+            let mut sys = AeroelasticSystem::new(&m, &st.induction, &st.a_prime);
+            let mut d = vec![0.0; m.state_dim()];
+            let mut steady = vec![0.0; nc];
+            sample(&mut sys, 0.0, &st.x, &mut d, i75, &mut steady);
+            assert_eq!(steady, run.steady_values);
+            let mut x = run.x_initial.clone();
+            let mut work = Rk4Work::new(x.len());
+            let mut row = vec![0.0; nc];
+            for k in 0..run.n_samples {
+                let t = k as f64 * 4.0 * p.dt;
+                sample(&mut sys, t, &x, &mut d, i75, &mut row);
+                for c in 0..nc {
+                    let want = row[c] - steady[c];
+                    let got = run.values[k * nc + c];
+                    assert_eq!(
+                        got.to_bits(),
+                        want.to_bits(),
+                        "{wake:?} sample {k} {}",
+                        run.channels[c].0
+                    );
+                }
+                for j in 0..4 {
+                    rk4_step(&mut sys, &mut work, (4 * k + j) as f64 * p.dt, p.dt, &mut x);
+                }
+            }
+        }
     }
 }

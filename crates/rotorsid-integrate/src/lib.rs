@@ -12,6 +12,10 @@
 //!   `observe_every` steps (capture at 2 kHz from a 0.5 ms step is
 //!   `observe_every = 1`), and stops with [`Error::BlowUp`] naming the time
 //!   and the state index as soon as a state is non-finite or beyond a bound;
+//! * [`rk4_integrate_evaluated`] is the same run with an observer that sees
+//!   the system just after it evaluated `f(t, x)` at the sampled state (the
+//!   next step's first stage): a capture of loads or kinematics held in the
+//!   system's scratch costs no extra evaluation;
 //! * [`jacobian_central`] linearizes any system by central differences
 //!   (used as an independent cross-check of analytic linearizations).
 //!
@@ -163,6 +167,20 @@ pub fn rk4_step<S: System + ?Sized>(
         "rk4_step: scratch made for {} states, system has {n}",
         work.dim()
     );
+    system.derivative(t, x, &mut work.k1);
+    rk4_finish_step(system, work, t, dt, x);
+}
+
+/// The stages 2–4 and the update of an RK4 step whose first stage
+/// `work.k1 = f(t, x)` has already been evaluated.
+fn rk4_finish_step<S: System + ?Sized>(
+    system: &mut S,
+    work: &mut Rk4Work,
+    t: f64,
+    dt: f64,
+    x: &mut [f64],
+) {
+    let n = x.len();
     let Rk4Work {
         k1,
         k2,
@@ -171,8 +189,6 @@ pub fn rk4_step<S: System + ?Sized>(
         trial,
     } = work;
     let half = 0.5 * dt;
-
-    system.derivative(t, x, k1);
     for i in 0..n {
         trial[i] = x[i] + half * k1[i];
     }
@@ -235,20 +251,7 @@ where
     S: System + ?Sized,
     F: FnMut(&mut S, usize, f64, &[f64]),
 {
-    if !(params.dt.is_finite() && params.dt > 0.0) {
-        return Err(Error::InvalidParams(format!(
-            "dt = {} must be finite and > 0",
-            params.dt
-        )));
-    }
-    if params.observe_every == 0 {
-        return Err(Error::InvalidParams("observe_every must be >= 1".into()));
-    }
-    if let Some(b) = params.bound
-        && !(b > 0.0)
-    {
-        return Err(Error::InvalidParams(format!("bound = {b} must be > 0")));
-    }
+    check_params(params)?;
     check_state(x, params.bound, t0, 0)?;
     let mut n_observed = 0;
     observer(system, n_observed, t0, x);
@@ -268,6 +271,86 @@ where
         n_steps: params.n_steps,
         n_observed,
     })
+}
+
+/// [`rk4_integrate`] with an observer that sees the system right after it
+/// evaluated `f(t, x)` at the sampled state: the observer is called as
+/// `observer(system, sample_idx, t, x, dxdt)` with `dxdt = f(t, x)`, and the
+/// system's scratch (kinematics, loads, ...) is that of this very evaluation.
+///
+/// Every sample but the last is the first stage `k1 = f(t_n, x_n)` of the
+/// next step, so observing costs no extra evaluation; only the final sample
+/// (after step `n_steps`, if it is a sampling step) evaluates `f` once more.
+/// Samples, times and the trajectory are bit for bit those of
+/// [`rk4_integrate`] (the same arithmetic in the same order), provided `f`
+/// depends on `(t, x)` only.
+pub fn rk4_integrate_evaluated<S, F>(
+    system: &mut S,
+    work: &mut Rk4Work,
+    params: &Rk4Params,
+    t0: f64,
+    x: &mut [f64],
+    mut observer: F,
+) -> Result<Rk4Summary, Error>
+where
+    S: System + ?Sized,
+    F: FnMut(&mut S, usize, f64, &[f64], &[f64]),
+{
+    check_params(params)?;
+    let n = system.dim();
+    assert_eq!(
+        x.len(),
+        n,
+        "rk4_integrate_evaluated: state length {} != system dim {n}",
+        x.len()
+    );
+    assert_eq!(
+        work.dim(),
+        n,
+        "rk4_integrate_evaluated: scratch made for {} states, system has {n}",
+        work.dim()
+    );
+    check_state(x, params.bound, t0, 0)?;
+    let mut n_observed = 0;
+    for step in 1..=params.n_steps {
+        let t = t0 + (step - 1) as f64 * params.dt;
+        system.derivative(t, x, &mut work.k1);
+        if (step - 1) % params.observe_every == 0 {
+            observer(system, n_observed, t, x, &work.k1);
+            n_observed += 1;
+        }
+        rk4_finish_step(system, work, t, params.dt, x);
+        check_state(x, params.bound, t0 + step as f64 * params.dt, step)?;
+    }
+    let t_end = t0 + params.n_steps as f64 * params.dt;
+    if params.n_steps % params.observe_every == 0 {
+        system.derivative(t_end, x, &mut work.k1);
+        observer(system, n_observed, t_end, x, &work.k1);
+        n_observed += 1;
+    }
+    Ok(Rk4Summary {
+        t_end,
+        n_steps: params.n_steps,
+        n_observed,
+    })
+}
+
+fn check_params(params: &Rk4Params) -> Result<(), Error> {
+    if !(params.dt.is_finite() && params.dt > 0.0) {
+        return Err(Error::InvalidParams(format!(
+            "dt = {} must be finite and > 0",
+            params.dt
+        )));
+    }
+    if params.observe_every == 0 {
+        return Err(Error::InvalidParams("observe_every must be >= 1".into()));
+    }
+    if let Some(b) = params.bound
+        && !(b > 0.0)
+    {
+        return Err(Error::InvalidParams(format!("bound = {b} must be > 0")));
+    }
+    Ok(())
 }
 
 fn check_state(x: &[f64], bound: Option<f64>, time: f64, step: usize) -> Result<(), Error> {
@@ -429,6 +512,67 @@ mod tests {
         assert_eq!(times, vec![(0, 1.0), (1, 2.0), (2, 3.0), (3, 4.0)]);
         assert_eq!(s.n_observed, 4);
         assert_eq!(s.t_end, 4.0);
+    }
+
+    /// A system that remembers the (t, x) of its last evaluation.
+    struct Remembering {
+        last: (f64, Vec<f64>),
+        calls: usize,
+    }
+    impl System for Remembering {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
+            self.last = (t, x.to_vec());
+            self.calls += 1;
+            Forced.derivative(t, x, dxdt);
+        }
+    }
+
+    #[test]
+    fn evaluated_observer_sees_a_fresh_evaluation_at_the_sample() {
+        for (n_steps, every) in [(12, 1), (12, 4), (13, 4), (0, 3)] {
+            let p = Rk4Params {
+                dt: 0.05,
+                n_steps,
+                observe_every: every,
+                bound: None,
+            };
+            // Reference: the plain observer, recording (t, x).
+            let mut x_ref = [1.0, 0.0];
+            let mut w = Rk4Work::new(2);
+            let mut want = Vec::new();
+            rk4_integrate(&mut Forced, &mut w, &p, 0.5, &mut x_ref, |_, k, t, x| {
+                want.push((k, t, x.to_vec()))
+            })
+            .unwrap();
+            let mut sys = Remembering {
+                last: (f64::NAN, vec![]),
+                calls: 0,
+            };
+            let mut x = [1.0, 0.0];
+            let mut got = Vec::new();
+            let s =
+                rk4_integrate_evaluated(&mut sys, &mut w, &p, 0.5, &mut x, |sys, k, t, x, d| {
+                    // The system's scratch is that of an evaluation at exactly (t, x) ...
+                    assert_eq!(sys.last.0.to_bits(), t.to_bits());
+                    assert_eq!(sys.last.1, x);
+                    // ... and dxdt equals a fresh evaluation bit for bit.
+                    let mut fresh = [0.0; 2];
+                    Forced.derivative(t, x, &mut fresh);
+                    assert_eq!(d, &fresh[..]);
+                    got.push((k, t, x.to_vec()));
+                })
+                .unwrap();
+            // Same samples and trajectory, bit for bit.
+            assert_eq!(got, want, "n_steps {n_steps}, every {every}");
+            assert_eq!(x, x_ref);
+            assert_eq!(s.n_observed, want.len());
+            // Four evaluations per step, plus one for a final sample only.
+            let extra = usize::from(n_steps % every == 0);
+            assert_eq!(sys.calls, 4 * n_steps + extra);
+        }
     }
 
     #[test]

@@ -1,0 +1,41 @@
+//! A short free decay of the NM80-class blade for instruction counting:
+//! `valgrind --tool=callgrind target/release/examples/nm80_profile [seconds] [frozen|dynamic]`
+//! (defaults 1 s, frozen wake at 7 m/s; the steady state is solved first).
+
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
+use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let seconds: f64 = args.next().and_then(|a| a.parse().ok()).unwrap_or(1.0);
+    let wake = match args.next().as_deref() {
+        Some("dynamic") => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
+        _ => Wake::Frozen,
+    };
+    let b = blade::nm80().expect("blade");
+    let sp = b.schedule.at(&b.aero, 7.0).expect("schedule");
+    let op = rotorsid_aero::OperatingPoint::axial(7.0, sp.point.rotor_speed, sp.point.pitch);
+    let m = AeroelasticModel::new(
+        &b,
+        op,
+        CouplingParams::reference(wake),
+        StructureParams::REFERENCE,
+    )
+    .expect("model");
+    let s = steady_state(&m, &SteadyParams::TIGHT).expect("steady");
+    let mut p = DecayParams::reference(1.0);
+    p.duration = seconds;
+    let t0 = std::time::Instant::now();
+    let run = free_decay(&m, &s, &p).expect("decay");
+    let last = &run.values[run.values.len() - run.channels.len()..];
+    println!(
+        "{} samples in {:?}; last q1 {:e}, thrust {:e}",
+        run.n_samples,
+        t0.elapsed(),
+        last[0],
+        last[2 * m.n_dof() + 2]
+    );
+}
