@@ -33,6 +33,7 @@ use rotorsid_multibody::superelement::{
 };
 use rotorsid_multibody::{
     Data, Hub, LoadFrame, Model, add_point_load, kinematics_second_order, second_order_rates,
+    update_mass_matrix,
 };
 
 use crate::Error;
@@ -532,6 +533,7 @@ impl<'m> AeroelasticSystem<'m> {
         qp[..n].copy_from_slice(q);
         qp[n..].iter_mut().for_each(|v| *v = 0.0);
         self.structure_rates(0.0, qp, Source::Fixed, dqp);
+        update_mass_matrix(&m.structure, &mut self.mb);
         let mm = self.mb.mass_matrix();
         for (i, f) in force.iter_mut().enumerate() {
             *f = (0..n).map(|j| mm[i * n + j] * dqp[n + j]).sum();

@@ -5,7 +5,7 @@
 use crate::data::Data;
 use crate::dynamics::{
     hamiltonian_rates, kinematics, kinematics_hamiltonian, kinematics_second_order,
-    second_order_rates,
+    second_order_rates_crba, update_mass_matrix,
 };
 use crate::model::{Error, Model};
 
@@ -48,7 +48,8 @@ pub fn static_residual<F: FnMut(&Model, &mut Data)>(
     kinematics(model, data, t, q, &zeros);
     loads(model, data);
     let mut dx = vec![0.0; 2 * n];
-    second_order_rates(model, data, &mut dx);
+    // The mass-matrix route: M is needed for the residual anyway.
+    second_order_rates_crba(model, data, &mut dx);
     // M q̈ = residual
     let m = data.mass_matrix();
     for i in 0..n {
@@ -226,15 +227,19 @@ pub fn linearize<F: FnMut(&Model, &mut Data)>(
             hamiltonian_rates(model, data, out);
         }
         StateForm::SecondOrder => {
+            // Off the step loop: the mass-matrix route (CRBA + Cholesky),
+            // equal to the articulated-body solve of the simulations to
+            // round-off (tested to 1e-12) and independent of it.
             kinematics_second_order(model, data, t, x);
             loads(model, data);
-            second_order_rates(model, data, out);
+            second_order_rates_crba(model, data, out);
         }
     };
     // Scales of the second half: rates 1 rad/s; momenta diag(M)·1 rad/s.
     let mut x_rest = x.to_vec();
     x_rest[n..].iter_mut().for_each(|v| *v = 0.0);
     kinematics_second_order(model, data, t, &x_rest);
+    update_mass_matrix(model, data);
     let mdiag: Vec<f64> = (0..n).map(|i| data.mass_matrix()[i * n + i]).collect();
     let mut jac = vec![0.0; ns * ns];
     let mut xp = x.to_vec();

@@ -77,11 +77,11 @@ pub struct Data {
     /// Cholesky factor (lower, row-major).
     pub(crate) chol: Vec<f64>,
     pub(crate) chol_ok: Option<(usize, f64)>,
-    /// Whether `chol` is the factor of the current `mass` (the Hamiltonian
-    /// path skips the factorization; [`crate::second_order_rates`] then forms it on demand).
+    /// Whether `chol` is the factor of the current `mass` (the O(n) paths
+    /// skip the factorization; [`crate::second_order_rates_crba`] then forms it on demand).
     pub(crate) chol_valid: bool,
-    /// Whether `mass` holds `M(q)` of the current configuration (the
-    /// Hamiltonian path does not need it).
+    /// Whether `mass` holds `M(q)` of the current configuration (the O(n)
+    /// Hamiltonian and second-order paths do not need it).
     pub(crate) mass_valid: bool,
     /// Articulated-body inertias (inertial frame, about the origin).
     pub(crate) art: Vec<ArticulatedInertia>,
@@ -172,9 +172,11 @@ impl Data {
         &self.p
     }
     /// Mass matrix `M(q)`, row-major n×n [kg m²], after
-    /// [`crate::update_configuration`] or the second-order kinematics. The
-    /// Hamiltonian kinematics ([`crate::kinematics_hamiltonian`]) solve for q̇
-    /// in O(n) without forming `M` (panics then: call `update_configuration`).
+    /// [`crate::update_configuration`], [`crate::kinematics`] or
+    /// [`crate::update_mass_matrix`]. The Hamiltonian and second-order
+    /// kinematics ([`crate::kinematics_hamiltonian`],
+    /// [`crate::kinematics_second_order`]) solve in O(n) without forming `M`
+    /// (panics then: call `update_mass_matrix`).
     pub fn mass_matrix(&self) -> &[f64] {
         self.assert_stage(Stage::Configuration);
         assert!(
@@ -197,8 +199,10 @@ impl Data {
     }
     /// `Some((pivot, value))` when the mass matrix failed to factorize in the
     /// last evaluation (round-off on an extreme model); the derivative is then NaN.
-    /// In the Hamiltonian form the pivot is that of the articulated-body
-    /// solve (`S_i · I^A_i S_i`, body `i`); in the second-order form that of the Cholesky factor.
+    /// After [`crate::hamiltonian_rates`] and [`crate::second_order_rates`] the
+    /// pivot is that of the articulated-body solve (`S_i · I^A_i S_i`, body
+    /// `i`); after [`crate::update_configuration`] and
+    /// [`crate::second_order_rates_crba`] that of the Cholesky factor.
     pub fn mass_matrix_failure(&self) -> Option<(usize, f64)> {
         self.chol_ok
     }

@@ -290,17 +290,25 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
     data.assert_stage(Stage::Configuration);
     data.qdot.copy_from_slice(qdot);
     velocities_from_qdot(model, data);
+    // p = M q̇ + b = ∂T/∂q̇: p_k = S_k · Σ_subtree(k) I_i V_i, in O(n).
+    data.sum_a.copy_from_slice(&data.mom);
+    for i in (0..n).rev() {
+        if let Some(par) = model.bodies[i].parent {
+            let h = data.sum_a[i];
+            data.sum_a[par] += h;
+        }
+        data.p[i] = data.axis[i].dot(&data.sum_a[i]);
+    }
+}
+
+/// Form the mass matrix `M(q)` and the hub momentum `b(q, t)` of the current
+/// configuration if the kinematics skipped them ([`kinematics_second_order`]
+/// and [`kinematics_hamiltonian`] do not need them), so that
+/// [`Data::mass_matrix`] and [`Data::hub_momentum`] can be read.
+pub fn update_mass_matrix(model: &Model, data: &mut Data) {
+    data.assert_stage(Stage::Configuration);
     if !data.mass_valid {
         mass_matrix_crba(model, data);
-    }
-    // p = M q̇ + b
-    for k in 0..n {
-        let row = &data.mass[k * n..(k + 1) * n];
-        let mut s = data.b[k];
-        for j in 0..n {
-            s += row[j] * qdot[j];
-        }
-        data.p[k] = s;
     }
 }
 
@@ -414,11 +422,14 @@ pub fn kinematics_hamiltonian(model: &Model, data: &mut Data, t: f64, x: &[f64])
     update_velocities_from_momenta(model, data, &x[n..]);
 }
 
-/// Stage 1 of the second-order form: all kinematics at `(t, x)`, `x = [q, q̇]`.
+/// Stage 1 of the second-order form: all kinematics at `(t, x)`, `x = [q, q̇]`,
+/// and the momenta `p` (O(n)). The mass matrix, its factor and the hub
+/// momentum are not formed ([`second_order_rates`] solves for q̈ by the
+/// O(n) articulated-body algorithm): [`update_mass_matrix`] forms them.
 pub fn kinematics_second_order(model: &Model, data: &mut Data, t: f64, x: &[f64]) {
     let n = model.n_dof();
     assert_len("x = [q, q̇]", x.len(), 2 * n);
-    update_configuration(model, data, t, &x[..n]);
+    configuration_without_factor(model, data, t, &x[..n], false);
     update_velocities(model, data, &x[n..]);
 }
 
@@ -574,10 +585,116 @@ fn rnea(model: &Model, data: &mut Data, qddot: Option<&[f64]>) {
 }
 
 /// Stage 3 of the second-order form: `dxdt = [q̇, q̈]` by forward dynamics,
-/// `M q̈ = −K (q − q0) − D q̇ + Q − c(q, q̇, t)` with the bias `c` (hub motion,
-/// velocity products, gravity, external loads) from the recursive
-/// Newton–Euler algorithm.
+/// `M q̈ = τ − c(q, q̇, t)` with `τ = −K (q − q0) − D q̇ + Q` and the bias `c`
+/// (hub motion, velocity products, gravity, external loads), solved in O(n)
+/// by Featherstone's articulated-body algorithm (no mass matrix). A pivot
+/// `S_i · I^A_i S_i ≤ 0` gives NaN and is reported by
+/// [`Data::mass_matrix_failure`]. [`second_order_rates_crba`] solves the same
+/// equation through the mass matrix (the cross-check).
 pub fn second_order_rates(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
+    let n = model.n_dof();
+    assert_len("dxdt", dxdt.len(), 2 * n);
+    data.assert_stage(Stage::Velocity);
+    let (qd, qdd) = dxdt.split_at_mut(n);
+    for (i, body) in model.bodies.iter().enumerate() {
+        let j = &body.joint;
+        qdd[i] =
+            -j.stiffness * (data.q[i] - j.neutral) - j.damping * data.qdot[i] + data.gen_force[i];
+        qd[i] = data.qdot[i];
+    }
+    articulated_accelerations(model, data, qdd);
+}
+
+/// Forward dynamics by the articulated-body algorithm (Featherstone 2008,
+/// ch. 7, in inertial-frame spatial vectors about the origin): `qdd` holds
+/// the joint forces `τ` on entry and `q̈` on return.
+///
+/// With the velocity-product accelerations `c_i = (V_i ×ₘ S_i) q̇_i` and the
+/// bias wrenches `p_i = V_i ×* I_i V_i − W_i` (gravity and external loads
+/// `W_i`), the backward sweep forms `U_i = I^A_i S_i`, `D_i = S_i·U_i`,
+/// `u_i = τ_i − S_i·p^A_i` and passes to the parent
+/// `I^A_λ += I^A_i − U_i U_iᵀ/D_i`,
+/// `p^A_λ += p^A_i + I^A_i c_i + U_i (u_i − U_i·c_i)/D_i`; the forward sweep
+/// from the hub acceleration gives `q̈_i = (u_i − U_i·(A_λ + c_i))/D_i`,
+/// `A_i = A_λ + c_i + S_i q̈_i`.
+fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
+    let n = model.n_dof();
+    let g = model.gravity;
+    let has_gravity = g != Vector3::zeros();
+    for i in 0..n {
+        let inn = &data.inertia[i];
+        data.art[i] = ArticulatedInertia::from_rigid(inn);
+        let mut pb = data.vel[i].cross_force(&data.mom[i]);
+        if has_gravity {
+            pb = pb
+                - Force {
+                    n: inn.mc.cross(&g),
+                    f: g * inn.m,
+                };
+        }
+        if data.ext_loaded {
+            pb = pb - data.ext[i];
+        }
+        data.art_bias[i] = pb;
+        let sdot = data.vel[i].cross_motion(&data.axis[i]);
+        data.acc[i] = Motion {
+            w: sdot.w * data.qdot[i],
+            v: sdot.v * data.qdot[i],
+        };
+    }
+    let mut fail = None;
+    for i in (0..n).rev() {
+        let s = data.axis[i];
+        let (art_lo, art_hi) = data.art.split_at_mut(i);
+        let ia = &art_hi[0];
+        let u = ia.mul_motion(&s);
+        let d = s.dot(&u);
+        if !(d > 0.0) && fail.is_none() {
+            fail = Some((i, d));
+        }
+        let inv_d = 1.0 / d;
+        let pa = data.art_bias[i];
+        let r = qdd[i] - s.dot(&pa);
+        data.aba_u[i] = u;
+        data.aba_inv_d[i] = inv_d;
+        data.aba_r[i] = r;
+        if let Some(par) = model.bodies[i].parent {
+            let c = data.acc[i];
+            let ic = ia.mul_motion(&c);
+            let k = (r - c.dot(&u)) * inv_d;
+            art_lo[par].add_minus_rank1(ia, &u, inv_d);
+            data.art_bias[par] += Force {
+                n: pa.n + ic.n + u.n * k,
+                f: pa.f + ic.f + u.f * k,
+            };
+        }
+    }
+    data.chol_ok = fail;
+    if fail.is_some() {
+        qdd.iter_mut().for_each(|v| *v = f64::NAN);
+        return;
+    }
+    for i in 0..n {
+        let ap = match model.bodies[i].parent {
+            Some(j) => data.acc[j],
+            None => data.hub_acc,
+        };
+        let c = data.acc[i];
+        let a1 = Motion {
+            w: ap.w + c.w,
+            v: ap.v + c.v,
+        };
+        let qddi = (data.aba_r[i] - a1.dot(&data.aba_u[i])) * data.aba_inv_d[i];
+        qdd[i] = qddi;
+        data.acc[i] = a1.add_scaled(&data.axis[i], qddi);
+    }
+}
+
+/// [`second_order_rates`] through the mass matrix: the bias by the recursive
+/// Newton–Euler algorithm, `M` by the composite-rigid-body algorithm (formed
+/// here if the kinematics skipped it) and its Cholesky factor, O(n³). The
+/// independent cross-check of the articulated-body solve.
+pub fn second_order_rates_crba(model: &Model, data: &mut Data, dxdt: &mut [f64]) {
     let n = model.n_dof();
     assert_len("dxdt", dxdt.len(), 2 * n);
     data.assert_stage(Stage::Velocity);

@@ -20,10 +20,13 @@
 //! O(n) momentum and wrench sweeps, so the Hamiltonian derivative costs O(n)
 //! (≈ 19k instructions for the 15-DOF super-element blade, 1.2k per extra
 //! DOF); no symbolic derivation per model, no numerical differentiation in
-//! the derivative. The second-order form `[q, q̇]` uses forward dynamics
-//! `M q̈ = τ − c(q, q̇, t)` with the composite-rigid-body mass matrix, its
-//! Cholesky factor and the recursive Newton–Euler bias; the two forms agree
-//! to round-off (tested to 1e-12 relative).
+//! the derivative. The second-order form `[q, q̇]` solves the forward
+//! dynamics `M q̈ = τ − c(q, q̇, t)` in O(n) by Featherstone's articulated-body
+//! algorithm ([`second_order_rates`]); [`second_order_rates_crba`] solves the
+//! same equation through the composite-rigid-body mass matrix, its Cholesky
+//! factor and the recursive Newton–Euler bias (used by the equilibrium and
+//! the linearization, where `M` is wanted anyway). ABA and CRBA agree to
+//! round-off (tested to 1e-12 relative), and so do the two forms.
 //! Derivations in `docs/theory.md`, section "Multibody dynamics".
 //!
 //! # State layouts
@@ -39,8 +42,8 @@
 //!    velocities, readable in the inertial and the hub frame
 //!    ([`Data::point_velocity_hub`], [`Data::point_relative_velocity_hub`], …);
 //!    the mass matrix and hub momentum ([`Data::mass_matrix`],
-//!    [`Data::hub_momentum`]) after [`update_configuration`] or the
-//!    second-order kinematics only (the Hamiltonian path does not need them);
+//!    [`Data::hub_momentum`]) after [`update_configuration`], [`kinematics`]
+//!    or [`update_mass_matrix`] only (the O(n) paths do not need them);
 //! 2. loads from them: [`add_point_load`] (inertial, hub or body components),
 //!    or generalized forces through [`Data::generalized_force_mut`];
 //! 3. generalized forces `Q = Jᵀ F` are formed by one backward sweep in stage 4

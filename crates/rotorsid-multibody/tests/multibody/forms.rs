@@ -70,6 +70,72 @@ fn hamiltonian_and_second_order_forms_agree_to_1e_12() {
     eprintln!("hamiltonian vs second-order: worst relative difference {worst:e}");
 }
 
+/// The O(n) articulated-body forward dynamics of [`second_order_rates`]
+/// against the mass-matrix route of [`second_order_rates_crba`] (RNEA bias,
+/// CRBA mass matrix, Cholesky): random trees and chains on a yawing, tilted,
+/// coned, pitched hub with gravity, springs, dampers, point loads and joint
+/// torques, and the 15-DOF super-element blade (dummy bodies of mass
+/// fraction 1e-6: the worst conditioning of the workspace). Tolerance 1e-12
+/// relative to the largest q̈: two exact algorithms, round-off only. Also the
+/// O(n) momenta of the second-order kinematics against `M q̇ + b`.
+#[test]
+fn articulated_body_and_mass_matrix_forward_dynamics_agree_to_1e_12() {
+    let mut rng = rng(11);
+    let mut worst: f64 = 0.0;
+    let mut worst_p: f64 = 0.0;
+    for trial in 0..80 {
+        let n = 1 + trial % 15;
+        let model = if trial == 79 {
+            nm80_like_beam(3).0
+        } else {
+            random_model(&mut rng, n, trial % 3 != 0, true)
+        };
+        let n = model.n_dof();
+        let mut data = Data::new(&model);
+        let t = rng.random_range(0.0..10.0);
+        let mut x: Vec<f64> = (0..n).map(|_| rng.random_range(-1.0..1.0)).collect();
+        x.extend((0..n).map(|_| rng.random_range(-2.0..2.0)));
+        let loads: Vec<(usize, Vector3<f64>, Vector3<f64>, LoadFrame)> = (0..model.points().len())
+            .map(|k| {
+                let frame = [LoadFrame::Inertial, LoadFrame::Hub, LoadFrame::Body][k % 3];
+                (k, vec3(&mut rng, 5.0), vec3(&mut rng, 2.0), frame)
+            })
+            .collect();
+        let torques: Vec<f64> = (0..n).map(|_| rng.random_range(-3.0..3.0)).collect();
+        let mut run = |crba: bool| {
+            let mut d = vec![0.0; 2 * n];
+            kinematics_second_order(&model, &mut data, t, &x);
+            for (k, f, m, frame) in &loads {
+                add_point_load(&model, &mut data, *k, f, m, *frame);
+            }
+            data.generalized_force_mut().copy_from_slice(&torques);
+            if crba {
+                second_order_rates_crba(&model, &mut data, &mut d);
+            } else {
+                second_order_rates(&model, &mut data, &mut d);
+            }
+            assert_eq!(data.mass_matrix_failure(), None);
+            (d, data.p().to_vec())
+        };
+        let (d_aba, p) = run(false);
+        let (d_crba, _) = run(true);
+        assert_eq!(d_aba[..n], x[n..]);
+        let e = max_diff(&d_aba[n..], &d_crba[n..]) / max_abs(&d_crba[n..]);
+        worst = worst.max(e);
+        assert!(e < 1e-12, "trial {trial} n={n}: q̈ rel {e:e}");
+        // p = M q̇ + b from the mass matrix.
+        update_mass_matrix(&model, &mut data);
+        let (mm, b) = (data.mass_matrix(), data.hub_momentum());
+        let p_mat: Vec<f64> = (0..n)
+            .map(|i| b[i] + (0..n).map(|j| mm[i * n + j] * x[n + j]).sum::<f64>())
+            .collect();
+        let ep = max_diff(&p, &p_mat) / max_abs(&p_mat);
+        worst_p = worst_p.max(ep);
+        assert!(ep < 1e-12, "trial {trial} n={n}: p rel {ep:e}");
+    }
+    eprintln!("ABA vs CRBA: worst relative q̈ difference {worst:e}, p {worst_p:e}");
+}
+
 /// ∂T/∂q of the recursive formula `(V_λ × S)·H` against central differences
 /// of the kinetic energy at fixed q̇ (springs, gravity, dampers and loads off,
 /// so ṗ = ∂T/∂q). Step 1e-5 rad: truncation ~1e-10·T''' and round-off
