@@ -113,6 +113,9 @@ pub struct SectionState {
 pub struct Data {
     /// Per-section results, root to tip.
     pub sections: Vec<SectionState>,
+    /// Per section, the polar table interval of the last [`blade_loads`]
+    /// (the bracket hint of [`crate::Polar::eval_hinted`]).
+    polar_hints: Vec<usize>,
 }
 
 impl Data {
@@ -120,6 +123,7 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         Self {
             sections: vec![SectionState::default(); model.n_sections()],
+            polar_hints: vec![0; model.n_sections()],
         }
     }
 }
@@ -832,10 +836,16 @@ pub fn blade_loads(
     let (sb, cb) = spec.cone.sin_cos();
     let mut thrust = 0.0;
     let mut torque = 0.0;
+    // Without shear the free stream is the same at every radius.
+    let uniform_stream =
+        (op.shear_exponent == 0.0).then(|| free_stream_in_blade_frame(model, op, &frame, 0.0));
     for (i, sec) in model.sections().iter().enumerate() {
         let r = input.radius[i];
         let vel = input.velocity[i];
-        let v = free_stream_in_blade_frame(model, op, &frame, r);
+        let v = match uniform_stream {
+            Some(v) => v,
+            None => free_stream_in_blade_frame(model, op, &frame, r),
+        };
         let ai = match a {
             AxialInduction::Uniform(x) => x,
             AxialInduction::PerSection(s) => s[i],
@@ -844,12 +854,19 @@ pub fn blade_loads(
         let omega_r = op.rotor_speed * r * cb;
         let u_n = v[2] * (1.0 - ai) - vel[2];
         let u_t = (omega_r - v[1]) * (1.0 + api) + vel[1];
-        let w = u_n.hypot(u_t);
-        let phi = if w > 0.0 { u_n.atan2(u_t) } else { 0.0 };
+        // |U| by a plain square root (speeds far from overflow), sin φ = U_n/|U|.
+        let w = (u_n * u_n + u_t * u_t).sqrt();
+        let (phi, sin_phi) = if w > 0.0 {
+            (u_n.atan2(u_t), u_n / w)
+        } else {
+            (0.0, 0.0)
+        };
         let theta = sec.twist + op.pitch + input.torsion[i];
-        let coef = model
-            .section_polar(i)
-            .eval(phi - theta, model.interpolation());
+        let coef = model.section_polar(i).eval_hinted(
+            phi - theta,
+            model.interpolation(),
+            &mut data.polar_hints[i],
+        );
         let (fy, fz, mx) = section_forces(
             rho,
             sec.chord,
@@ -869,7 +886,7 @@ pub fn blade_loads(
             r,
             spec.tip_radius,
             spec.hub_radius,
-            phi.sin(),
+            sin_phi,
             params.tip_loss,
             params.hub_loss,
         )

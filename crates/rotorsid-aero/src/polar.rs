@@ -176,6 +176,46 @@ impl Polar {
         }
         // interval k with alpha[k] <= x <= alpha[k+1]
         let k = (self.alpha.partition_point(|&a| a <= x).max(1) - 1).min(n - 2);
+        self.eval_in(k, x, interpolation)
+    }
+
+    /// [`Polar::eval`] with a bracket hint: `hint` is the table interval of
+    /// the previous call (any value is accepted) and is updated. The interval
+    /// is taken from the hint when it brackets α, else from its neighbours,
+    /// else by bisection, so the result is bit for bit that of `eval` (the
+    /// same interval, the same arithmetic) at a fraction of the search cost
+    /// when α moves little between calls (a time-stepping loop).
+    pub fn eval_hinted(
+        &self,
+        alpha: f64,
+        interpolation: Interpolation,
+        hint: &mut usize,
+    ) -> Coefficients {
+        let x = wrap_angle(alpha);
+        let a = &self.alpha;
+        let n = a.len();
+        if !(x >= a[0] && x <= a[n - 1]) {
+            return self.eval(x, interpolation);
+        }
+        // k brackets x exactly as in `eval`: a[k] <= x and (x < a[k+1] or k = n − 2).
+        let fits = |k: usize| a[k] <= x && (x < a[k + 1] || k == n - 2);
+        let k0 = (*hint).min(n - 2);
+        let k = if fits(k0) {
+            k0
+        } else if k0 + 1 <= n - 2 && fits(k0 + 1) {
+            k0 + 1
+        } else if k0 >= 1 && fits(k0 - 1) {
+            k0 - 1
+        } else {
+            (a.partition_point(|&v| v <= x).max(1) - 1).min(n - 2)
+        };
+        *hint = k;
+        self.eval_in(k, x, interpolation)
+    }
+
+    /// Interpolation in table interval `k` at the wrapped angle `x`.
+    #[inline]
+    fn eval_in(&self, k: usize, x: f64, interpolation: Interpolation) -> Coefficients {
         let h = self.alpha[k + 1] - self.alpha[k];
         let t = (x - self.alpha[k]) / h;
         match interpolation {

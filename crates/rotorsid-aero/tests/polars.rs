@@ -344,3 +344,52 @@ fn thickness_interpolation_blends_the_bracketing_airfoils() {
         a.eval(0.05, Interpolation::Linear)
     );
 }
+
+/// The hinted evaluation picks the same table interval as the bisection of
+/// `eval` whatever the hint (stale, neighbouring, out of range), so the
+/// coefficients are equal bit for bit: angles on and between table rows,
+/// at both ends, beyond the table (periodic gap) and wrapped.
+#[test]
+fn hinted_polar_evaluation_equals_eval_bit_for_bit() {
+    // A deterministic pseudo-random walk (a 64-bit LCG): no dependency needed.
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let n = 40;
+    let alpha: Vec<f64> = (0..n)
+        .map(|i| -2.5 + 5.0 * i as f64 / (n - 1) as f64)
+        .collect();
+    let cl: Vec<f64> = alpha.iter().map(|a| (2.0 * a).sin()).collect();
+    let cd: Vec<f64> = alpha.iter().map(|a| 0.01 + a * a).collect();
+    let cm: Vec<f64> = alpha.iter().map(|a| -0.1 * a.cos()).collect();
+    let polar = Polar::new("walk", alpha.clone(), cl, cd, cm).unwrap();
+    let mut probes: Vec<f64> = alpha.clone();
+    probes.extend([-PI, PI - 1e-15, 3.0, -3.0, 7.0, -9.5, 2.5, -2.5]);
+    let mut x = 0.0;
+    for _ in 0..4000 {
+        // small steps (the hint's use) and occasional jumps
+        x += if uniform() < 0.9 {
+            0.05 * (uniform() - 0.5)
+        } else {
+            6.0 * (uniform() - 0.5)
+        };
+        probes.push(x);
+    }
+    for interp in [Interpolation::Linear, Interpolation::Smooth] {
+        let mut hint = 0;
+        for (i, &a) in probes.iter().enumerate() {
+            if i % 97 == 0 {
+                hint = (uniform() * 100.0) as usize; // any hint, even out of range
+            }
+            let want = polar.eval(a, interp);
+            let got = polar.eval_hinted(a, interp, &mut hint);
+            for (g, w) in [(got.cl, want.cl), (got.cd, want.cd), (got.cm, want.cm)] {
+                assert_eq!(g.to_bits(), w.to_bits(), "alpha {a}, {interp:?}");
+            }
+        }
+    }
+}

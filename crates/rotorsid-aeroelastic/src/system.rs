@@ -21,7 +21,7 @@
 //! feather, leading edge upwind) is the multibody root pitch −θ about the
 //! blade axis, so every hinge axis turns with the blade.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use rotorsid_aero::{
     AxialInduction, BladeInput, BladeTotals, LoadFrame as AeroFrame, LoadParams,
     Model as AeroModel, OperatingPoint,
@@ -381,6 +381,9 @@ impl<'m> AeroelasticSystem<'m> {
         let m = self.model;
         let [xb, yb, zb] = m.frame;
         self.input.azimuth = m.structure.hub().azimuth0 + m.op.rotor_speed * t;
+        let hub_t = self.mb.hub_rotation().transpose();
+        // Sections on the same body share its torsion: computed once per body.
+        let mut last: Option<(usize, f64)> = None;
         for i in 0..m.section_points.len() {
             let k = m.section_points[i];
             let pos = self.mb.point_position_hub(k);
@@ -389,15 +392,23 @@ impl<'m> AeroelasticSystem<'m> {
                 Some(b) => {
                     let v = self.mb.point_relative_velocity_hub(k);
                     self.input.velocity[i] = [v.dot(&xb), v.dot(&yb), v.dot(&zb)];
-                    let r: Matrix3<f64> = self.mb.body_rotation_hub(b);
-                    let e = -r.column(1).into_owned();
-                    let theta = (-e.dot(&zb)).atan2(e.dot(&yb));
-                    let mut tor = theta - m.op.pitch;
-                    if tor > std::f64::consts::PI {
-                        tor -= 2.0 * std::f64::consts::PI;
-                    } else if tor < -std::f64::consts::PI {
-                        tor += 2.0 * std::f64::consts::PI;
-                    }
+                    let tor = match last {
+                        Some((lb, tor)) if lb == b => tor,
+                        _ => {
+                            // the body's −y axis (chord line towards the
+                            // leading edge) in hub components
+                            let e: Vector3<f64> = -(hub_t * self.mb.body_rotation(b).column(1));
+                            let theta = (-e.dot(&zb)).atan2(e.dot(&yb));
+                            let mut tor = theta - m.op.pitch;
+                            if tor > std::f64::consts::PI {
+                                tor -= 2.0 * std::f64::consts::PI;
+                            } else if tor < -std::f64::consts::PI {
+                                tor += 2.0 * std::f64::consts::PI;
+                            }
+                            last = Some((b, tor));
+                            tor
+                        }
+                    };
                     self.input.torsion[i] = tor;
                 }
                 None => {
