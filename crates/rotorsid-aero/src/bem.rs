@@ -365,9 +365,13 @@ fn section_forces(
     };
     // aerodynamic centre relative to the load point: d·e_TE, e_TE = (−cos θ, sin θ) in (y_B, z_B)
     let d = ac_minus_lp * chord;
-    let (st, ct) = theta.sin_cos();
-    let (ry, rz) = (-d * ct, d * st);
-    let mx = q * chord * chord * coef.cm + ry * fz - rz * fy;
+    let mut mx = q * chord * chord * coef.cm;
+    if d != 0.0 {
+        // (no lever arm, no transfer moment: sin θ, cos θ not needed)
+        let (st, ct) = theta.sin_cos();
+        let (ry, rz) = (-d * ct, d * st);
+        mx = mx + ry * fz - rz * fy;
+    }
     (fy, fz, mx)
 }
 

@@ -145,43 +145,85 @@ impl Inertia {
 
 /// Articulated-body inertia `[[A, B], [Bᵀ, C]]` (`[ω; v] → [n; f]`, about
 /// the inertial origin, inertial frame): not a rigid-body inertia once a
-/// hinge has been articulated out, so stored as three 3×3 blocks.
+/// hinge has been articulated out, so stored as its blocks: the symmetric
+/// `A` and `C` by their upper triangles `[xx, xy, xz, yy, yz, zz]`, `B`
+/// row-major (21 numbers instead of 36; the products below are written out).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct ArticulatedInertia {
-    /// Angular–angular block (symmetric) [kg m²].
-    pub(crate) a: Matrix3<f64>,
-    /// Angular–linear block [kg m].
-    pub(crate) b: Matrix3<f64>,
-    /// Linear–linear block (symmetric) [kg].
-    pub(crate) c: Matrix3<f64>,
+    /// Angular–angular block (symmetric, upper triangle) [kg m²].
+    pub(crate) a: [f64; 6],
+    /// Angular–linear block, row-major [kg m].
+    pub(crate) b: [f64; 9],
+    /// Linear–linear block (symmetric, upper triangle) [kg].
+    pub(crate) c: [f64; 6],
 }
 
 impl ArticulatedInertia {
-    /// The rigid-body inertia `i`: `A = I_O`, `B = [mc]×`, `C = m 1`.
+    /// The rigid-body inertia `i`: `A = I_O` (its upper triangle),
+    /// `B = [mc]×`, `C = m 1`.
     #[inline]
     pub(crate) fn from_rigid(i: &Inertia) -> Self {
+        let io = &i.io;
+        let (x, y, z) = (i.mc.x, i.mc.y, i.mc.z);
         Self {
-            a: i.io,
-            b: i.mc.cross_matrix(),
-            c: Matrix3::from_diagonal_element(i.m),
+            a: [
+                io[(0, 0)],
+                io[(0, 1)],
+                io[(0, 2)],
+                io[(1, 1)],
+                io[(1, 2)],
+                io[(2, 2)],
+            ],
+            b: [0.0, -z, y, z, 0.0, -x, -y, x, 0.0],
+            c: [i.m, 0.0, 0.0, i.m, 0.0, i.m],
         }
     }
     /// `I V`.
     #[inline]
     pub(crate) fn mul_motion(&self, v: &Motion) -> Force {
+        let (a, b, c) = (&self.a, &self.b, &self.c);
+        let (w0, w1, w2) = (v.w.x, v.w.y, v.w.z);
+        let (v0, v1, v2) = (v.v.x, v.v.y, v.v.z);
         Force {
-            n: self.a * v.w + self.b * v.v,
-            f: self.b.tr_mul(&v.w) + self.c * v.v,
+            n: Vector3::new(
+                a[0] * w0 + a[1] * w1 + a[2] * w2 + b[0] * v0 + b[1] * v1 + b[2] * v2,
+                a[1] * w0 + a[3] * w1 + a[4] * w2 + b[3] * v0 + b[4] * v1 + b[5] * v2,
+                a[2] * w0 + a[4] * w1 + a[5] * w2 + b[6] * v0 + b[7] * v1 + b[8] * v2,
+            ),
+            f: Vector3::new(
+                b[0] * w0 + b[3] * w1 + b[6] * w2 + c[0] * v0 + c[1] * v1 + c[2] * v2,
+                b[1] * w0 + b[4] * w1 + b[7] * w2 + c[1] * v0 + c[3] * v1 + c[4] * v2,
+                b[2] * w0 + b[5] * w1 + b[8] * w2 + c[2] * v0 + c[4] * v1 + c[5] * v2,
+            ),
         }
     }
     /// `self += o − s u uᵀ` (the articulated inertia of a child seen through its hinge).
     #[inline]
     pub(crate) fn add_minus_rank1(&mut self, o: &Self, u: &Force, s: f64) {
-        let un = u.n * s;
-        let uf = u.f * s;
-        self.a += o.a - un * u.n.transpose();
-        self.b += o.b - un * u.f.transpose();
-        self.c += o.c - uf * u.f.transpose();
+        let (n0, n1, n2) = (u.n.x, u.n.y, u.n.z);
+        let (f0, f1, f2) = (u.f.x, u.f.y, u.f.z);
+        let (m0, m1, m2) = (n0 * s, n1 * s, n2 * s);
+        let (g0, g1, g2) = (f0 * s, f1 * s, f2 * s);
+        let a = [m0 * n0, m0 * n1, m0 * n2, m1 * n1, m1 * n2, m2 * n2];
+        let b = [
+            m0 * f0,
+            m0 * f1,
+            m0 * f2,
+            m1 * f0,
+            m1 * f1,
+            m1 * f2,
+            m2 * f0,
+            m2 * f1,
+            m2 * f2,
+        ];
+        let c = [g0 * f0, g0 * f1, g0 * f2, g1 * f1, g1 * f2, g2 * f2];
+        for k in 0..6 {
+            self.a[k] += o.a[k] - a[k];
+            self.c[k] += o.c[k] - c[k];
+        }
+        for k in 0..9 {
+            self.b[k] += o.b[k] - b[k];
+        }
     }
 }
 
