@@ -101,7 +101,8 @@ pub struct SectionState {
     pub moment: [f64; 3],
     /// Quasi-steady axial induction implied by this section's current thrust,
     /// taken as the thrust of B blades like this one (annulus momentum with
-    /// Buhl and the loss factor) [-].
+    /// Buhl and the loss factor) [-]. NaN for sections that
+    /// [`blade_loads_selected`] skipped (also `a_prime_qs`, `loss_factor`).
     pub a_qs: f64,
     /// Quasi-steady tangential induction implied by this section's current
     /// torque [-].
@@ -821,6 +822,46 @@ pub fn blade_loads(
     a_prime: &[f64],
     params: &LoadParams,
 ) -> BladeTotals {
+    blade_loads_selected(
+        model,
+        data,
+        op,
+        input,
+        a,
+        a_prime,
+        params,
+        SectionInduction::All,
+    )
+}
+
+/// Which sections of [`blade_loads_selected`] get their quasi-steady
+/// induction (`a_qs`, `a_prime_qs`, `loss_factor` of [`SectionState`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionInduction {
+    /// Every section (what [`blade_loads`] does).
+    All,
+    /// Only this section; the others get NaN in those three fields. The
+    /// loads, the totals and `a_qs_uniform` do not depend on the choice
+    /// (the Prandtl factors, two `exp` and two `acos` per section, are most
+    /// of the cost of a section).
+    Only(usize),
+}
+
+/// [`blade_loads`] computing the quasi-steady induction of the sections
+/// `which` only (bit for bit the same values there, and the same loads and
+/// totals): for a coupled derivative that needs the section induction of
+/// none or one section (uniform induction), e.g. in a time-stepping loop.
+#[allow(clippy::too_many_arguments)]
+pub fn blade_loads_selected(
+    model: &Model,
+    data: &mut Data,
+    op: &OperatingPoint,
+    input: &BladeInput,
+    a: AxialInduction<'_>,
+    a_prime: &[f64],
+    params: &LoadParams,
+    which: SectionInduction,
+) -> BladeTotals {
     let n = model.n_sections();
     assert!(
         data.sections.len() == n
@@ -884,27 +925,36 @@ pub fn blade_loads(
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
         torque += ws * (r * cb * fy + mx * sb);
-        // quasi-steady induction of the annulus from its current loads
-        let f = prandtl_loss(
-            b,
-            r,
-            spec.tip_radius,
-            spec.hub_radius,
-            sin_phi,
-            params.tip_loss,
-            params.hub_loss,
-        )
-        .max(1e-6);
         let vn = v[2];
         let vt = omega_r - v[1];
-        let (a_qs, ap_qs) = if vn.abs() < SMALL_SPEED || r <= 0.0 {
-            (0.0, 0.0)
+        // quasi-steady induction of the annulus from its current loads
+        let wanted = match which {
+            SectionInduction::All => true,
+            SectionInduction::Only(k) => k == i,
+        };
+        let (f, a_qs, ap_qs) = if !wanted {
+            (f64::NAN, f64::NAN, f64::NAN)
         } else {
-            let ct_loc = b * fz / (rho * PI * r * vn * vn);
-            let a_qs = induction_from_thrust_coefficient(ct_loc, f);
-            let den = 4.0 * PI * rho * r * f * vn * (1.0 - ai) * vt;
-            let ap_qs = if den.abs() > 1e-12 { b * fy / den } else { 0.0 };
-            (a_qs, ap_qs)
+            let f = prandtl_loss(
+                b,
+                r,
+                spec.tip_radius,
+                spec.hub_radius,
+                sin_phi,
+                params.tip_loss,
+                params.hub_loss,
+            )
+            .max(1e-6);
+            let (a_qs, ap_qs) = if vn.abs() < SMALL_SPEED || r <= 0.0 {
+                (0.0, 0.0)
+            } else {
+                let ct_loc = b * fz / (rho * PI * r * vn * vn);
+                let a_qs = induction_from_thrust_coefficient(ct_loc, f);
+                let den = 4.0 * PI * rho * r * f * vn * (1.0 - ai) * vt;
+                let ap_qs = if den.abs() > 1e-12 { b * fy / den } else { 0.0 };
+                (a_qs, ap_qs)
+            };
+            (f, a_qs, ap_qs)
         };
         let (force, moment) = match params.frame {
             LoadFrame::Blade => ([0.0, fy, fz], [mx, 0.0, 0.0]),

@@ -75,8 +75,8 @@ pub use inflow as dynamic_inflow;
 
 pub use bem::{
     AxialInduction, BladeInput, BladeTotals, Data, InductionModel, LoadFrame, LoadParams,
-    RotorSummary, SectionState, SolveParams, area_weighted_induction, bem_solve, blade_loads,
-    uniform_quasi_steady_induction,
+    RotorSummary, SectionInduction, SectionState, SolveParams, area_weighted_induction, bem_solve,
+    blade_loads, blade_loads_selected, uniform_quasi_steady_induction,
 };
 pub use error::Error;
 pub use polar::{Coefficients, Interpolation, Polar, ViternaParams, blend, viterna_extend};

@@ -713,3 +713,61 @@ fn nm80_built_in_rotor_is_near_the_estimated_schedule() {
         s.thrust / 1e3
     );
 }
+
+/// `blade_loads_selected` with one selected section gives, bit for bit, the
+/// loads, totals and that section's quasi-steady induction of `blade_loads`,
+/// and NaN induction elsewhere (so a stale value cannot be used unnoticed).
+#[test]
+fn selected_section_induction_leaves_the_loads_unchanged_bit_for_bit() {
+    use rotorsid_aero::{SectionInduction, blade_loads_selected};
+    let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
+    let n = model.n_sections();
+    let op = OperatingPoint::axial(9.0, 1.1, 2f64.to_radians());
+    let mut input = BladeInput::new(&model, 0.7);
+    for i in 0..n {
+        input.torsion[i] = 0.01 * (i as f64).sin();
+        input.velocity[i] = [0.0, 0.3 * (i as f64 * 0.7).cos(), -0.5 + 0.1 * i as f64];
+    }
+    let a_prime: Vec<f64> = (0..n).map(|i| 0.002 * i as f64).collect();
+    let params = LoadParams {
+        tip_loss: true,
+        hub_loss: true,
+        frame: LoadFrame::Blade,
+    };
+    let mut all = Data::new(&model);
+    let t_all = blade_loads(
+        &model,
+        &mut all,
+        &op,
+        &input,
+        AxialInduction::Uniform(0.28),
+        &a_prime,
+        &params,
+    );
+    let k = n / 2;
+    let mut one = Data::new(&model);
+    let t_one = blade_loads_selected(
+        &model,
+        &mut one,
+        &op,
+        &input,
+        AxialInduction::Uniform(0.28),
+        &a_prime,
+        &params,
+        SectionInduction::Only(k),
+    );
+    assert_eq!(t_all, t_one);
+    for i in 0..n {
+        let (a, o) = (&all.sections[i], &one.sections[i]);
+        assert_eq!(
+            (a.force, a.moment, a.alpha, a.cl),
+            (o.force, o.moment, o.alpha, o.cl)
+        );
+        if i == k {
+            assert_eq!(a, o);
+        } else {
+            assert!(o.a_qs.is_nan() && o.a_prime_qs.is_nan() && o.loss_factor.is_nan());
+            assert!(a.a_qs.is_finite() && a.a_prime_qs.is_finite());
+        }
+    }
+}

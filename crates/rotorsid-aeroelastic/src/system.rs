@@ -24,7 +24,7 @@
 use nalgebra::Vector3;
 use rotorsid_aero::{
     AxialInduction, BladeInput, BladeTotals, LoadFrame as AeroFrame, LoadParams,
-    Model as AeroModel, OperatingPoint,
+    Model as AeroModel, OperatingPoint, SectionInduction,
     dynamic_inflow::{self, DynamicInflowModel, InflowLayout},
 };
 use rotorsid_integrate::System;
@@ -326,6 +326,10 @@ pub struct AeroelasticSystem<'m> {
     pub(crate) a_prime: Vec<f64>,
     a_qs: Vec<f64>,
     qs: [Vec<f64>; 4],
+    /// Sections whose quasi-steady induction the loads compute: all with
+    /// annular induction, else only the one nearest 75 % R (the recorded
+    /// a′ channel); [`AeroelasticSystem::static_residual`] asks for all.
+    section_induction: SectionInduction,
     /// Totals of the last evaluation (one blade).
     pub totals: BladeTotals,
 }
@@ -346,6 +350,10 @@ impl<'m> AeroelasticSystem<'m> {
             a_prime: a_prime.to_vec(),
             a_qs: vec![0.0; ne],
             qs: [vec![0.0; ne], vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]],
+            section_induction: match model.coupling.induction {
+                Induction::Annular => SectionInduction::All,
+                Induction::Uniform => SectionInduction::Only(model.section_near(0.75)),
+            },
             totals: BladeTotals {
                 thrust: 0.0,
                 torque: 0.0,
@@ -430,7 +438,7 @@ impl<'m> AeroelasticSystem<'m> {
             hub_loss: m.coupling.hub_loss,
             frame: AeroFrame::Blade,
         };
-        let totals = rotorsid_aero::blade_loads(
+        let totals = rotorsid_aero::blade_loads_selected(
             &m.aero,
             &mut self.aero,
             &m.op,
@@ -438,6 +446,7 @@ impl<'m> AeroelasticSystem<'m> {
             ind,
             &self.a_prime,
             &params,
+            self.section_induction,
         );
         match m.coupling.induction {
             Induction::Uniform => self.a_qs[0] = totals.a_qs_uniform,
@@ -543,7 +552,10 @@ impl<'m> AeroelasticSystem<'m> {
         let n = m.n_dof();
         qp[..n].copy_from_slice(q);
         qp[n..].iter_mut().for_each(|v| *v = 0.0);
+        // every section's a′_qs is wanted here
+        let selection = std::mem::replace(&mut self.section_induction, SectionInduction::All);
         self.structure_rates(0.0, qp, Source::Fixed, dqp);
+        self.section_induction = selection;
         update_mass_matrix(&m.structure, &mut self.mb);
         let mm = self.mb.mass_matrix();
         for (i, f) in force.iter_mut().enumerate() {
