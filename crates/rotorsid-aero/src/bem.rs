@@ -902,7 +902,7 @@ pub fn blade_loads_selected(
         // |U| by a plain square root (speeds far from overflow), sin φ = U_n/|U|.
         let w = (u_n * u_n + u_t * u_t).sqrt();
         let (phi, sin_phi) = if w > 0.0 {
-            (u_n.atan2(u_t), u_n / w)
+            (crate::polar::fast_atan2(u_n, u_t), u_n / w)
         } else {
             (0.0, 0.0)
         };

@@ -410,6 +410,75 @@ fn from_degree_columns(
     Polar::new(source_name, alpha, cl, cd, cm)
 }
 
+/// `atan2(y, x)` [rad] in [−π, π], within two ulp of `f64::atan2` (tested):
+/// the quadrant from the signs, then `atan(|y/x|)` by fdlibm's reduction to
+/// |t| < 7/16 around atan(1/2), atan(1), atan(3/2) and π/2 (tabulated in
+/// high and low parts) and its 11-term odd polynomial. About a third of the
+/// cost of the library call; the inflow angle φ of every section in every
+/// derivative is one. Zeros, infinities and NaN go to `f64::atan2`.
+#[inline]
+pub fn fast_atan2(y: f64, x: f64) -> f64 {
+    if !(x.is_finite() && y.is_finite()) || x == 0.0 || y == 0.0 {
+        return y.atan2(x);
+    }
+    let z = atan_non_negative((y / x).abs());
+    let z = if x > 0.0 { z } else { PI - z };
+    if y < 0.0 { -z } else { z }
+}
+
+/// `atan(x)` for finite x ≥ 0 (fdlibm `s_atan.c`).
+#[inline]
+fn atan_non_negative(x: f64) -> f64 {
+    const ATAN_HI: [f64; 4] = [
+        4.636_476_090_008_060_935_15e-1,
+        7.853_981_633_974_482_789_99e-1,
+        9.827_937_232_473_290_540_82e-1,
+        1.570_796_326_794_896_558_00e0,
+    ];
+    const ATAN_LO: [f64; 4] = [
+        2.269_877_745_296_168_709_24e-17,
+        3.061_616_997_868_383_017_93e-17,
+        1.390_331_103_123_099_845_16e-17,
+        6.123_233_995_736_766_035_87e-17,
+    ];
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    if x >= 7.378_697_629_483_820_6e19 {
+        // 2^66: atan(x) = π/2 to double precision
+        return ATAN_HI[3] + ATAN_LO[3];
+    }
+    let (id, t) = if x < 0.4375 {
+        (None, x)
+    } else if x < 0.6875 {
+        (Some(0), (2.0 * x - 1.0) / (2.0 + x))
+    } else if x < 1.1875 {
+        (Some(1), (x - 1.0) / (x + 1.0))
+    } else if x < 2.4375 {
+        (Some(2), (x - 1.5) / (1.0 + 1.5 * x))
+    } else {
+        (Some(3), -1.0 / x)
+    };
+    let z = t * t;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    match id {
+        None => t - t * (s1 + s2),
+        Some(k) => ATAN_HI[k] - ((t * (s1 + s2) - ATAN_LO[k]) - t),
+    }
+}
+
 /// Wrap an angle to [−π, π) [rad].
 pub fn wrap_angle(x: f64) -> f64 {
     if (-PI..PI).contains(&x) {

@@ -393,3 +393,59 @@ fn hinted_polar_evaluation_equals_eval_bit_for_bit() {
         }
     }
 }
+
+/// `fast_atan2` against the library `atan2`: within 2 ulp of the result in
+/// every quadrant, over ratios from 1e-12 to 1e12 and magnitudes from 1e-6
+/// to 1e6 (the polynomial's stated accuracy is below one ulp; the quotient
+/// y/x and π − z add at most one more), and exactly the library on the axes.
+#[test]
+fn fast_atan2_is_within_two_ulp_of_the_library() {
+    use rotorsid_aero::polar::fast_atan2;
+    let mut state: u64 = 12345;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst_ulps: f64 = 0.0;
+    for k in 0..400_000 {
+        let (y, x) = if k < 200_000 {
+            let mag = 10f64.powf(12.0 * (uniform() - 0.5));
+            let ratio = 10f64.powf(24.0 * (uniform() - 0.5));
+            let sy = if uniform() < 0.5 { -1.0 } else { 1.0 };
+            let sx = if uniform() < 0.5 { -1.0 } else { 1.0 };
+            (sy * mag * ratio.sqrt(), sx * mag / ratio.sqrt())
+        } else {
+            // inflow-like: U_n in (−20, 80) m/s, U_t in (−5, 90) m/s
+            (100.0 * uniform() - 20.0, 95.0 * uniform() - 5.0)
+        };
+        let want = y.atan2(x);
+        let got = fast_atan2(y, x);
+        let ulp = f64::EPSILON * want.abs().max(f64::MIN_POSITIVE);
+        let ulps = (got - want).abs() / ulp;
+        worst_ulps = worst_ulps.max(ulps);
+        assert!(
+            ulps <= 2.0,
+            "atan2({y:e}, {x:e}): {got:e} vs {want:e} ({ulps} ulp)"
+        );
+    }
+    for (y, x) in [
+        (0.0, 1.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (1.0, 0.0),
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (f64::INFINITY, 1.0),
+        (1.0, f64::NEG_INFINITY),
+    ] {
+        assert_eq!(
+            fast_atan2(y, x).to_bits(),
+            y.atan2(x).to_bits(),
+            "({y}, {x})"
+        );
+    }
+    assert!(fast_atan2(f64::NAN, 1.0).is_nan());
+    eprintln!("fast_atan2: worst {worst_ulps} ulp");
+}

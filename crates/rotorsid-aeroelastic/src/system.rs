@@ -406,7 +406,7 @@ impl<'m> AeroelasticSystem<'m> {
                             // the body's −y axis (chord line towards the
                             // leading edge) in hub components
                             let e: Vector3<f64> = -(hub_t * self.mb.body_rotation(b).column(1));
-                            let theta = (-e.dot(&zb)).atan2(e.dot(&yb));
+                            let theta = rotorsid_aero::polar::fast_atan2(-e.dot(&zb), e.dot(&yb));
                             let mut tor = theta - m.op.pitch;
                             if tor > std::f64::consts::PI {
                                 tor -= 2.0 * std::f64::consts::PI;

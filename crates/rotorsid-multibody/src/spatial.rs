@@ -217,13 +217,17 @@ impl ArticulatedInertia {
             m2 * f2,
         ];
         let c = [g0 * f0, g0 * f1, g0 * f2, g1 * f1, g1 * f2, g2 * f2];
-        for k in 0..6 {
-            self.a[k] += o.a[k] - a[k];
-            self.c[k] += o.c[k] - c[k];
-        }
-        for k in 0..9 {
-            self.b[k] += o.b[k] - b[k];
-        }
+        add_diff(&mut self.a, &o.a, &a);
+        add_diff(&mut self.b, &o.b, &b);
+        add_diff(&mut self.c, &o.c, &c);
+    }
+}
+
+/// `x += y − z` entry by entry (fixed length: unrolled by the compiler).
+#[inline(always)]
+fn add_diff<const N: usize>(x: &mut [f64; N], y: &[f64; N], z: &[f64; N]) {
+    for ((x, y), z) in x.iter_mut().zip(y).zip(z) {
+        *x += y - z;
     }
 }
 
