@@ -32,7 +32,7 @@ use rotorsid_multibody::superelement::{
     BeamLayout, BeamStation, SectionPoint, SuperelementParams, superelement_beam,
 };
 use rotorsid_multibody::{
-    Data, Hub, LoadFrame, Model, add_point_load, kinematics_second_order, second_order_rates,
+    Data, Hub, Model, add_body_load, kinematics_second_order, second_order_rates,
     update_mass_matrix,
 };
 
@@ -330,6 +330,8 @@ pub struct AeroelasticSystem<'m> {
     /// annular induction, else only the one nearest 75 % R (the recorded
     /// a′ channel); [`AeroelasticSystem::static_residual`] asks for all.
     section_induction: SectionInduction,
+    /// The blade frame B in inertial components at the last evaluation.
+    axes_inertial: [Vector3<f64>; 3],
     /// Totals of the last evaluation (one blade).
     pub totals: BladeTotals,
 }
@@ -354,6 +356,7 @@ impl<'m> AeroelasticSystem<'m> {
                 Induction::Annular => SectionInduction::All,
                 Induction::Uniform => SectionInduction::Only(model.section_near(0.75)),
             },
+            axes_inertial: model.frame,
             totals: BladeTotals {
                 thrust: 0.0,
                 torque: 0.0,
@@ -389,24 +392,30 @@ impl<'m> AeroelasticSystem<'m> {
         let m = self.model;
         let [xb, yb, zb] = m.frame;
         self.input.azimuth = m.structure.hub().azimuth0 + m.op.rotor_speed * t;
-        let hub_t = self.mb.hub_rotation().transpose();
+        // The blade frame B in inertial components (the hub frame turns):
+        // components along B are then dot products with inertial vectors.
+        let h = *self.mb.hub_rotation();
+        let (xi, yi, zi) = (h * xb, h * yb, h * zb);
+        self.axes_inertial = [xi, yi, zi];
+        let w0 = self.mb.hub_angular_velocity();
         // Sections on the same body share its torsion: computed once per body.
         let mut last: Option<(usize, f64)> = None;
         for i in 0..m.section_points.len() {
             let k = m.section_points[i];
-            let pos = self.mb.point_position_hub(k);
-            self.input.radius[i] = pos.dot(&xb);
+            let pos = *self.mb.point_position(k);
+            self.input.radius[i] = pos.dot(&xi);
             match m.section_bodies[i] {
                 Some(b) => {
-                    let v = self.mb.point_relative_velocity_hub(k);
-                    self.input.velocity[i] = [v.dot(&xb), v.dot(&yb), v.dot(&zb)];
+                    // velocity relative to the rotating hub frame (hub centre fixed)
+                    let v = self.mb.point_velocity(k) - w0.cross(&pos);
+                    self.input.velocity[i] = [v.dot(&xi), v.dot(&yi), v.dot(&zi)];
                     let tor = match last {
                         Some((lb, tor)) if lb == b => tor,
                         _ => {
                             // the body's −y axis (chord line towards the
-                            // leading edge) in hub components
-                            let e: Vector3<f64> = -(hub_t * self.mb.body_rotation(b).column(1));
-                            let theta = rotorsid_aero::polar::fast_atan2(-e.dot(&zb), e.dot(&yb));
+                            // leading edge): θ = atan2(−e·z_B, e·y_B)
+                            let c1 = self.mb.body_rotation(b).column(1);
+                            let theta = rotorsid_aero::polar::fast_atan2(c1.dot(&zi), -c1.dot(&yi));
                             let mut tor = theta - m.op.pitch;
                             if tor > std::f64::consts::PI {
                                 tor -= 2.0 * std::f64::consts::PI;
@@ -516,20 +525,19 @@ impl<'m> AeroelasticSystem<'m> {
                 Source::QuasiSteady => self.solve_quasi_steady(),
             };
             self.totals = totals;
-            let [xb, yb, zb] = m.frame;
+            // section loads in inertial components, on the carrying bodies
+            // (sections on the clamped root piece do no work)
+            let [xi, yi, zi] = self.axes_inertial;
             for (i, sec) in m.aero.sections().iter().enumerate() {
+                let Some(b) = m.section_bodies[i] else {
+                    continue;
+                };
                 let s = &self.aero.sections[i];
                 let w = sec.span_weight;
-                let f = (yb * s.force[1] + zb * s.force[2]) * w;
-                let mo = xb * (s.moment[0] * w);
-                add_point_load(
-                    &m.structure,
-                    &mut self.mb,
-                    m.section_points[i],
-                    &f,
-                    &mo,
-                    LoadFrame::Hub,
-                );
+                let f = (yi * s.force[1] + zi * s.force[2]) * w;
+                let mo = xi * (s.moment[0] * w);
+                let x = *self.mb.point_position(m.section_points[i]);
+                add_body_load(&mut self.mb, b, &x, &f, &mo);
             }
         }
         second_order_rates(&m.structure, &mut self.mb, dqp);
