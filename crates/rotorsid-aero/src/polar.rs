@@ -44,6 +44,9 @@ pub struct Polar {
     dcl: Vec<f64>,
     dcd: Vec<f64>,
     dcm: Vec<f64>,
+    // Per table row [α, cl, cd, cm, dcl, dcd, dcm]: what one interval's
+    // interpolation reads, side by side (the same numbers as the columns).
+    rows: Vec<[f64; 7]>,
 }
 
 impl Polar {
@@ -99,6 +102,9 @@ impl Polar {
         let dcl = pchip_slopes(&alpha, &cl);
         let dcd = pchip_slopes(&alpha, &cd);
         let dcm = pchip_slopes(&alpha, &cm);
+        let rows = (0..n)
+            .map(|i| [alpha[i], cl[i], cd[i], cm[i], dcl[i], dcd[i], dcm[i]])
+            .collect();
         Ok(Self {
             name: name.to_string(),
             thickness: None,
@@ -109,6 +115,7 @@ impl Polar {
             dcl,
             dcd,
             dcm,
+            rows,
         })
     }
 
@@ -216,15 +223,16 @@ impl Polar {
     /// Interpolation in table interval `k` at the wrapped angle `x`.
     #[inline]
     fn eval_in(&self, k: usize, x: f64, interpolation: Interpolation) -> Coefficients {
-        let h = self.alpha[k + 1] - self.alpha[k];
-        let t = (x - self.alpha[k]) / h;
+        let (r0, r1) = (&self.rows[k], &self.rows[k + 1]);
+        let h = r1[0] - r0[0];
+        let t = (x - r0[0]) / h;
         match interpolation {
             Interpolation::Linear => {
-                let lerp = |v: &[f64]| v[k] + t * (v[k + 1] - v[k]);
+                let lerp = |j: usize| r0[j] + t * (r1[j] - r0[j]);
                 Coefficients {
-                    cl: lerp(&self.cl),
-                    cd: lerp(&self.cd),
-                    cm: lerp(&self.cm),
+                    cl: lerp(1),
+                    cd: lerp(2),
+                    cm: lerp(3),
                 }
             }
             Interpolation::Smooth => {
@@ -234,13 +242,13 @@ impl Polar {
                 let h10 = t3 - 2.0 * t2 + t;
                 let h01 = -2.0 * t3 + 3.0 * t2;
                 let h11 = t3 - t2;
-                let herm = |v: &[f64], d: &[f64]| {
-                    h00 * v[k] + h10 * h * d[k] + h01 * v[k + 1] + h11 * h * d[k + 1]
+                let herm = |j: usize| {
+                    h00 * r0[j] + h10 * h * r0[j + 3] + h01 * r1[j] + h11 * h * r1[j + 3]
                 };
                 Coefficients {
-                    cl: herm(&self.cl, &self.dcl),
-                    cd: herm(&self.cd, &self.dcd),
-                    cm: herm(&self.cm, &self.dcm),
+                    cl: herm(1),
+                    cd: herm(2),
+                    cm: herm(3),
                 }
             }
         }
