@@ -209,7 +209,7 @@ impl Polar {
         let k0 = (*hint).min(n - 2);
         let k = if fits(k0) {
             k0
-        } else if k0 + 1 <= n - 2 && fits(k0 + 1) {
+        } else if k0 < n - 2 && fits(k0 + 1) {
             k0 + 1
         } else if k0 >= 1 && fits(k0 - 1) {
             k0 - 1
@@ -434,8 +434,10 @@ pub fn fast_atan2(y: f64, x: f64) -> f64 {
     if y < 0.0 { -z } else { z }
 }
 
-/// `atan(x)` for finite x ≥ 0 (fdlibm `s_atan.c`).
+/// `atan(x)` for finite x ≥ 0 (fdlibm `s_atan.c`; its decimal constants,
+/// which round to the tabulated doubles: hence the allowed lints).
 #[inline]
+#[allow(clippy::excessive_precision, clippy::approx_constant)]
 fn atan_non_negative(x: f64) -> f64 {
     const ATAN_HI: [f64; 4] = [
         4.636_476_090_008_060_935_15e-1,

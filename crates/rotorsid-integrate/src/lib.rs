@@ -315,7 +315,7 @@ where
     for step in 1..=params.n_steps {
         let t = t0 + (step - 1) as f64 * params.dt;
         system.derivative(t, x, &mut work.k1);
-        if (step - 1) % params.observe_every == 0 {
+        if (step - 1).is_multiple_of(params.observe_every) {
             observer(system, n_observed, t, x, &work.k1);
             n_observed += 1;
         }
@@ -323,7 +323,7 @@ where
         check_state(x, params.bound, t0 + step as f64 * params.dt, step)?;
     }
     let t_end = t0 + params.n_steps as f64 * params.dt;
-    if params.n_steps % params.observe_every == 0 {
+    if params.n_steps.is_multiple_of(params.observe_every) {
         system.derivative(t_end, x, &mut work.k1);
         observer(system, n_observed, t_end, x, &work.k1);
         n_observed += 1;
