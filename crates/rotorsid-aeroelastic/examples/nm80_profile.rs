@@ -28,14 +28,33 @@ fn main() {
     let s = steady_state(&m, &SteadyParams::TIGHT).expect("steady");
     let mut p = DecayParams::reference(1.0);
     p.duration = seconds;
-    let t0 = std::time::Instant::now();
+    let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
     let run = free_decay(&m, &s, &p).expect("decay");
+    let cpu = cpu_seconds() - c0;
     let last = &run.values[run.values.len() - run.channels.len()..];
     println!(
-        "{} samples in {:?}; last q1 {:e}, thrust {:e}",
+        "{} samples in {:?} (cpu {cpu:.2} s); last q1 {:e}, thrust {:e}",
         run.n_samples,
         t0.elapsed(),
         last[0],
         last[2 * m.n_dof() + 2]
     );
+}
+
+/// User + system CPU time of this process [s] from /proc/self/stat (Linux).
+fn cpu_seconds() -> f64 {
+    let s = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = s
+        .rsplit(')')
+        .next()
+        .unwrap_or("")
+        .split_whitespace()
+        .collect();
+    let ticks = |k: usize| {
+        fields
+            .get(k)
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    (ticks(11) + ticks(12)) / 100.0
 }
