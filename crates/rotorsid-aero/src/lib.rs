@@ -30,7 +30,11 @@
 //!   never a fixed point) or [`InductionModel::Frozen`]; returns a [`RotorSummary`].
 //! - [`blade_loads`]: allocation-free loads of one blade for a given induction,
 //!   geometry (radius, elastic torsion) and structural velocity, with each
-//!   section's quasi-steady induction a_qs — the call a coupled RK4 derivative makes.
+//!   section's quasi-steady induction a_qs — the call a coupled RK4 derivative makes;
+//!   [`blade_loads_selected`] computes that induction for the sections a caller
+//!   needs only (the Prandtl factors are most of a section's cost), the polar
+//!   look-up is hinted ([`Polar::eval_hinted`], bit for bit [`Polar::eval`]) and
+//!   the inflow angle uses [`polar::fast_atan2`] (within 2 ulp of `atan2`).
 //! - [`dynamic_inflow`]: the induction as a continuous state, τ da/dt = a_qs − a
 //!   (Pitt–Peters/Johnson, Øye, Øye's two-time-constant filter), with
 //!   [`dynamic_inflow::derivative`] for the same RK4 as the structure.
