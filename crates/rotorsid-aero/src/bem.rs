@@ -101,7 +101,8 @@ pub struct SectionState {
     pub moment: [f64; 3],
     /// Quasi-steady axial induction implied by this section's current thrust,
     /// taken as the thrust of B blades like this one (annulus momentum with
-    /// Buhl and the loss factor) [-].
+    /// Buhl and the loss factor) [-]. NaN for sections that
+    /// [`blade_loads_selected`] skipped (also `a_prime_qs`, `loss_factor`).
     pub a_qs: f64,
     /// Quasi-steady tangential induction implied by this section's current
     /// torque [-].
@@ -113,6 +114,9 @@ pub struct SectionState {
 pub struct Data {
     /// Per-section results, root to tip.
     pub sections: Vec<SectionState>,
+    /// Per section, the polar table interval of the last [`blade_loads`]
+    /// (the bracket hint of [`crate::Polar::eval_hinted`]).
+    polar_hints: Vec<usize>,
 }
 
 impl Data {
@@ -120,6 +124,7 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         Self {
             sections: vec![SectionState::default(); model.n_sections()],
+            polar_hints: vec![0; model.n_sections()],
         }
     }
 }
@@ -361,9 +366,13 @@ fn section_forces(
     };
     // aerodynamic centre relative to the load point: d·e_TE, e_TE = (−cos θ, sin θ) in (y_B, z_B)
     let d = ac_minus_lp * chord;
-    let (st, ct) = theta.sin_cos();
-    let (ry, rz) = (-d * ct, d * st);
-    let mx = q * chord * chord * coef.cm + ry * fz - rz * fy;
+    let mut mx = q * chord * chord * coef.cm;
+    if d != 0.0 {
+        // (no lever arm, no transfer moment: sin θ, cos θ not needed)
+        let (st, ct) = theta.sin_cos();
+        let (ry, rz) = (-d * ct, d * st);
+        mx = mx + ry * fz - rz * fy;
+    }
     (fy, fz, mx)
 }
 
@@ -813,6 +822,46 @@ pub fn blade_loads(
     a_prime: &[f64],
     params: &LoadParams,
 ) -> BladeTotals {
+    blade_loads_selected(
+        model,
+        data,
+        op,
+        input,
+        a,
+        a_prime,
+        params,
+        SectionInduction::All,
+    )
+}
+
+/// Which sections of [`blade_loads_selected`] get their quasi-steady
+/// induction (`a_qs`, `a_prime_qs`, `loss_factor` of [`SectionState`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SectionInduction {
+    /// Every section (what [`blade_loads`] does).
+    All,
+    /// Only this section; the others get NaN in those three fields. The
+    /// loads, the totals and `a_qs_uniform` do not depend on the choice
+    /// (the Prandtl factors, two `exp` and two `acos` per section, are most
+    /// of the cost of a section).
+    Only(usize),
+}
+
+/// [`blade_loads`] computing the quasi-steady induction of the sections
+/// `which` only (bit for bit the same values there, and the same loads and
+/// totals): for a coupled derivative that needs the section induction of
+/// none or one section (uniform induction), e.g. in a time-stepping loop.
+#[allow(clippy::too_many_arguments)]
+pub fn blade_loads_selected(
+    model: &Model,
+    data: &mut Data,
+    op: &OperatingPoint,
+    input: &BladeInput,
+    a: AxialInduction<'_>,
+    a_prime: &[f64],
+    params: &LoadParams,
+    which: SectionInduction,
+) -> BladeTotals {
     let n = model.n_sections();
     assert!(
         data.sections.len() == n
@@ -832,10 +881,16 @@ pub fn blade_loads(
     let (sb, cb) = spec.cone.sin_cos();
     let mut thrust = 0.0;
     let mut torque = 0.0;
+    // Without shear the free stream is the same at every radius.
+    let uniform_stream =
+        (op.shear_exponent == 0.0).then(|| free_stream_in_blade_frame(model, op, &frame, 0.0));
     for (i, sec) in model.sections().iter().enumerate() {
         let r = input.radius[i];
         let vel = input.velocity[i];
-        let v = free_stream_in_blade_frame(model, op, &frame, r);
+        let v = match uniform_stream {
+            Some(v) => v,
+            None => free_stream_in_blade_frame(model, op, &frame, r),
+        };
         let ai = match a {
             AxialInduction::Uniform(x) => x,
             AxialInduction::PerSection(s) => s[i],
@@ -844,12 +899,19 @@ pub fn blade_loads(
         let omega_r = op.rotor_speed * r * cb;
         let u_n = v[2] * (1.0 - ai) - vel[2];
         let u_t = (omega_r - v[1]) * (1.0 + api) + vel[1];
-        let w = u_n.hypot(u_t);
-        let phi = if w > 0.0 { u_n.atan2(u_t) } else { 0.0 };
+        // |U| by a plain square root (speeds far from overflow), sin φ = U_n/|U|.
+        let w = (u_n * u_n + u_t * u_t).sqrt();
+        let (phi, sin_phi) = if w > 0.0 {
+            (crate::polar::fast_atan2(u_n, u_t), u_n / w)
+        } else {
+            (0.0, 0.0)
+        };
         let theta = sec.twist + op.pitch + input.torsion[i];
-        let coef = model
-            .section_polar(i)
-            .eval(phi - theta, model.interpolation());
+        let coef = model.section_polar(i).eval_hinted(
+            phi - theta,
+            model.interpolation(),
+            &mut data.polar_hints[i],
+        );
         let (fy, fz, mx) = section_forces(
             rho,
             sec.chord,
@@ -863,27 +925,36 @@ pub fn blade_loads(
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
         torque += ws * (r * cb * fy + mx * sb);
-        // quasi-steady induction of the annulus from its current loads
-        let f = prandtl_loss(
-            b,
-            r,
-            spec.tip_radius,
-            spec.hub_radius,
-            phi.sin(),
-            params.tip_loss,
-            params.hub_loss,
-        )
-        .max(1e-6);
         let vn = v[2];
         let vt = omega_r - v[1];
-        let (a_qs, ap_qs) = if vn.abs() < SMALL_SPEED || r <= 0.0 {
-            (0.0, 0.0)
+        // quasi-steady induction of the annulus from its current loads
+        let wanted = match which {
+            SectionInduction::All => true,
+            SectionInduction::Only(k) => k == i,
+        };
+        let (f, a_qs, ap_qs) = if !wanted {
+            (f64::NAN, f64::NAN, f64::NAN)
         } else {
-            let ct_loc = b * fz / (rho * PI * r * vn * vn);
-            let a_qs = induction_from_thrust_coefficient(ct_loc, f);
-            let den = 4.0 * PI * rho * r * f * vn * (1.0 - ai) * vt;
-            let ap_qs = if den.abs() > 1e-12 { b * fy / den } else { 0.0 };
-            (a_qs, ap_qs)
+            let f = prandtl_loss(
+                b,
+                r,
+                spec.tip_radius,
+                spec.hub_radius,
+                sin_phi,
+                params.tip_loss,
+                params.hub_loss,
+            )
+            .max(1e-6);
+            let (a_qs, ap_qs) = if vn.abs() < SMALL_SPEED || r <= 0.0 {
+                (0.0, 0.0)
+            } else {
+                let ct_loc = b * fz / (rho * PI * r * vn * vn);
+                let a_qs = induction_from_thrust_coefficient(ct_loc, f);
+                let den = 4.0 * PI * rho * r * f * vn * (1.0 - ai) * vt;
+                let ap_qs = if den.abs() > 1e-12 { b * fy / den } else { 0.0 };
+                (a_qs, ap_qs)
+            };
+            (f, a_qs, ap_qs)
         };
         let (force, moment) = match params.frame {
             LoadFrame::Blade => ([0.0, fy, fz], [mx, 0.0, 0.0]),

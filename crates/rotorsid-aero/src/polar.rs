@@ -44,6 +44,9 @@ pub struct Polar {
     dcl: Vec<f64>,
     dcd: Vec<f64>,
     dcm: Vec<f64>,
+    // Per table row [α, cl, cd, cm, dcl, dcd, dcm]: what one interval's
+    // interpolation reads, side by side (the same numbers as the columns).
+    rows: Vec<[f64; 7]>,
 }
 
 impl Polar {
@@ -99,6 +102,9 @@ impl Polar {
         let dcl = pchip_slopes(&alpha, &cl);
         let dcd = pchip_slopes(&alpha, &cd);
         let dcm = pchip_slopes(&alpha, &cm);
+        let rows = (0..n)
+            .map(|i| [alpha[i], cl[i], cd[i], cm[i], dcl[i], dcd[i], dcm[i]])
+            .collect();
         Ok(Self {
             name: name.to_string(),
             thickness: None,
@@ -109,6 +115,7 @@ impl Polar {
             dcl,
             dcd,
             dcm,
+            rows,
         })
     }
 
@@ -176,15 +183,56 @@ impl Polar {
         }
         // interval k with alpha[k] <= x <= alpha[k+1]
         let k = (self.alpha.partition_point(|&a| a <= x).max(1) - 1).min(n - 2);
-        let h = self.alpha[k + 1] - self.alpha[k];
-        let t = (x - self.alpha[k]) / h;
+        self.eval_in(k, x, interpolation)
+    }
+
+    /// [`Polar::eval`] with a bracket hint: `hint` is the table interval of
+    /// the previous call (any value is accepted) and is updated. The interval
+    /// is taken from the hint when it brackets α, else from its neighbours,
+    /// else by bisection, so the result is bit for bit that of `eval` (the
+    /// same interval, the same arithmetic) at a fraction of the search cost
+    /// when α moves little between calls (a time-stepping loop).
+    pub fn eval_hinted(
+        &self,
+        alpha: f64,
+        interpolation: Interpolation,
+        hint: &mut usize,
+    ) -> Coefficients {
+        let x = wrap_angle(alpha);
+        let a = &self.alpha;
+        let n = a.len();
+        if !(x >= a[0] && x <= a[n - 1]) {
+            return self.eval(x, interpolation);
+        }
+        // k brackets x exactly as in `eval`: a[k] <= x and (x < a[k+1] or k = n − 2).
+        let fits = |k: usize| a[k] <= x && (x < a[k + 1] || k == n - 2);
+        let k0 = (*hint).min(n - 2);
+        let k = if fits(k0) {
+            k0
+        } else if k0 < n - 2 && fits(k0 + 1) {
+            k0 + 1
+        } else if k0 >= 1 && fits(k0 - 1) {
+            k0 - 1
+        } else {
+            (a.partition_point(|&v| v <= x).max(1) - 1).min(n - 2)
+        };
+        *hint = k;
+        self.eval_in(k, x, interpolation)
+    }
+
+    /// Interpolation in table interval `k` at the wrapped angle `x`.
+    #[inline]
+    fn eval_in(&self, k: usize, x: f64, interpolation: Interpolation) -> Coefficients {
+        let (r0, r1) = (&self.rows[k], &self.rows[k + 1]);
+        let h = r1[0] - r0[0];
+        let t = (x - r0[0]) / h;
         match interpolation {
             Interpolation::Linear => {
-                let lerp = |v: &[f64]| v[k] + t * (v[k + 1] - v[k]);
+                let lerp = |j: usize| r0[j] + t * (r1[j] - r0[j]);
                 Coefficients {
-                    cl: lerp(&self.cl),
-                    cd: lerp(&self.cd),
-                    cm: lerp(&self.cm),
+                    cl: lerp(1),
+                    cd: lerp(2),
+                    cm: lerp(3),
                 }
             }
             Interpolation::Smooth => {
@@ -194,13 +242,13 @@ impl Polar {
                 let h10 = t3 - 2.0 * t2 + t;
                 let h01 = -2.0 * t3 + 3.0 * t2;
                 let h11 = t3 - t2;
-                let herm = |v: &[f64], d: &[f64]| {
-                    h00 * v[k] + h10 * h * d[k] + h01 * v[k + 1] + h11 * h * d[k + 1]
+                let herm = |j: usize| {
+                    h00 * r0[j] + h10 * h * r0[j + 3] + h01 * r1[j] + h11 * h * r1[j + 3]
                 };
                 Coefficients {
-                    cl: herm(&self.cl, &self.dcl),
-                    cd: herm(&self.cd, &self.dcd),
-                    cm: herm(&self.cm, &self.dcm),
+                    cl: herm(1),
+                    cd: herm(2),
+                    cm: herm(3),
                 }
             }
         }
@@ -368,6 +416,77 @@ fn from_degree_columns(
     }
     let alpha = alpha_deg.iter().map(|a| a.to_radians()).collect();
     Polar::new(source_name, alpha, cl, cd, cm)
+}
+
+/// `atan2(y, x)` [rad] in [−π, π], within two ulp of `f64::atan2` (tested):
+/// the quadrant from the signs, then `atan(|y/x|)` by fdlibm's reduction to
+/// |t| < 7/16 around atan(1/2), atan(1), atan(3/2) and π/2 (tabulated in
+/// high and low parts) and its 11-term odd polynomial. About a third of the
+/// cost of the library call; the inflow angle φ of every section in every
+/// derivative is one. Zeros, infinities and NaN go to `f64::atan2`.
+#[inline]
+pub fn fast_atan2(y: f64, x: f64) -> f64 {
+    if !(x.is_finite() && y.is_finite()) || x == 0.0 || y == 0.0 {
+        return y.atan2(x);
+    }
+    let z = atan_non_negative((y / x).abs());
+    let z = if x > 0.0 { z } else { PI - z };
+    if y < 0.0 { -z } else { z }
+}
+
+/// `atan(x)` for finite x ≥ 0 (fdlibm `s_atan.c`; its decimal constants,
+/// which round to the tabulated doubles: hence the allowed lints).
+#[inline]
+#[allow(clippy::excessive_precision, clippy::approx_constant)]
+fn atan_non_negative(x: f64) -> f64 {
+    const ATAN_HI: [f64; 4] = [
+        4.636_476_090_008_060_935_15e-1,
+        7.853_981_633_974_482_789_99e-1,
+        9.827_937_232_473_290_540_82e-1,
+        1.570_796_326_794_896_558_00e0,
+    ];
+    const ATAN_LO: [f64; 4] = [
+        2.269_877_745_296_168_709_24e-17,
+        3.061_616_997_868_383_017_93e-17,
+        1.390_331_103_123_099_845_16e-17,
+        6.123_233_995_736_766_035_87e-17,
+    ];
+    const AT: [f64; 11] = [
+        3.333_333_333_333_293_180_27e-1,
+        -1.999_999_999_987_648_324_76e-1,
+        1.428_571_427_250_346_637_11e-1,
+        -1.111_111_040_546_235_578_80e-1,
+        9.090_887_133_436_506_561_96e-2,
+        -7.691_876_205_044_829_994_95e-2,
+        6.661_073_137_387_531_206_69e-2,
+        -5.833_570_133_790_573_486_45e-2,
+        4.976_877_994_615_932_360_17e-2,
+        -3.653_157_274_421_691_552_70e-2,
+        1.628_582_011_536_578_236_23e-2,
+    ];
+    if x >= 7.378_697_629_483_820_6e19 {
+        // 2^66: atan(x) = π/2 to double precision
+        return ATAN_HI[3] + ATAN_LO[3];
+    }
+    let (id, t) = if x < 0.4375 {
+        (None, x)
+    } else if x < 0.6875 {
+        (Some(0), (2.0 * x - 1.0) / (2.0 + x))
+    } else if x < 1.1875 {
+        (Some(1), (x - 1.0) / (x + 1.0))
+    } else if x < 2.4375 {
+        (Some(2), (x - 1.5) / (1.0 + 1.5 * x))
+    } else {
+        (Some(3), -1.0 / x)
+    };
+    let z = t * t;
+    let w = z * z;
+    let s1 = z * (AT[0] + w * (AT[2] + w * (AT[4] + w * (AT[6] + w * (AT[8] + w * AT[10])))));
+    let s2 = w * (AT[1] + w * (AT[3] + w * (AT[5] + w * (AT[7] + w * AT[9]))));
+    match id {
+        None => t - t * (s1 + s2),
+        Some(k) => ATAN_HI[k] - ((t * (s1 + s2) - ATAN_LO[k]) - t),
+    }
 }
 
 /// Wrap an angle to [−π, π) [rad].

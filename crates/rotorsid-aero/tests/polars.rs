@@ -344,3 +344,108 @@ fn thickness_interpolation_blends_the_bracketing_airfoils() {
         a.eval(0.05, Interpolation::Linear)
     );
 }
+
+/// The hinted evaluation picks the same table interval as the bisection of
+/// `eval` whatever the hint (stale, neighbouring, out of range), so the
+/// coefficients are equal bit for bit: angles on and between table rows,
+/// at both ends, beyond the table (periodic gap) and wrapped.
+#[test]
+fn hinted_polar_evaluation_equals_eval_bit_for_bit() {
+    // A deterministic pseudo-random walk (a 64-bit LCG): no dependency needed.
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let n = 40;
+    let alpha: Vec<f64> = (0..n)
+        .map(|i| -2.5 + 5.0 * i as f64 / (n - 1) as f64)
+        .collect();
+    let cl: Vec<f64> = alpha.iter().map(|a| (2.0 * a).sin()).collect();
+    let cd: Vec<f64> = alpha.iter().map(|a| 0.01 + a * a).collect();
+    let cm: Vec<f64> = alpha.iter().map(|a| -0.1 * a.cos()).collect();
+    let polar = Polar::new("walk", alpha.clone(), cl, cd, cm).unwrap();
+    let mut probes: Vec<f64> = alpha.clone();
+    probes.extend([-PI, PI - 1e-15, 3.0, -3.0, 7.0, -9.5, 2.5, -2.5]);
+    let mut x = 0.0;
+    for _ in 0..4000 {
+        // small steps (the hint's use) and occasional jumps
+        x += if uniform() < 0.9 {
+            0.05 * (uniform() - 0.5)
+        } else {
+            6.0 * (uniform() - 0.5)
+        };
+        probes.push(x);
+    }
+    for interp in [Interpolation::Linear, Interpolation::Smooth] {
+        let mut hint = 0;
+        for (i, &a) in probes.iter().enumerate() {
+            if i % 97 == 0 {
+                hint = (uniform() * 100.0) as usize; // any hint, even out of range
+            }
+            let want = polar.eval(a, interp);
+            let got = polar.eval_hinted(a, interp, &mut hint);
+            for (g, w) in [(got.cl, want.cl), (got.cd, want.cd), (got.cm, want.cm)] {
+                assert_eq!(g.to_bits(), w.to_bits(), "alpha {a}, {interp:?}");
+            }
+        }
+    }
+}
+
+/// `fast_atan2` against the library `atan2`: within 2 ulp of the result in
+/// every quadrant, over ratios from 1e-12 to 1e12 and magnitudes from 1e-6
+/// to 1e6 (the polynomial's stated accuracy is below one ulp; the quotient
+/// y/x and π − z add at most one more), and exactly the library on the axes.
+#[test]
+fn fast_atan2_is_within_two_ulp_of_the_library() {
+    use rotorsid_aero::polar::fast_atan2;
+    let mut state: u64 = 12345;
+    let mut uniform = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut worst_ulps: f64 = 0.0;
+    for k in 0..400_000 {
+        let (y, x) = if k < 200_000 {
+            let mag = 10f64.powf(12.0 * (uniform() - 0.5));
+            let ratio = 10f64.powf(24.0 * (uniform() - 0.5));
+            let sy = if uniform() < 0.5 { -1.0 } else { 1.0 };
+            let sx = if uniform() < 0.5 { -1.0 } else { 1.0 };
+            (sy * mag * ratio.sqrt(), sx * mag / ratio.sqrt())
+        } else {
+            // inflow-like: U_n in (−20, 80) m/s, U_t in (−5, 90) m/s
+            (100.0 * uniform() - 20.0, 95.0 * uniform() - 5.0)
+        };
+        let want = y.atan2(x);
+        let got = fast_atan2(y, x);
+        let ulp = f64::EPSILON * want.abs().max(f64::MIN_POSITIVE);
+        let ulps = (got - want).abs() / ulp;
+        worst_ulps = worst_ulps.max(ulps);
+        assert!(
+            ulps <= 2.0,
+            "atan2({y:e}, {x:e}): {got:e} vs {want:e} ({ulps} ulp)"
+        );
+    }
+    for (y, x) in [
+        (0.0, 1.0),
+        (0.0, -1.0),
+        (-0.0, -1.0),
+        (1.0, 0.0),
+        (-1.0, 0.0),
+        (0.0, 0.0),
+        (f64::INFINITY, 1.0),
+        (1.0, f64::NEG_INFINITY),
+    ] {
+        assert_eq!(
+            fast_atan2(y, x).to_bits(),
+            y.atan2(x).to_bits(),
+            "({y}, {x})"
+        );
+    }
+    assert!(fast_atan2(f64::NAN, 1.0).is_nan());
+    eprintln!("fast_atan2: worst {worst_ulps} ulp");
+}
