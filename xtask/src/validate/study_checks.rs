@@ -271,9 +271,13 @@ fn trend_checks(s: &Study) -> Vec<Check> {
         )
         .or_differs(
             "our 1st lag damping stays positive (smallest at 19 m/s) although, as in the \
-             reference, there is no structural damping: the aerodynamic lag damping of our blade \
-             (stand-in polars, our schedule) remains positive. The reference's negative values \
-             are a small difference of opposite aerodynamic terms; we do not reproduce them.",
+             reference, there is no structural damping. The pure in-plane aerodynamic term of our \
+             cambered stand-in airfoils is negative up to rated (about −0.05, −0.09, −0.23 % in ζ \
+             at 7, 10, 13 m/s), but our lag mode carries 0.1–1.7 % flap and torsion energy (the \
+             steady flap deflection couples edgewise inertia into torsion) and the heavily damped \
+             flap content outweighs it; with torsion made rigid (GJ × 100) the lag damping \
+             halves and stays positive (docs/nm80-blade.md). The reference's sign is a small \
+             balance of such terms; we do not tune an input to reproduce it.",
         ),
     );
     out
@@ -812,10 +816,13 @@ fn annular_checks(setup: &Setup) -> Vec<Check> {
             all,
         )
         .or_differs(
-            "annular induction does not raise our 1st flap damping at every wind speed (ratios \
-             in the claim); the reference's explanation (larger outboard induction → smaller \
-             angle of attack → larger lift slope) needs the outboard sections near the end of \
-             the linear lift range, which our stand-in polars and schedule do not give.",
+            "annular induction raises our 1st flap damping by at most 1 % (ratios in the \
+             claim), not 40–70 %. As the reference says, annular a is larger outboard than the \
+             uniform a (13 m/s: 0.25–0.27 against 0.22), which lowers the outboard angle of attack \
+             by only 0.4–0.5°; with our stand-in polars that raises the local lift slope by about \
+             3 %. The reference's 40–70 % is a difference between whole tools (structure, polars, \
+             wake), which the induction layout alone does not produce in our model \
+             (docs/nm80-blade.md).",
         ),
     ]
 }
