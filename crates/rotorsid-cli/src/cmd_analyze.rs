@@ -289,13 +289,24 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
 /// Print the table: per mode and wind speed, f and ζ identified and exact,
 /// the MAC; then per wind speed the VAF range and condition number.
 pub fn print_table(summary: &Summary, n_modes: usize) {
-    println!(
+    outln!(
         "blade {}, {} wake, {} induction, amplitude scale {}, {} s records",
-        summary.blade, summary.wake, summary.induction, summary.amplitude_scale, summary.duration_s
+        summary.blade,
+        summary.wake,
+        summary.induction,
+        summary.amplitude_scale,
+        summary.duration_s
     );
-    println!(
+    outln!(
         "{:>4}  {:<12} {:>6}  {:>9} {:>9}  {:>8} {:>8}  {:>6}",
-        "mode", "label", "U[m/s]", "f_id[Hz]", "f_ex[Hz]", "ζ_id[%]", "ζ_ex[%]", "MAC"
+        "mode",
+        "label",
+        "U[m/s]",
+        "f_id[Hz]",
+        "f_ex[Hz]",
+        "ζ_id[%]",
+        "ζ_ex[%]",
+        "MAC"
     );
     let n_tracks = summary
         .operating_points
@@ -312,7 +323,7 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
                         format!("{:.3}", 100.0 * i.damping_ratio),
                     )
                 });
-                println!(
+                outln!(
                     "{:>4}  {:<12} {:>6.1}  {:>9} {:>9.4}  {:>8} {:>8.3}  {:>6}",
                     t,
                     m.label,
@@ -326,9 +337,11 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
             }
         }
     }
-    println!(
+    outln!(
         "{:>6}  {:>22}  {:>10}",
-        "U[m/s]", "VAF range q, q̇ [%]", "cond(X)"
+        "U[m/s]",
+        "VAF range q, q̇ [%]",
+        "cond(X)"
     );
     for p in &summary.operating_points {
         let (lo, hi) = p
@@ -337,9 +350,12 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &v| {
                 (l.min(v), h.max(v))
             });
-        println!(
+        outln!(
             "{:>6.1}  {:>10.3} – {:<9.3}  {:>10.3e}",
-            p.wind_speed_m_s, lo, hi, p.condition_number
+            p.wind_speed_m_s,
+            lo,
+            hi,
+            p.condition_number
         );
     }
 }
@@ -841,7 +857,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         draw_flaplag(&args.out)?;
     }
     if args.json {
-        println!("{text}");
+        outln!("{text}");
     } else {
         print_table(&summary, args.modes);
         if !args.quiet {

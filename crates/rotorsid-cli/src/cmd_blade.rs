@@ -220,7 +220,7 @@ pub fn simulate(
     let record = run.to_record(&model, &params)?;
     rotorsid_capture::write_csv(&record, out)
         .with_context(|| format!("writing {}", out.display()))?;
-    println!(
+    outln!(
         "{}: {u} m/s, {:.2} rpm, pitch {:.2}°, steady state in {} iterations (residual {:.1e} N m); \
          {} RK4 steps, {} samples of {} channels written to {} (steady state subtracted)",
         blade.name,
@@ -316,7 +316,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
     let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
     states.extend((1..=n).map(|i| format!("qd{i}")));
     states.extend((0..model.n_inflow_state()).map(|i| format!("w{}", i + 1)));
-    println!(
+    outln!(
         "{}: {} rpm, pitch {:.2}°, wind {}, aerodynamics {}; steady state: {} iterations, residual {:.1e} N m",
         blade.name,
         format_args!("{:.2}", rpm(omega)),
@@ -327,11 +327,11 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
         steady.iterations,
         steady.force_residual
     );
-    println!("{:>4} {:>10} {:>9}  label", "mode", "f [Hz]", "ζ [%]");
+    outln!("{:>4} {:>10} {:>9}  label", "mode", "f [Hz]", "ζ [%]");
     let mut k = 0;
     for m in lin.modes.iter().filter(|m| m.eigenvalue.1 != 0.0) {
         k += 1;
-        println!(
+        outln!(
             "{k:>4} {:>10.4} {:>9.3}  {}",
             m.frequency_hz,
             100.0 * m.damping_ratio,
@@ -339,7 +339,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
         );
     }
     for m in lin.modes.iter().filter(|m| m.eigenvalue.1 == 0.0) {
-        println!("real eigenvalue {:.4} 1/s ({})", m.eigenvalue.0, m.label);
+        outln!("real eigenvalue {:.4} 1/s ({})", m.eigenvalue.0, m.label);
     }
     if let Some(path) = json {
         let doc = JsonExact {
@@ -387,7 +387,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
         let mut text = serde_json::to_string_pretty(&doc)?;
         text.push('\n');
         write_atomic(path, |w| w.write_all(text.as_bytes()))?;
-        println!("modes written to {}", path.display());
+        outln!("modes written to {}", path.display());
     }
     Ok(())
 }

@@ -98,7 +98,7 @@ pub struct FloquetArgs {
 /// Run the case and print the identified and exact Floquet tables.
 pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
     let (doc, text) = analyse(args)?;
-    print!("{text}");
+    out!("{text}");
     if let Some(path) = &args.json {
         let s = serde_json::to_string_pretty(&doc)? + "\n";
         write_atomic(path, s.as_bytes()).with_context(|| format!("writing {}", path.display()))?;

@@ -435,7 +435,7 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
         return crate::cmd_identify_periodic::run_from(args);
     }
     let outcome = compute(args)?;
-    print!("{}", to_table(&outcome));
+    out!("{}", to_table(&outcome));
     if let Some(path) = &args.json {
         let text = to_json(&outcome)?;
         write_atomic(path, text.as_bytes()).with_context(|| "writing the JSON summary")?;

@@ -121,7 +121,7 @@ const MARGINAL_TOLERANCE: f64 = 1e-6;
 /// Run the periodic identification and print the Floquet table.
 pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
     let (doc, table) = analyse(inputs, opts)?;
-    print!("{table}");
+    out!("{table}");
     if let Some(path) = &inputs.json {
         let text = serde_json::to_string_pretty(&doc)? + "\n";
         write_atomic(path, text.as_bytes())

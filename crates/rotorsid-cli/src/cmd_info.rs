@@ -2,6 +2,6 @@
 
 /// Print the version of the workspace.
 pub fn run() -> anyhow::Result<()> {
-    println!("rotorsid {}", env!("CARGO_PKG_VERSION"));
+    outln!("rotorsid {}", env!("CARGO_PKG_VERSION"));
     Ok(())
 }
