@@ -194,35 +194,22 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
                 .fold(f64::INFINITY, f64::min)
         })
         .fold(0.0, f64::max);
-    let _ = writeln!(
-        text,
-        "spectral radius: identified {:.8}, exact {:.8} ({} RK4 steps/rev, error estimate \
-         {:.1e}); max |mu_id - mu_exact| = {:.2e}; {:?}",
-        id.floquet.spectral_radius,
+    comparison_lines(
+        &mut text,
+        &id.floquet,
         exact_rho,
-        exact.steps_per_revolution,
-        exact.error_estimate,
+        (exact.steps_per_revolution, exact.error_estimate),
         max_dist,
-        id.floquet.verdict
+        &STATE_NAMES,
+        &id.vaf_percent,
     );
-    let vaf: Vec<String> = STATE_NAMES
-        .iter()
-        .zip(&id.vaf_percent)
-        .map(|(s, v)| format!("{s} {v:.4}"))
-        .collect();
-    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
-
-    let mut doc = crate::cmd_identify_periodic::document(
+    let mut doc = periodic_document(
         &id.floquet,
         &id.model,
         &id.vaf_percent,
         TAU / args.samples_per_rev as f64,
+        TAU,
     );
-    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
-        for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {
-            m["frequency_per_rev"] = json!(fm.frequency_hz * TAU);
-        }
-    }
     doc["time"] = json!("azimuth psi [rad]: dt in rad, frequency_hz in cycles per radian");
     doc["case"] = json!("flaplag");
     doc["params"] = serde_json::to_value(&p)?;
@@ -376,35 +363,22 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
         );
     }
     let max_dist = multiplier_distance(&id.floquet.multipliers, &exact_mu);
-    let _ = writeln!(
-        text,
-        "spectral radius: identified {:.8}, exact {:.8} ({} RK4 steps/rev, error estimate \
-         {:.1e}); max |mu_id - mu_exact| = {:.2e}; {:?}",
-        id.floquet.spectral_radius,
+    comparison_lines(
+        &mut text,
+        &id.floquet,
         exact_rho,
-        exact.steps_per_revolution,
-        exact.error_estimate,
+        (exact.steps_per_revolution, exact.error_estimate),
         max_dist,
-        id.floquet.verdict
+        &RIGID_STATES,
+        &id.vaf_percent,
     );
-    let vaf: Vec<String> = RIGID_STATES
-        .iter()
-        .zip(&id.vaf_percent)
-        .map(|(s, v)| format!("{s} {v:.4}"))
-        .collect();
-    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
-
-    let mut doc = crate::cmd_identify_periodic::document(
+    let mut doc = periodic_document(
         &id.floquet,
         &id.model,
         &id.vaf_percent,
         period / args.samples_per_rev as f64,
+        period,
     );
-    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
-        for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {
-            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
-        }
-    }
     doc["time"] = json!("t [s]: dt in s, frequency_hz in Hz");
     doc["case"] = json!("rigid_blade");
     doc["blade"] = json!(model.name);
@@ -450,6 +424,52 @@ fn check_sizes(args: &FloquetArgs) -> anyhow::Result<()> {
 
 /// The largest number of RK4 steps of one perturbation record.
 const MAX_STEPS_PER_RECORD: usize = 100_000_000;
+
+/// The identified-against-exact lines of both cases: spectral radii, the
+/// exact monodromy's `(steps per revolution, error estimate)`, the largest
+/// multiplier distance, the verdict and the VAF per state.
+fn comparison_lines(
+    text: &mut String,
+    floquet: &rotorsid_floquet::FloquetAnalysis,
+    exact_rho: f64,
+    (steps, error_estimate): (usize, f64),
+    max_dist: f64,
+    names: &[&str],
+    vaf_percent: &[f64],
+) {
+    use std::fmt::Write as _;
+    let _ = writeln!(
+        text,
+        "spectral radius: identified {:.8}, exact {:.8} ({steps} RK4 steps/rev, error estimate \
+         {error_estimate:.1e}); max |mu_id - mu_exact| = {max_dist:.2e}; {:?}",
+        floquet.spectral_radius, exact_rho, floquet.verdict
+    );
+    let vaf: Vec<String> = names
+        .iter()
+        .zip(vaf_percent)
+        .map(|(s, v)| format!("{s} {v:.4}"))
+        .collect();
+    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
+}
+
+/// The periodic `identify` JSON of an identified model sampled every `dt`,
+/// each Floquet mode with its frequency per revolution (`period` = one
+/// revolution in the time unit of `dt`).
+fn periodic_document(
+    floquet: &rotorsid_floquet::FloquetAnalysis,
+    model: &rotorsid_ident::PeriodicModel,
+    vaf_percent: &[f64],
+    dt: f64,
+    period: f64,
+) -> serde_json::Value {
+    let mut doc = crate::cmd_identify_periodic::document(floquet, model, vaf_percent, dt);
+    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
+        for (m, fm) in modes.iter_mut().zip(&floquet.modes) {
+            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
+        }
+    }
+    doc
+}
 
 #[cfg(test)]
 mod tests {

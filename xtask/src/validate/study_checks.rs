@@ -283,9 +283,14 @@ fn trend_checks(s: &Study) -> Vec<Check> {
     out
 }
 
-/// Exact 1st flap damping ratio at `wind` [-] (frozen wake, uniform induction).
-fn exact_flap_zeta(blade: &Blade, wind: f64) -> Result<f64, rotorsid_aeroelastic::Error> {
-    let o = StudyOptions::reference(Wake::Frozen);
+/// Exact 1st flap damping ratio at `wind` [-] (frozen wake).
+fn exact_flap_zeta(
+    blade: &Blade,
+    wind: f64,
+    induction: Induction,
+) -> Result<f64, rotorsid_aeroelastic::Error> {
+    let mut o = StudyOptions::reference(Wake::Frozen);
+    o.induction = induction;
     let m = operating_model(blade, wind, &o)?;
     let st = steady_state(&m, &o.steady)?;
     let lin = linearize(&m, &st)?;
@@ -326,7 +331,7 @@ fn rated_dip_check(setup: &Setup) -> Check {
     let grid: Vec<f64> = (0..=28).map(|k| 9.0 + 0.25 * k as f64).collect();
     let mut z = Vec::with_capacity(grid.len());
     for &w in &grid {
-        match exact_flap_zeta(&setup.blade, w) {
+        match exact_flap_zeta(&setup.blade, w, Induction::Uniform) {
             Ok(v) => z.push(v),
             Err(e) => return failed(id, claim, &e.to_string()),
         }
@@ -775,18 +780,7 @@ fn amplitude_checks(setup: &Setup, base: &Study) -> Vec<Check> {
 fn annular_checks(setup: &Setup) -> Vec<Check> {
     let mut ratios = Vec::new();
     for &w in &setup.winds {
-        let z = |ind: Induction| -> Result<f64, rotorsid_aeroelastic::Error> {
-            let mut o = StudyOptions::reference(Wake::Frozen);
-            o.induction = ind;
-            let m = operating_model(&setup.blade, w, &o)?;
-            let st = steady_state(&m, &o.steady)?;
-            let lin = linearize(&m, &st)?;
-            lin.modes
-                .iter()
-                .find(|m| m.label == "1st flap")
-                .map(|m| m.damping_ratio)
-                .ok_or_else(|| rotorsid_aeroelastic::Error::Eigen("no 1st flap mode".into()))
-        };
+        let z = |ind: Induction| exact_flap_zeta(&setup.blade, w, ind);
         match (z(Induction::Annular), z(Induction::Uniform)) {
             (Ok(a), Ok(u)) => ratios.push(a / u),
             (Err(e), _) | (_, Err(e)) => {
