@@ -240,6 +240,8 @@ mod tests {
     use super::*;
 
     const PENDULUM: &str = r#"gravity = [0.0, 0.0, -9.81]
+[hub]
+speed_rpm = 0.0
 [[body]]
 name = "bob"
 mass = 1.0
@@ -247,6 +249,7 @@ com = [0.0, 0.0, -1.0]
 inertia = [1e-4, 1e-4, 1e-6]
 axis = [0.0, 1.0, 0.0]
 position = [0.0, 0.0, 0.0]
+stiffness = 0.0
 initial_deg = 10.0
 [[body.point]]
 name = "tip"

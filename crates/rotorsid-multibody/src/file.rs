@@ -3,10 +3,11 @@
 //! [`Model`] with errors naming file, line, column and field.
 //!
 //! ```toml
-//! gravity = [0.0, 0.0, -9.81]     # inertial frame [m/s²]; [0, 0, 0] for none
+//! gravity = [0.0, 0.0, -9.81]     # inertial frame [m/s²]; [0, 0, 0] for none (required)
 //!
-//! [hub]                           # every key optional, default 0
-//! speed_rpm = 16.2                # rotor speed about the shaft (hub x) [rpm]
+//! [hub]                           # required
+//! speed_rpm = 16.2                # rotor speed about the shaft (hub x) [rpm] (required)
+//!                                 # the other hub keys are optional, default 0:
 //! azimuth_deg = 0.0               # azimuth at t = 0 [deg]
 //! tilt_deg = 0.0                  # shaft tilt about the yaw-frame y axis [deg]
 //! cone_deg = 0.0                  # blade cone about the hub y axis [deg]
@@ -22,7 +23,7 @@
 //! inertia = [0.04, 0.04, 0.001]   # about the com: principal [Ixx, Iyy, Izz] or a 3×3 [[..],[..],[..]] [kg m²]
 //! axis = [0.0, 1.0, 0.0]          # unit hinge axis in the parent frame
 //! position = [0.0, 0.0, 0.0]      # hinge point in the parent frame [m]
-//! stiffness = 100.0               # spring [N m/rad] (default 0)
+//! stiffness = 100.0               # spring [N m/rad] (required; 0 for a free hinge)
 //! neutral_deg = 0.0               # spring neutral angle [deg] (default 0)
 //! damping = 0.0                   # damper [N m s/rad] (default 0)
 //! initial_deg = 5.0               # initial angle for `simulate` [deg] (default 0)
@@ -74,8 +75,7 @@ pub struct ModelFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawFile {
-    gravity: Option<Spanned<[f64; 3]>>,
-    #[serde(default)]
+    gravity: Spanned<[f64; 3]>,
     hub: RawHub,
     #[serde(default)]
     body: Vec<RawBody>,
@@ -84,10 +84,10 @@ struct RawFile {
     beam: Option<Spanned<RawBeam>>,
 }
 
-#[derive(Debug, Default, Deserialize)]
+#[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawHub {
-    speed_rpm: Option<Spanned<f64>>,
+    speed_rpm: Spanned<f64>,
     azimuth_deg: Option<Spanned<f64>>,
     tilt_deg: Option<Spanned<f64>>,
     cone_deg: Option<Spanned<f64>>,
@@ -113,7 +113,7 @@ struct RawBody {
     inertia: Spanned<RawInertia>,
     axis: Spanned<[f64; 3]>,
     position: Spanned<[f64; 3]>,
-    stiffness: Option<Spanned<f64>>,
+    stiffness: Spanned<f64>,
     neutral_deg: Option<Spanned<f64>>,
     damping: Option<Spanned<f64>>,
     initial_deg: Option<Spanned<f64>>,
@@ -220,10 +220,7 @@ pub fn parse_model(text: &str, origin: &str) -> Result<ModelFile, Error> {
     let deg = |v: &Option<Spanned<f64>>| v.as_ref().map_or(0.0, |s| s.get_ref().to_radians());
     let h = &raw.hub;
     let hub = Hub {
-        speed: h
-            .speed_rpm
-            .as_ref()
-            .map_or(0.0, |s| s.get_ref() * std::f64::consts::PI / 30.0),
+        speed: h.speed_rpm.get_ref() * std::f64::consts::PI / 30.0,
         azimuth0: deg(&h.azimuth_deg),
         tilt: deg(&h.tilt_deg),
         cone: deg(&h.cone_deg),
@@ -231,10 +228,7 @@ pub fn parse_model(text: &str, origin: &str) -> Result<ModelFile, Error> {
         yaw0: deg(&h.yaw_deg),
         yaw_rate: deg(&h.yaw_rate_deg_s),
     };
-    let gravity = raw
-        .gravity
-        .as_ref()
-        .map_or(Vector3::zeros(), |g| Vector3::from(*g.get_ref()));
+    let gravity = Vector3::from(*raw.gravity.get_ref());
     let mut builder = ModelBuilder::new(hub, gravity);
     let mut initial = Vec::new();
     for b in &raw.body {
@@ -256,7 +250,7 @@ pub fn parse_model(text: &str, origin: &str) -> Result<ModelFile, Error> {
             joint: Joint {
                 axis: Vector3::from(*b.axis.get_ref()),
                 position: Vector3::from(*b.position.get_ref()),
-                stiffness: val(&b.stiffness),
+                stiffness: *b.stiffness.get_ref(),
                 neutral: deg(&b.neutral_deg),
                 damping: val(&b.damping),
             },
@@ -365,11 +359,7 @@ fn locate(raw: &RawFile, e: Error) -> Result<(Range<usize>, String, Error), Erro
             "inertia" => b.inertia.span(),
             "axis" => b.axis.span(),
             "position" => b.position.span(),
-            "stiffness" => b
-                .stiffness
-                .as_ref()
-                .map(|s| s.span())
-                .unwrap_or(b.name.span()),
+            "stiffness" => b.stiffness.span(),
             "damping" => b
                 .damping
                 .as_ref()
@@ -423,19 +413,17 @@ fn locate(raw: &RawFile, e: Error) -> Result<(Range<usize>, String, Error), Erro
             if *owner == "hub" {
                 let h = &raw.hub;
                 let (v, key) = match *field {
-                    "speed" => (&h.speed_rpm, "speed_rpm"),
-                    "azimuth0" => (&h.azimuth_deg, "azimuth_deg"),
-                    "tilt" => (&h.tilt_deg, "tilt_deg"),
-                    "cone" => (&h.cone_deg, "cone_deg"),
-                    "pitch" => (&h.pitch_deg, "pitch_deg"),
-                    "yaw0" => (&h.yaw_deg, "yaw_deg"),
-                    _ => (&h.yaw_rate_deg_s, "yaw_rate_deg_s"),
+                    "speed" => (Some(&h.speed_rpm), "speed_rpm"),
+                    "azimuth0" => (h.azimuth_deg.as_ref(), "azimuth_deg"),
+                    "tilt" => (h.tilt_deg.as_ref(), "tilt_deg"),
+                    "cone" => (h.cone_deg.as_ref(), "cone_deg"),
+                    "pitch" => (h.pitch_deg.as_ref(), "pitch_deg"),
+                    "yaw0" => (h.yaw_deg.as_ref(), "yaw_deg"),
+                    _ => (h.yaw_rate_deg_s.as_ref(), "yaw_rate_deg_s"),
                 };
-                v.as_ref().map(|s| (s.span(), format!("hub.{key}")))
+                v.map(|s| (s.span(), format!("hub.{key}")))
             } else if *owner == "gravity" {
-                raw.gravity
-                    .as_ref()
-                    .map(|g| (g.span(), "gravity".to_string()))
+                Some((raw.gravity.span(), "gravity".to_string()))
             } else if let Some(i) = body(owner) {
                 Some(field_of(i, field))
             } else {

@@ -30,6 +30,7 @@ com = [0.0, 0.0, 0.5]
 inertia = [[0.1, 0.0, 0.0], [0.0, 0.1, 0.0], [0.0, 0.0, 0.005]]
 axis = [1.0, 0.0, 0.0]
 position = [0.0, 0.0, 1.0]
+stiffness = 0.0
 damping = 0.5
 
 [[point]]
@@ -37,7 +38,8 @@ name = "root"
 position = [0.0, 0.0, 0.0]
 "#;
 
-const BEAM: &str = r#"
+const BEAM: &str = r#"gravity = [0.0, 0.0, 0.0]
+
 [hub]
 speed_rpm = 16.2
 
@@ -183,9 +185,41 @@ fn cycles_and_empty_models_are_rejected() {
         Error::InFile { source, .. } => assert!(matches!(*source, Error::Cycle { .. })),
         e => panic!("{e:?}"),
     }
-    match parse_model("gravity = [0.0, 0.0, 0.0]\n", "empty.toml").unwrap_err() {
+    match parse_model(
+        "gravity = [0.0, 0.0, 0.0]\n[hub]\nspeed_rpm = 0.0\n",
+        "empty.toml",
+    )
+    .unwrap_err()
+    {
         Error::InFile { source, .. } => assert!(matches!(*source, Error::EmptyModel)),
         e => panic!("{e:?}"),
+    }
+}
+
+/// Physics has no silent defaults: gravity, the hub speed and every hinge's
+/// stiffness must be written (0 for none); leaving one out is an error that
+/// names the missing key.
+#[test]
+fn missing_physics_keys_are_errors_naming_the_key() {
+    for (from, key) in [
+        ("gravity = [0.0, 0.0, -9.81]\n", "gravity"),
+        ("[hub]\nspeed_rpm = 10.0\ncone_deg = 2.0\n", "hub"),
+        ("speed_rpm = 10.0\n", "speed_rpm"),
+        ("stiffness = 100.0\n", "stiffness"),
+        ("stiffness = 0.0\n", "stiffness"),
+    ] {
+        assert!(GOOD.contains(from), "{from}");
+        let text = GOOD.replacen(from, "", 1);
+        match parse_model(&text, "bad.toml").unwrap_err() {
+            Error::Parse { message, line, .. } => {
+                assert!(
+                    message.contains(&format!("missing field `{key}`")),
+                    "{message}"
+                );
+                assert!(line >= 1);
+            }
+            e => panic!("{key}: {e:?}"),
+        }
     }
 }
 
