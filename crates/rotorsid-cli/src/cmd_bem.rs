@@ -212,6 +212,14 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
             bail!("{what} {v} is not a finite number");
         }
     }
+    // steady BEM of a turbine: wind from upstream, rotor turning the way its
+    // twist is built for (negative values would be reversed flow, which the
+    // momentum theory here does not describe)
+    for (what, v) in [("--wind", args.wind), ("--rpm", args.rpm)] {
+        if v < 0.0 {
+            bail!("{what} {v}: must be >= 0 (reversed flow or rotation is not modelled)");
+        }
+    }
     let induction = match args.induction {
         Induction::Uniform => InductionModel::Uniform,
         Induction::Annular => InductionModel::Annular,
@@ -384,5 +392,23 @@ mod tests {
         let msg = format!("{e:#}");
         assert!(!msg.contains('\n'), "{msg}");
         assert!(msg.contains("r.toml:2:14: "), "{msg}");
+    }
+
+    #[test]
+    fn negative_wind_or_rotor_speed_is_an_error_naming_the_flag() {
+        for (wind, rpm, flag) in [(-8.0, 9.156, "--wind"), (8.0, -9.156, "--rpm")] {
+            let e = run(BemArgs {
+                blade: "nrel5mw".into(),
+                wind,
+                rpm,
+                pitch: 0.0,
+                induction: Induction::Annular,
+                no_losses: false,
+                json: None,
+            })
+            .unwrap_err();
+            let msg = format!("{e:#}");
+            assert!(msg.starts_with(flag) && msg.contains(">= 0"), "{msg}");
+        }
     }
 }
