@@ -621,10 +621,26 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
     let n = model.n_dof();
     let g = model.gravity;
     let has_gravity = g != Vector3::zeros();
+    let ext_loaded = data.ext_loaded;
+    // Every per-body slice re-sliced to n: the loops below run unchecked.
+    let bodies = &model.bodies[..n];
+    let inertia = &data.inertia[..n];
+    let vel = &data.vel[..n];
+    let mom = &data.mom[..n];
+    let ext = &data.ext[..n];
+    let axis = &data.axis[..n];
+    let qdot = &data.qdot[..n];
+    let art = &mut data.art[..n];
+    let art_bias = &mut data.art_bias[..n];
+    let acc = &mut data.acc[..n];
+    let aba_u = &mut data.aba_u[..n];
+    let aba_inv_d = &mut data.aba_inv_d[..n];
+    let aba_r = &mut data.aba_r[..n];
+    let qdd = &mut qdd[..n];
     for i in 0..n {
-        let inn = &data.inertia[i];
-        data.art[i] = ArticulatedInertia::from_rigid(inn);
-        let mut pb = data.vel[i].cross_force(&data.mom[i]);
+        let inn = &inertia[i];
+        art[i] = ArticulatedInertia::from_rigid(inn);
+        let mut pb = vel[i].cross_force(&mom[i]);
         if has_gravity {
             pb = pb
                 - Force {
@@ -632,20 +648,20 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
                     f: g * inn.m,
                 };
         }
-        if data.ext_loaded {
-            pb = pb - data.ext[i];
+        if ext_loaded {
+            pb = pb - ext[i];
         }
-        data.art_bias[i] = pb;
-        let sdot = data.vel[i].cross_motion(&data.axis[i]);
-        data.acc[i] = Motion {
-            w: sdot.w * data.qdot[i],
-            v: sdot.v * data.qdot[i],
+        art_bias[i] = pb;
+        let sdot = vel[i].cross_motion(&axis[i]);
+        acc[i] = Motion {
+            w: sdot.w * qdot[i],
+            v: sdot.v * qdot[i],
         };
     }
     let mut fail = None;
     for i in (0..n).rev() {
-        let s = data.axis[i];
-        let (art_lo, art_hi) = data.art.split_at_mut(i);
+        let s = axis[i];
+        let (art_lo, art_hi) = art.split_at_mut(i);
         let ia = &art_hi[0];
         let u = ia.mul_motion(&s);
         let d = s.dot(&u);
@@ -653,17 +669,17 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
             fail = Some((i, d));
         }
         let inv_d = 1.0 / d;
-        let pa = data.art_bias[i];
+        let pa = art_bias[i];
         let r = qdd[i] - s.dot(&pa);
-        data.aba_u[i] = u;
-        data.aba_inv_d[i] = inv_d;
-        data.aba_r[i] = r;
-        if let Some(par) = model.bodies[i].parent {
-            let c = data.acc[i];
+        aba_u[i] = u;
+        aba_inv_d[i] = inv_d;
+        aba_r[i] = r;
+        if let Some(par) = bodies[i].parent {
+            let c = acc[i];
             let ic = ia.mul_motion(&c);
             let k = (r - c.dot(&u)) * inv_d;
             art_lo[par].add_minus_rank1(ia, &u, inv_d);
-            data.art_bias[par] += Force {
+            art_bias[par] += Force {
                 n: pa.n + ic.n + u.n * k,
                 f: pa.f + ic.f + u.f * k,
             };
@@ -675,18 +691,18 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
         return;
     }
     for i in 0..n {
-        let ap = match model.bodies[i].parent {
-            Some(j) => data.acc[j],
+        let ap = match bodies[i].parent {
+            Some(j) => acc[j],
             None => data.hub_acc,
         };
-        let c = data.acc[i];
+        let c = acc[i];
         let a1 = Motion {
             w: ap.w + c.w,
             v: ap.v + c.v,
         };
-        let qddi = (data.aba_r[i] - a1.dot(&data.aba_u[i])) * data.aba_inv_d[i];
+        let qddi = (aba_r[i] - a1.dot(&aba_u[i])) * aba_inv_d[i];
         qdd[i] = qddi;
-        data.acc[i] = a1.add_scaled(&data.axis[i], qddi);
+        acc[i] = a1.add_scaled(&axis[i], qddi);
     }
 }
 
