@@ -291,13 +291,17 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
     data.qdot.copy_from_slice(qdot);
     velocities_from_qdot(model, data);
     // p = M q̇ + b = ∂T/∂q̇: p_k = S_k · Σ_subtree(k) I_i V_i, in O(n).
-    data.sum_a.copy_from_slice(&data.mom);
+    let bodies = &model.bodies[..n];
+    let axis = &data.axis[..n];
+    let sum = &mut data.sum_a[..n];
+    let p = &mut data.p[..n];
+    sum.copy_from_slice(&data.mom[..n]);
     for i in (0..n).rev() {
-        if let Some(par) = model.bodies[i].parent {
-            let h = data.sum_a[i];
-            data.sum_a[par] += h;
+        if let Some(par) = bodies[i].parent {
+            let h = sum[i];
+            sum[par] += h;
         }
-        data.p[i] = data.axis[i].dot(&data.sum_a[i]);
+        p[i] = axis[i].dot(&sum[i]);
     }
 }
 
@@ -387,27 +391,35 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
 }
 
 fn velocities_from_qdot(model: &Model, data: &mut Data) {
-    for (i, body) in model.bodies.iter().enumerate() {
+    let n = model.n_dof();
+    let axis = &data.axis[..n];
+    let qdot = &data.qdot[..n];
+    let vel = &mut data.vel[..n];
+    for (i, body) in model.bodies[..n].iter().enumerate() {
         let vp = match body.parent {
-            Some(j) => data.vel[j],
+            Some(j) => vel[j],
             None => data.hub_twist,
         };
-        data.vel[i] = vp.add_scaled(&data.axis[i], data.qdot[i]);
+        vel[i] = vp.add_scaled(&axis[i], qdot[i]);
     }
     momenta_and_point_velocities(model, data);
 }
 
 /// Body momenta `I_i V_i` and point velocities from the twists.
 fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
-    for i in 0..model.n_dof() {
-        data.mom[i] = data.inertia[i].mul_motion(&data.vel[i]);
+    let n = model.n_dof();
+    let vel = &data.vel[..n];
+    for ((h, inn), v) in data.mom[..n].iter_mut().zip(&data.inertia[..n]).zip(vel) {
+        *h = inn.mul_motion(v);
     }
-    for (k, pt) in model.points.iter().enumerate() {
+    let np = model.points.len();
+    let point_pos = &data.point_pos[..np];
+    for ((pv, pt), x) in data.point_vel[..np].iter_mut().zip(&model.points).zip(point_pos) {
         let v = match pt.body {
-            Some(i) => data.vel[i],
+            Some(i) => vel[i],
             None => data.hub_twist,
         };
-        data.point_vel[k] = v.point_velocity(&data.point_pos[k]);
+        *pv = v.point_velocity(x);
     }
     data.stage = Stage::Velocity;
 }
