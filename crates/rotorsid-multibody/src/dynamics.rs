@@ -68,13 +68,25 @@ fn configuration_without_factor(
         data.ext.iter_mut().for_each(|w| *w = Force::zero());
         data.ext_loaded = false;
     }
-    for (i, body) in model.bodies.iter().enumerate() {
+    // Every per-body slice re-sliced to n: the loop runs unchecked.
+    let bodies = &model.bodies[..n];
+    let axis_kind = &model.axis_kind[..n];
+    let zero_position = &model.zero_position[..n];
+    let zero_com = &model.zero_com[..n];
+    let diagonal_inertia = &model.diagonal_inertia[..n];
+    let rot = &mut data.rot[..n];
+    let pos = &mut data.pos[..n];
+    let axis = &mut data.axis[..n];
+    let com = &mut data.com[..n];
+    let inertia = &mut data.inertia[..n];
+    let gen_force = &mut data.gen_force[..n];
+    for (i, body) in bodies.iter().enumerate() {
         let (r_par, p_par) = match body.parent {
-            Some(j) => (data.rot[j], data.pos[j]),
+            Some(j) => (rot[j], pos[j]),
             None => (data.root_rot, Vector3::zeros()),
         };
         let j = &body.joint;
-        let kind = model.axis_kind[i];
+        let kind = axis_kind[i];
         let a_w = if kind < 3 {
             r_par.column(kind as usize).into_owned()
         } else {
@@ -82,18 +94,18 @@ fn configuration_without_factor(
         };
         // Constant zero offsets (coincident hinges, point-mass dummies) skip
         // their products: the same values.
-        let p = if model.zero_position[i] {
+        let p = if zero_position[i] {
             p_par
         } else {
             p_par + r_par * j.position
         };
         let r = rotate_about(&r_par, kind, &j.axis, q[i]);
-        let c = if model.zero_com[i] {
+        let c = if zero_com[i] {
             p
         } else {
             p + r * body.com
         };
-        let ic = if model.diagonal_inertia[i] {
+        let ic = if diagonal_inertia[i] {
             // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
             let d = &body.inertia;
             let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
@@ -104,19 +116,20 @@ fn configuration_without_factor(
         } else {
             r * body.inertia * r.transpose()
         };
-        data.rot[i] = r;
-        data.pos[i] = p;
-        data.axis[i] = Motion {
+        rot[i] = r;
+        pos[i] = p;
+        axis[i] = Motion {
             w: a_w,
             v: p.cross(&a_w),
         };
-        data.com[i] = c;
-        data.inertia[i] = Inertia::from_body(body.mass, &c, &ic);
-        data.gen_force[i] = 0.0;
+        com[i] = c;
+        inertia[i] = Inertia::from_body(body.mass, &c, &ic);
+        gen_force[i] = 0.0;
     }
-    for (k, pt) in model.points.iter().enumerate() {
-        data.point_pos[k] = match pt.body {
-            Some(i) => data.pos[i] + data.rot[i] * pt.position,
+    let np = model.points.len();
+    for (x, pt) in data.point_pos[..np].iter_mut().zip(&model.points) {
+        *x = match pt.body {
+            Some(i) => pos[i] + rot[i] * pt.position,
             None => data.root_rot * pt.position,
         };
     }
