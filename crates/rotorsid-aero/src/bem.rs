@@ -871,9 +871,22 @@ pub fn blade_loads_selected(
             && a_prime.len() == n,
         "blade_loads: buffers must have one entry per section ({n})"
     );
-    if let AxialInduction::PerSection(v) = a {
-        assert_eq!(v.len(), n, "blade_loads: one axial induction per section");
-    }
+    let a = match a {
+        AxialInduction::PerSection(v) => {
+            assert_eq!(v.len(), n, "blade_loads: one axial induction per section");
+            AxialInduction::PerSection(&v[..n])
+        }
+        u => u,
+    };
+    // Every per-section slice re-sliced to n: the loop runs unchecked.
+    let (radius, torsion, velocity) = (
+        &input.radius[..n],
+        &input.torsion[..n],
+        &input.velocity[..n],
+    );
+    let a_prime = &a_prime[..n];
+    let states = &mut data.sections[..n];
+    let hints = &mut data.polar_hints[..n];
     let spec = model.spec();
     let frame = blade_frame(input.azimuth, spec.cone);
     let rho = spec.air_density;
@@ -884,9 +897,9 @@ pub fn blade_loads_selected(
     // Without shear the free stream is the same at every radius.
     let uniform_stream =
         (op.shear_exponent == 0.0).then(|| free_stream_in_blade_frame(model, op, &frame, 0.0));
-    for (i, sec) in model.sections().iter().enumerate() {
-        let r = input.radius[i];
-        let vel = input.velocity[i];
+    for (i, sec) in model.sections()[..n].iter().enumerate() {
+        let r = radius[i];
+        let vel = velocity[i];
         let v = match uniform_stream {
             Some(v) => v,
             None => free_stream_in_blade_frame(model, op, &frame, r),
@@ -906,12 +919,11 @@ pub fn blade_loads_selected(
         } else {
             (0.0, 0.0)
         };
-        let theta = sec.twist + op.pitch + input.torsion[i];
-        let coef = model.section_polar(i).eval_hinted(
-            phi - theta,
-            model.interpolation(),
-            &mut data.polar_hints[i],
-        );
+        let theta = sec.twist + op.pitch + torsion[i];
+        let coef =
+            model
+                .section_polar(i)
+                .eval_hinted(phi - theta, model.interpolation(), &mut hints[i]);
         let (fy, fz, mx) = section_forces(
             rho,
             sec.chord,
@@ -963,7 +975,7 @@ pub fn blade_loads_selected(
                 ([0.0, ct * fy - st * fz, st * fy + ct * fz], [mx, 0.0, 0.0])
             }
         };
-        data.sections[i] = SectionState {
+        states[i] = SectionState {
             a: ai,
             a_prime: api,
             phi,

@@ -100,11 +100,7 @@ fn configuration_without_factor(
             p_par + r_par * j.position
         };
         let r = rotate_about(&r_par, kind, &j.axis, q[i]);
-        let c = if zero_com[i] {
-            p
-        } else {
-            p + r * body.com
-        };
+        let c = if zero_com[i] { p } else { p + r * body.com };
         let ic = if diagonal_inertia[i] {
             // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
             let d = &body.inertia;
@@ -427,7 +423,11 @@ fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
     }
     let np = model.points.len();
     let point_pos = &data.point_pos[..np];
-    for ((pv, pt), x) in data.point_vel[..np].iter_mut().zip(&model.points).zip(point_pos) {
+    for ((pv, pt), x) in data.point_vel[..np]
+        .iter_mut()
+        .zip(&model.points)
+        .zip(point_pos)
+    {
         let v = match pt.body {
             Some(i) => vel[i],
             None => data.hub_twist,
