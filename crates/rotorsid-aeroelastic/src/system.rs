@@ -400,15 +400,21 @@ impl<'m> AeroelasticSystem<'m> {
         let w0 = self.mb.hub_angular_velocity();
         // Sections on the same body share its torsion: computed once per body.
         let mut last: Option<(usize, f64)> = None;
-        for i in 0..m.section_points.len() {
-            let k = m.section_points[i];
+        // per-section slices re-sliced to ns: the loop runs unchecked
+        let ns = m.section_points.len();
+        let (points, bodies) = (&m.section_points[..ns], &m.section_bodies[..ns]);
+        let radius = &mut self.input.radius[..ns];
+        let velocity = &mut self.input.velocity[..ns];
+        let torsion = &mut self.input.torsion[..ns];
+        for i in 0..ns {
+            let k = points[i];
             let pos = *self.mb.point_position(k);
-            self.input.radius[i] = pos.dot(&xi);
-            match m.section_bodies[i] {
+            radius[i] = pos.dot(&xi);
+            match bodies[i] {
                 Some(b) => {
                     // velocity relative to the rotating hub frame (hub centre fixed)
                     let v = self.mb.point_velocity(k) - w0.cross(&pos);
-                    self.input.velocity[i] = [v.dot(&xi), v.dot(&yi), v.dot(&zi)];
+                    velocity[i] = [v.dot(&xi), v.dot(&yi), v.dot(&zi)];
                     let tor = match last {
                         Some((lb, tor)) if lb == b => tor,
                         _ => {
@@ -426,11 +432,11 @@ impl<'m> AeroelasticSystem<'m> {
                             tor
                         }
                     };
-                    self.input.torsion[i] = tor;
+                    torsion[i] = tor;
                 }
                 None => {
-                    self.input.velocity[i] = [0.0; 3];
-                    self.input.torsion[i] = 0.0;
+                    velocity[i] = [0.0; 3];
+                    torsion[i] = 0.0;
                 }
             }
         }
@@ -528,15 +534,18 @@ impl<'m> AeroelasticSystem<'m> {
             // section loads in inertial components, on the carrying bodies
             // (sections on the clamped root piece do no work)
             let [xi, yi, zi] = self.axes_inertial;
-            for (i, sec) in m.aero.sections().iter().enumerate() {
-                let Some(b) = m.section_bodies[i] else {
+            let ns = m.section_points.len();
+            let (points, bodies) = (&m.section_points[..ns], &m.section_bodies[..ns]);
+            let states = &self.aero.sections[..ns];
+            for (i, sec) in m.aero.sections()[..ns].iter().enumerate() {
+                let Some(b) = bodies[i] else {
                     continue;
                 };
-                let s = &self.aero.sections[i];
+                let s = &states[i];
                 let w = sec.span_weight;
                 let f = (yi * s.force[1] + zi * s.force[2]) * w;
                 let mo = xi * (s.moment[0] * w);
-                let x = *self.mb.point_position(m.section_points[i]);
+                let x = *self.mb.point_position(points[i]);
                 add_body_load(&mut self.mb, b, &x, &f, &mo);
             }
         }
