@@ -81,9 +81,11 @@ fn configuration_without_factor(
     let inertia = &mut data.inertia[..n];
     let gen_force = &mut data.gen_force[..n];
     for (i, body) in bodies.iter().enumerate() {
+        // the parent's frame by reference (parents precede their children)
+        let (rot_done, rot_rest) = rot.split_at_mut(i);
         let (r_par, p_par) = match body.parent {
-            Some(j) => (rot[j], pos[j]),
-            None => (data.root_rot, Vector3::zeros()),
+            Some(j) => (&rot_done[j], pos[j]),
+            None => (&data.root_rot, Vector3::zeros()),
         };
         let j = &body.joint;
         let kind = axis_kind[i];
@@ -99,7 +101,7 @@ fn configuration_without_factor(
         } else {
             p_par + r_par * j.position
         };
-        let r = rotate_about(&r_par, kind, &j.axis, q[i]);
+        let r = rotate_about(r_par, kind, &j.axis, q[i]);
         let c = if zero_com[i] { p } else { p + r * body.com };
         let ic = if diagonal_inertia[i] {
             // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
@@ -112,7 +114,7 @@ fn configuration_without_factor(
         } else {
             r * body.inertia * r.transpose()
         };
-        rot[i] = r;
+        rot_rest[0] = r;
         pos[i] = p;
         axis[i] = Motion {
             w: a_w,
