@@ -718,18 +718,20 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
         return;
     }
     for i in 0..n {
+        // the parent's acceleration by reference (parents precede their children)
+        let (acc_done, acc_rest) = acc.split_at_mut(i);
         let ap = match bodies[i].parent {
-            Some(j) => acc[j],
-            None => data.hub_acc,
+            Some(j) => &acc_done[j],
+            None => &data.hub_acc,
         };
-        let c = acc[i];
+        let c = acc_rest[0];
         let a1 = Motion {
             w: ap.w + c.w,
             v: ap.v + c.v,
         };
         let qddi = (aba_r[i] - a1.dot(&aba_u[i])) * aba_inv_d[i];
         qdd[i] = qddi;
-        acc[i] = a1.add_scaled(&axis[i], qddi);
+        acc_rest[0] = a1.add_scaled(&axis[i], qddi);
     }
 }
 
