@@ -407,11 +407,13 @@ fn velocities_from_qdot(model: &Model, data: &mut Data) {
     let qdot = &data.qdot[..n];
     let vel = &mut data.vel[..n];
     for (i, body) in model.bodies[..n].iter().enumerate() {
+        // the parent's twist by reference (parents precede their children)
+        let (vel_done, vel_rest) = vel.split_at_mut(i);
         let vp = match body.parent {
-            Some(j) => vel[j],
-            None => data.hub_twist,
+            Some(j) => &vel_done[j],
+            None => &data.hub_twist,
         };
-        vel[i] = vp.add_scaled(&axis[i], qdot[i]);
+        vel_rest[0] = vp.add_scaled(&axis[i], qdot[i]);
     }
     momenta_and_point_velocities(model, data);
 }
