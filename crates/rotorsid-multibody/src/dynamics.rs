@@ -689,26 +689,28 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
     }
     let mut fail = None;
     for i in (0..n).rev() {
-        let s = axis[i];
+        let s = &axis[i];
+        // the parent (index < i) is written, body i only read
         let (art_lo, art_hi) = art.split_at_mut(i);
         let ia = &art_hi[0];
-        let u = ia.mul_motion(&s);
+        let u = ia.mul_motion(s);
         let d = s.dot(&u);
         if !(d > 0.0) && fail.is_none() {
             fail = Some((i, d));
         }
         let inv_d = 1.0 / d;
-        let pa = art_bias[i];
-        let r = qdd[i] - s.dot(&pa);
+        let (bias_lo, bias_hi) = art_bias.split_at_mut(i);
+        let pa = &bias_hi[0];
+        let r = qdd[i] - s.dot(pa);
         aba_u[i] = u;
         aba_inv_d[i] = inv_d;
         aba_r[i] = r;
         if let Some(par) = bodies[i].parent {
-            let c = acc[i];
-            let ic = ia.mul_motion(&c);
+            let c = &acc[i];
+            let ic = ia.mul_motion(c);
             let k = (r - c.dot(&u)) * inv_d;
             art_lo[par].add_minus_rank1(ia, &u, inv_d);
-            art_bias[par] += Force {
+            bias_lo[par] += Force {
                 n: pa.n + ic.n + u.n * k,
                 f: pa.f + ic.f + u.f * k,
             };
