@@ -152,12 +152,15 @@ fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64)
         _ => return r_par * axis_rotation(axis, angle),
     };
     // Rot about e_k maps e_a -> c e_a + s e_b, e_b -> −s e_a + c e_b (k, a, b cyclic).
-    let mut r = *r_par;
     let ca = r_par.column(a).into_owned();
     let cb = r_par.column(b).into_owned();
-    r.set_column(a, &(ca * c + cb * s));
-    r.set_column(b, &(cb * c - ca * s));
-    r
+    let (na, nb) = (ca * c + cb * s, cb * c - ca * s);
+    let ck = r_par.column(3 - a - b).into_owned();
+    match kind {
+        0 => Matrix3::from_columns(&[ck, na, nb]),
+        1 => Matrix3::from_columns(&[nb, ck, na]),
+        _ => Matrix3::from_columns(&[na, nb, ck]),
+    }
 }
 
 /// `(sin x, cos x)`: for the small hinge angles |x| ≤ 1/2 by their Taylor
