@@ -920,10 +920,12 @@ pub fn blade_loads_selected(
             (0.0, 0.0)
         };
         let theta = sec.twist + op.pitch + torsion[i];
+        // α wrapped once: for the look-up and the recorded state
+        let alpha = crate::polar::wrap_angle(phi - theta);
         let coef =
             model
                 .section_polar(i)
-                .eval_hinted(phi - theta, model.interpolation(), &mut hints[i]);
+                .eval_hinted_wrapped(alpha, model.interpolation(), &mut hints[i]);
         let (fy, fz, mx) = section_forces(
             rho,
             sec.chord,
@@ -979,7 +981,7 @@ pub fn blade_loads_selected(
             a: ai,
             a_prime: api,
             phi,
-            alpha: crate::polar::wrap_angle(phi - theta),
+            alpha,
             theta,
             cl: coef.cl,
             cd: coef.cd,

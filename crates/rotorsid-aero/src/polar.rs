@@ -198,7 +198,18 @@ impl Polar {
         interpolation: Interpolation,
         hint: &mut usize,
     ) -> Coefficients {
-        let x = wrap_angle(alpha);
+        self.eval_hinted_wrapped(wrap_angle(alpha), interpolation, hint)
+    }
+
+    /// [`Polar::eval_hinted`] at an angle `x` already wrapped by
+    /// [`wrap_angle`] (for a caller that needs the wrapped angle too).
+    #[inline]
+    pub(crate) fn eval_hinted_wrapped(
+        &self,
+        x: f64,
+        interpolation: Interpolation,
+        hint: &mut usize,
+    ) -> Coefficients {
         let a = &self.alpha;
         let n = a.len();
         if !(x >= a[0] && x <= a[n - 1]) {
