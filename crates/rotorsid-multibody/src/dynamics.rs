@@ -436,8 +436,8 @@ fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
         .zip(point_pos)
     {
         let v = match pt.body {
-            Some(i) => vel[i],
-            None => data.hub_twist,
+            Some(i) => &vel[i],
+            None => &data.hub_twist,
         };
         *pv = v.point_velocity(x);
     }
