@@ -684,15 +684,16 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
             pb = pb - ext[i];
         }
         art_bias[i] = pb;
-        let sdot = vel[i].cross_motion(&axis[i]);
-        acc[i] = Motion {
-            w: sdot.w * qdot[i],
-            v: sdot.v * qdot[i],
-        };
     }
     let mut fail = None;
     for i in (0..n).rev() {
         let s = &axis[i];
+        // c_i (kept in acc for the forward sweep)
+        let sdot = vel[i].cross_motion(s);
+        acc[i] = Motion {
+            w: sdot.w * qdot[i],
+            v: sdot.v * qdot[i],
+        };
         // the parent (index < i) is written, body i only read
         let (art_lo, art_hi) = art.split_at_mut(i);
         let ia = &art_hi[0];
