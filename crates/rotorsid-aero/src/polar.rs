@@ -234,7 +234,8 @@ impl Polar {
     /// Interpolation in table interval `k` at the wrapped angle `x`.
     #[inline]
     fn eval_in(&self, k: usize, x: f64, interpolation: Interpolation) -> Coefficients {
-        let (r0, r1) = (&self.rows[k], &self.rows[k + 1]);
+        let pair = &self.rows[k..k + 2];
+        let (r0, r1) = (&pair[0], &pair[1]);
         let h = r1[0] - r0[0];
         let t = (x - r0[0]) / h;
         match interpolation {
