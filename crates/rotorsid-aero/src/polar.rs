@@ -198,7 +198,18 @@ impl Polar {
         interpolation: Interpolation,
         hint: &mut usize,
     ) -> Coefficients {
-        let x = wrap_angle(alpha);
+        self.eval_hinted_wrapped(wrap_angle(alpha), interpolation, hint)
+    }
+
+    /// [`Polar::eval_hinted`] at an angle `x` already wrapped by
+    /// [`wrap_angle`] (for a caller that needs the wrapped angle too).
+    #[inline]
+    pub(crate) fn eval_hinted_wrapped(
+        &self,
+        x: f64,
+        interpolation: Interpolation,
+        hint: &mut usize,
+    ) -> Coefficients {
         let a = &self.alpha;
         let n = a.len();
         if !(x >= a[0] && x <= a[n - 1]) {
@@ -223,7 +234,8 @@ impl Polar {
     /// Interpolation in table interval `k` at the wrapped angle `x`.
     #[inline]
     fn eval_in(&self, k: usize, x: f64, interpolation: Interpolation) -> Coefficients {
-        let (r0, r1) = (&self.rows[k], &self.rows[k + 1]);
+        let pair = &self.rows[k..k + 2];
+        let (r0, r1) = (&pair[0], &pair[1]);
         let h = r1[0] - r0[0];
         let t = (x - r0[0]) / h;
         match interpolation {

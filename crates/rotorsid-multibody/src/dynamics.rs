@@ -68,13 +68,27 @@ fn configuration_without_factor(
         data.ext.iter_mut().for_each(|w| *w = Force::zero());
         data.ext_loaded = false;
     }
-    for (i, body) in model.bodies.iter().enumerate() {
+    // Every per-body slice re-sliced to n: the loop runs unchecked.
+    let bodies = &model.bodies[..n];
+    let axis_kind = &model.axis_kind[..n];
+    let zero_position = &model.zero_position[..n];
+    let zero_com = &model.zero_com[..n];
+    let diagonal_inertia = &model.diagonal_inertia[..n];
+    let rot = &mut data.rot[..n];
+    let pos = &mut data.pos[..n];
+    let axis = &mut data.axis[..n];
+    let com = &mut data.com[..n];
+    let inertia = &mut data.inertia[..n];
+    let gen_force = &mut data.gen_force[..n];
+    for (i, body) in bodies.iter().enumerate() {
+        // the parent's frame by reference (parents precede their children)
+        let (rot_done, rot_rest) = rot.split_at_mut(i);
         let (r_par, p_par) = match body.parent {
-            Some(j) => (data.rot[j], data.pos[j]),
-            None => (data.root_rot, Vector3::zeros()),
+            Some(j) => (&rot_done[j], pos[j]),
+            None => (&data.root_rot, Vector3::zeros()),
         };
         let j = &body.joint;
-        let kind = model.axis_kind[i];
+        let kind = axis_kind[i];
         let a_w = if kind < 3 {
             r_par.column(kind as usize).into_owned()
         } else {
@@ -82,18 +96,14 @@ fn configuration_without_factor(
         };
         // Constant zero offsets (coincident hinges, point-mass dummies) skip
         // their products: the same values.
-        let p = if model.zero_position[i] {
+        let p = if zero_position[i] {
             p_par
         } else {
             p_par + r_par * j.position
         };
-        let r = rotate_about(&r_par, kind, &j.axis, q[i]);
-        let c = if model.zero_com[i] {
-            p
-        } else {
-            p + r * body.com
-        };
-        let ic = if model.diagonal_inertia[i] {
+        let r = rotate_about(r_par, kind, &j.axis, q[i]);
+        let c = if zero_com[i] { p } else { p + r * body.com };
+        let ic = if diagonal_inertia[i] {
             // Σ_k I_kk r_k r_kᵀ over the columns r_k of R (symmetric: 6 entries)
             let d = &body.inertia;
             let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
@@ -104,19 +114,20 @@ fn configuration_without_factor(
         } else {
             r * body.inertia * r.transpose()
         };
-        data.rot[i] = r;
-        data.pos[i] = p;
-        data.axis[i] = Motion {
+        rot_rest[0] = r;
+        pos[i] = p;
+        axis[i] = Motion {
             w: a_w,
             v: p.cross(&a_w),
         };
-        data.com[i] = c;
-        data.inertia[i] = Inertia::from_body(body.mass, &c, &ic);
-        data.gen_force[i] = 0.0;
+        com[i] = c;
+        inertia[i] = Inertia::from_body(body.mass, &c, &ic);
+        gen_force[i] = 0.0;
     }
-    for (k, pt) in model.points.iter().enumerate() {
-        data.point_pos[k] = match pt.body {
-            Some(i) => data.pos[i] + data.rot[i] * pt.position,
+    let np = model.points.len();
+    for (x, pt) in data.point_pos[..np].iter_mut().zip(&model.points) {
+        *x = match pt.body {
+            Some(i) => pos[i] + rot[i] * pt.position,
             None => data.root_rot * pt.position,
         };
     }
@@ -141,12 +152,15 @@ fn rotate_about(r_par: &Matrix3<f64>, kind: u8, axis: &Vector3<f64>, angle: f64)
         _ => return r_par * axis_rotation(axis, angle),
     };
     // Rot about e_k maps e_a -> c e_a + s e_b, e_b -> −s e_a + c e_b (k, a, b cyclic).
-    let mut r = *r_par;
     let ca = r_par.column(a).into_owned();
     let cb = r_par.column(b).into_owned();
-    r.set_column(a, &(ca * c + cb * s));
-    r.set_column(b, &(cb * c - ca * s));
-    r
+    let (na, nb) = (ca * c + cb * s, cb * c - ca * s);
+    let ck = r_par.column(3 - a - b).into_owned();
+    match kind {
+        0 => Matrix3::from_columns(&[ck, na, nb]),
+        1 => Matrix3::from_columns(&[nb, ck, na]),
+        _ => Matrix3::from_columns(&[na, nb, ck]),
+    }
 }
 
 /// `(sin x, cos x)`: for the small hinge angles |x| ≤ 1/2 by their Taylor
@@ -291,13 +305,17 @@ pub fn update_velocities(model: &Model, data: &mut Data, qdot: &[f64]) {
     data.qdot.copy_from_slice(qdot);
     velocities_from_qdot(model, data);
     // p = M q̇ + b = ∂T/∂q̇: p_k = S_k · Σ_subtree(k) I_i V_i, in O(n).
-    data.sum_a.copy_from_slice(&data.mom);
+    let bodies = &model.bodies[..n];
+    let axis = &data.axis[..n];
+    let sum = &mut data.sum_a[..n];
+    let p = &mut data.p[..n];
+    sum.copy_from_slice(&data.mom[..n]);
     for i in (0..n).rev() {
-        if let Some(par) = model.bodies[i].parent {
-            let h = data.sum_a[i];
-            data.sum_a[par] += h;
+        if let Some(par) = bodies[i].parent {
+            let h = sum[i];
+            sum[par] += h;
         }
-        data.p[i] = data.axis[i].dot(&data.sum_a[i]);
+        p[i] = axis[i].dot(&sum[i]);
     }
 }
 
@@ -387,27 +405,41 @@ fn articulated_velocities(model: &Model, data: &mut Data) {
 }
 
 fn velocities_from_qdot(model: &Model, data: &mut Data) {
-    for (i, body) in model.bodies.iter().enumerate() {
+    let n = model.n_dof();
+    let axis = &data.axis[..n];
+    let qdot = &data.qdot[..n];
+    let vel = &mut data.vel[..n];
+    for (i, body) in model.bodies[..n].iter().enumerate() {
+        // the parent's twist by reference (parents precede their children)
+        let (vel_done, vel_rest) = vel.split_at_mut(i);
         let vp = match body.parent {
-            Some(j) => data.vel[j],
-            None => data.hub_twist,
+            Some(j) => &vel_done[j],
+            None => &data.hub_twist,
         };
-        data.vel[i] = vp.add_scaled(&data.axis[i], data.qdot[i]);
+        vel_rest[0] = vp.add_scaled(&axis[i], qdot[i]);
     }
     momenta_and_point_velocities(model, data);
 }
 
 /// Body momenta `I_i V_i` and point velocities from the twists.
 fn momenta_and_point_velocities(model: &Model, data: &mut Data) {
-    for i in 0..model.n_dof() {
-        data.mom[i] = data.inertia[i].mul_motion(&data.vel[i]);
+    let n = model.n_dof();
+    let vel = &data.vel[..n];
+    for ((h, inn), v) in data.mom[..n].iter_mut().zip(&data.inertia[..n]).zip(vel) {
+        *h = inn.mul_motion(v);
     }
-    for (k, pt) in model.points.iter().enumerate() {
+    let np = model.points.len();
+    let point_pos = &data.point_pos[..np];
+    for ((pv, pt), x) in data.point_vel[..np]
+        .iter_mut()
+        .zip(&model.points)
+        .zip(point_pos)
+    {
         let v = match pt.body {
-            Some(i) => data.vel[i],
-            None => data.hub_twist,
+            Some(i) => &vel[i],
+            None => &data.hub_twist,
         };
-        data.point_vel[k] = v.point_velocity(&data.point_pos[k]);
+        *pv = v.point_velocity(x);
     }
     data.stage = Stage::Velocity;
 }
@@ -621,10 +653,26 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
     let n = model.n_dof();
     let g = model.gravity;
     let has_gravity = g != Vector3::zeros();
+    let ext_loaded = data.ext_loaded;
+    // Every per-body slice re-sliced to n: the loops below run unchecked.
+    let bodies = &model.bodies[..n];
+    let inertia = &data.inertia[..n];
+    let vel = &data.vel[..n];
+    let mom = &data.mom[..n];
+    let ext = &data.ext[..n];
+    let axis = &data.axis[..n];
+    let qdot = &data.qdot[..n];
+    let art = &mut data.art[..n];
+    let art_bias = &mut data.art_bias[..n];
+    let acc = &mut data.acc[..n];
+    let aba_u = &mut data.aba_u[..n];
+    let aba_inv_d = &mut data.aba_inv_d[..n];
+    let aba_r = &mut data.aba_r[..n];
+    let qdd = &mut qdd[..n];
     for i in 0..n {
-        let inn = &data.inertia[i];
-        data.art[i] = ArticulatedInertia::from_rigid(inn);
-        let mut pb = data.vel[i].cross_force(&data.mom[i]);
+        let inn = &inertia[i];
+        art[i] = ArticulatedInertia::from_rigid(inn);
+        let mut pb = vel[i].cross_force(&mom[i]);
         if has_gravity {
             pb = pb
                 - Force {
@@ -632,38 +680,41 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
                     f: g * inn.m,
                 };
         }
-        if data.ext_loaded {
-            pb = pb - data.ext[i];
+        if ext_loaded {
+            pb = pb - ext[i];
         }
-        data.art_bias[i] = pb;
-        let sdot = data.vel[i].cross_motion(&data.axis[i]);
-        data.acc[i] = Motion {
-            w: sdot.w * data.qdot[i],
-            v: sdot.v * data.qdot[i],
-        };
+        art_bias[i] = pb;
     }
     let mut fail = None;
     for i in (0..n).rev() {
-        let s = data.axis[i];
-        let (art_lo, art_hi) = data.art.split_at_mut(i);
+        let s = &axis[i];
+        // c_i (kept in acc for the forward sweep)
+        let sdot = vel[i].cross_motion(s);
+        acc[i] = Motion {
+            w: sdot.w * qdot[i],
+            v: sdot.v * qdot[i],
+        };
+        // the parent (index < i) is written, body i only read
+        let (art_lo, art_hi) = art.split_at_mut(i);
         let ia = &art_hi[0];
-        let u = ia.mul_motion(&s);
+        let u = ia.mul_motion(s);
         let d = s.dot(&u);
         if !(d > 0.0) && fail.is_none() {
             fail = Some((i, d));
         }
         let inv_d = 1.0 / d;
-        let pa = data.art_bias[i];
-        let r = qdd[i] - s.dot(&pa);
-        data.aba_u[i] = u;
-        data.aba_inv_d[i] = inv_d;
-        data.aba_r[i] = r;
-        if let Some(par) = model.bodies[i].parent {
-            let c = data.acc[i];
-            let ic = ia.mul_motion(&c);
+        let (bias_lo, bias_hi) = art_bias.split_at_mut(i);
+        let pa = &bias_hi[0];
+        let r = qdd[i] - s.dot(pa);
+        aba_u[i] = u;
+        aba_inv_d[i] = inv_d;
+        aba_r[i] = r;
+        if let Some(par) = bodies[i].parent {
+            let c = &acc[i];
+            let ic = ia.mul_motion(c);
             let k = (r - c.dot(&u)) * inv_d;
             art_lo[par].add_minus_rank1(ia, &u, inv_d);
-            data.art_bias[par] += Force {
+            bias_lo[par] += Force {
                 n: pa.n + ic.n + u.n * k,
                 f: pa.f + ic.f + u.f * k,
             };
@@ -675,18 +726,20 @@ fn articulated_accelerations(model: &Model, data: &mut Data, qdd: &mut [f64]) {
         return;
     }
     for i in 0..n {
-        let ap = match model.bodies[i].parent {
-            Some(j) => data.acc[j],
-            None => data.hub_acc,
+        // the parent's acceleration by reference (parents precede their children)
+        let (acc_done, acc_rest) = acc.split_at_mut(i);
+        let ap = match bodies[i].parent {
+            Some(j) => &acc_done[j],
+            None => &data.hub_acc,
         };
-        let c = data.acc[i];
+        let c = acc_rest[0];
         let a1 = Motion {
             w: ap.w + c.w,
             v: ap.v + c.v,
         };
-        let qddi = (data.aba_r[i] - a1.dot(&data.aba_u[i])) * data.aba_inv_d[i];
+        let qddi = (aba_r[i] - a1.dot(&aba_u[i])) * aba_inv_d[i];
         qdd[i] = qddi;
-        data.acc[i] = a1.add_scaled(&data.axis[i], qddi);
+        acc_rest[0] = a1.add_scaled(&axis[i], qddi);
     }
 }
 
