@@ -365,7 +365,18 @@ pub struct Study {
 
 /// Track the exact modes of `points` across the sweep.
 pub fn track(points: &[OperatingPointResult], options: &StudyOptions) -> Vec<ModeTrack> {
-    let sets: Vec<Vec<Mode>> = points.iter().map(|p| p.exact_modes.clone()).collect();
+    // the exact modes named by their hinge-energy labels, which the tracking
+    // trusts where a shape turned between distant wind speeds
+    let sets: Vec<Vec<Mode>> = points
+        .iter()
+        .map(|p| {
+            let mut modes = p.exact_modes.clone();
+            for (m, l) in modes.iter_mut().zip(&p.exact_labels) {
+                m.label = l.clone();
+            }
+            modes
+        })
+        .collect();
     let raw = track_modes(
         &sets,
         &TrackParams {

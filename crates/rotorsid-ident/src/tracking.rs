@@ -5,8 +5,11 @@
 //! Each track keeps its most recent member. At every next operating point the
 //! tracks' latest members are paired with the new modes by the optimal
 //! (Hungarian) assignment on the cost `(1 − MAC) + w·|Δf|/f` of
-//! [`pair_modes`]; a pair whose MAC is below `min_mac` is refused, and new
-//! modes left over open new tracks. Following shapes rather than frequency
+//! [`pair_modes`]; a pair whose MAC is below `min_mac` is refused (unless
+//! both modes carry the same non-empty [`Mode::label`]: the caller's physical
+//! name, e.g. by hinge-energy participation, then vouches for a shape that
+//! turned between two distant operating points), and new modes left over
+//! open new tracks. Following shapes rather than frequency
 //! order lets two modes cross in frequency without swapping labels. Tracks are
 //! numbered by their frequency where they first appear.
 
@@ -17,7 +20,8 @@ use crate::modal::{Mode, PairParams, pair_modes};
 pub struct TrackParams {
     /// The pairing cost.
     pub pair: PairParams,
-    /// A pairing with a MAC below this opens a new track instead (e.g. 0.5).
+    /// A pairing with a MAC below this opens a new track instead (e.g. 0.5),
+    /// unless both modes have the same non-empty label.
     pub min_mac: f64,
 }
 
@@ -38,7 +42,11 @@ pub fn track_modes(sets: &[Vec<Mode>], params: &TrackParams) -> Vec<Vec<Option<u
                 .map(|(_, (ls, li))| sets[*ls][*li].clone())
                 .collect();
             for pair in pair_modes(&latest, set, &params.pair) {
-                if pair.mac >= params.min_mac {
+                let named_alike = {
+                    let (la, lb) = (&latest[pair.a].label, &set[pair.b].label);
+                    !la.is_empty() && la == lb
+                };
+                if pair.mac >= params.min_mac || named_alike {
                     let track = &mut tracks[pair.a];
                     track.0[s] = Some(pair.b);
                     track.1 = (s, pair.b);
@@ -141,5 +149,31 @@ mod tests {
             vec![vec![Some(0), None], vec![None, Some(0)]],
             "MAC 0 refused"
         );
+    }
+
+    #[test]
+    fn a_shared_label_keeps_a_turned_shape_on_its_track() {
+        // The same physical mode whose shape turned by 75° between two
+        // distant operating points (MAC = cos² 75° = 0.067 < 0.5): refused
+        // unnamed, kept when both carry the same label; a different label
+        // is still refused.
+        let (s, c) = 75f64.to_radians().sin_cos();
+        let named = |f: f64, shape: &[f64], label: &str| {
+            let mut m = mode(f, shape);
+            m.label = label.into();
+            m
+        };
+        let unnamed = vec![vec![mode(5.3, &[1.0, 0.0])], vec![mode(5.5, &[c, s])]];
+        assert_eq!(track_modes(&unnamed, &params()).len(), 2);
+        let same = vec![
+            vec![named(5.3, &[1.0, 0.0], "2nd lag")],
+            vec![named(5.5, &[c, s], "2nd lag")],
+        ];
+        assert_eq!(track_modes(&same, &params()), vec![vec![Some(0), Some(0)]]);
+        let other = vec![
+            vec![named(5.3, &[1.0, 0.0], "2nd lag")],
+            vec![named(5.5, &[c, s], "3rd flap")],
+        ];
+        assert_eq!(track_modes(&other, &params()).len(), 2);
     }
 }
