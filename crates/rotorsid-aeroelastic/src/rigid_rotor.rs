@@ -401,6 +401,15 @@ impl RigidOperation {
         ] {
             check(n, v, true, "must be finite")?;
         }
+        // blade-element momentum theory with a skewed wake is an engineering
+        // model for moderate yaw; at 90° and beyond the wind no longer comes
+        // through the rotor from upstream
+        check(
+            "yaw",
+            self.yaw,
+            self.yaw.abs() < 60f64.to_radians(),
+            "|yaw| [rad] must be below 60° (BEM in yaw is not valid further)",
+        )?;
         check("gravity", self.gravity, self.gravity >= 0.0, "must be >= 0")
     }
 }

@@ -83,4 +83,8 @@ fn floquet_blade_errors_are_one_line() {
     assert!(e.contains("not a number"), "{e}");
     let e = run(&["floquet", "--blade", "no-such-blade", "--wind", "8"]);
     assert!(e.contains("neither a built-in blade"), "{e}");
+    // wind from beside or behind the rotor: outside BEM in yaw
+    let e = run(&["floquet", "--blade", "nm80", "--wind", "8", "--yaw", "95"]);
+    assert!(e.contains("yaw") && e.contains("60°"), "{e}");
+    assert_eq!(e.lines().count(), 1, "{e}");
 }
