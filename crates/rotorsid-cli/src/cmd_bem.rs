@@ -40,10 +40,10 @@ pub struct BemArgs {
     #[arg(long)]
     blade: String,
     /// Hub-height wind speed [m/s].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     wind: f64,
     /// Rotor speed [rpm].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     rpm: f64,
     /// Collective pitch, positive towards feather [deg].
     #[arg(long, allow_hyphen_values = true)]

@@ -89,7 +89,7 @@ pub struct BladeLinArgs {
     #[arg(long)]
     pub rotor_speed: Option<f64>,
     /// Pitch [deg], overriding the schedule.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub pitch: Option<f64>,
     /// `off`: the structure alone (then `--wind` is not needed).
     #[arg(long, value_enum, default_value = "on")]

@@ -50,13 +50,13 @@ pub struct FloquetArgs {
     #[arg(long)]
     pub blade: Option<String>,
     /// Wind speed at hub height [m/s] (with --blade; rotor speed and pitch from the blade's schedule).
-    #[arg(long, requires = "blade")]
+    #[arg(long, requires = "blade", allow_negative_numbers = true)]
     pub wind: Option<f64>,
     /// Yaw misalignment [deg].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub yaw: f64,
     /// Prescribed yaw rate [deg/s].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub yaw_rate: f64,
     /// Power-law wind shear exponent [-].
     #[arg(long, default_value_t = 0.0)]
@@ -65,7 +65,7 @@ pub struct FloquetArgs {
     #[arg(long)]
     pub hub_height: Option<f64>,
     /// Extra in-plane cross-flow `VY[,VZ]` [m/s] (horizontal, vertical).
-    #[arg(long, value_name = "VY[,VZ]")]
+    #[arg(long, value_name = "VY[,VZ]", allow_negative_numbers = true)]
     pub crossflow: Option<String>,
     /// Gravity.
     #[arg(long, value_enum, default_value_t = OnOff::On)]

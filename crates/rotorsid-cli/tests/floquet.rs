@@ -16,7 +16,7 @@ fn floquet_blade_nm80_in_yaw_and_shear_writes_identified_and_exact_multipliers()
             "--wind",
             "8",
             "--yaw",
-            "10",
+            "-10", // negative values parse as values, not as flags
             "--yaw-rate",
             "0.5",
             "--shear",
