@@ -314,17 +314,7 @@ fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
         keep_periodic_shapes: false,
     };
     let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp).expect("identification");
-    let distance = id
-        .floquet
-        .multipliers
-        .iter()
-        .map(|x| {
-            mu_exact
-                .iter()
-                .map(|y| (x - y).norm())
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max);
+    let distance = rotorsid_floquet::multiplier_distance(&id.floquet.multipliers, &mu_exact);
     let min_vaf = id
         .vaf_percent
         .iter()

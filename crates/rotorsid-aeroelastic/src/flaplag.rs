@@ -489,18 +489,43 @@ pub fn shooting(
     max_iterations: usize,
 ) -> Result<PeriodicState, Error> {
     p.validate()?;
+    let (x0, residual, iterations, _) = newton_on_period_map(
+        |x| period_map_with_jacobian(p, x, steps_per_revolution),
+        |r| r.iter().fold(0.0f64, |m, v| m.max(v.abs())),
+        start,
+        (tolerance, max_iterations),
+        |iterations, residual| Error::ShootingFailed {
+            iterations,
+            residual,
+        },
+    )?;
+    Ok(PeriodicState {
+        x0,
+        residual,
+        iterations,
+    })
+}
+
+/// Newton's method on `P(x0) − x0 = 0` for a 4-state one-revolution map
+/// `map(x) = (P(x), Φ(x))` (Φ its Jacobian, the monodromy), with the
+/// residual measured by `norm`: `(x0, residual, iterations, Φ(x0))`, or
+/// `failed(max_iterations, residual)` after `max_iterations` Newton steps.
+/// Shared by this module and the rigid rotor of `crate::rigid_rotor`.
+pub(crate) fn newton_on_period_map<E>(
+    mut map: impl FnMut(&[f64; 4]) -> Result<([f64; 4], Mat<f64>), E>,
+    norm: impl Fn(&[f64]) -> f64,
+    start: [f64; 4],
+    (tolerance, max_iterations): (f64, usize),
+    failed: impl FnOnce(usize, f64) -> E,
+) -> Result<([f64; 4], f64, usize, Mat<f64>), E> {
     let mut x = start;
     let mut residual = f64::INFINITY;
     for it in 0..=max_iterations {
-        let (px, phi) = period_map_with_jacobian(p, &x, steps_per_revolution)?;
+        let (px, phi) = map(&x)?;
         let r: Vec<f64> = (0..4).map(|i| px[i] - x[i]).collect();
-        residual = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        residual = norm(&r);
         if residual <= tolerance {
-            return Ok(PeriodicState {
-                x0: x,
-                residual,
-                iterations: it,
-            });
+            return Ok((x, residual, it, phi));
         }
         if it == max_iterations {
             break;
@@ -512,10 +537,7 @@ pub fn shooting(
             x[i] += dx[(i, 0)];
         }
     }
-    Err(Error::ShootingFailed {
-        iterations: max_iterations,
-        residual,
-    })
+    Err(failed(max_iterations, residual))
 }
 
 /// The exact monodromy of the variational equations about the periodic
@@ -781,16 +803,6 @@ mod tests {
         mu
     }
 
-    fn distance(a: &[rotorsid_floquet::faer::c64], b: &[rotorsid_floquet::faer::c64]) -> f64 {
-        a.iter()
-            .map(|x| {
-                b.iter()
-                    .map(|y| (x - y).norm())
-                    .fold(f64::INFINITY, f64::min)
-            })
-            .fold(0.0, f64::max)
-    }
-
     #[test]
     fn the_analytic_jacobian_matches_central_differences() {
         let p = FlapLagParams::typical();
@@ -866,7 +878,7 @@ mod tests {
         let (steady, id) = identify_flaplag(&p, &DELTAS, &experiment(), &fl_params()).unwrap();
         assert!(steady.residual <= 1e-13);
         let mu_exact = sorted_multipliers(&exact.monodromy);
-        let d = distance(&id.floquet.multipliers, &mu_exact);
+        let d = rotorsid_floquet::multiplier_distance(&id.floquet.multipliers, &mu_exact);
         eprintln!(
             "flap-lag: multipliers exact {mu_exact:?}, identified - exact {d:e}, VAF {:?}",
             id.vaf_percent

@@ -52,7 +52,6 @@ use rotorsid_aero::{
     bem_solve, blade_frame, free_stream_in_blade_frame,
 };
 use rotorsid_floquet::faer::Mat;
-use rotorsid_floquet::faer::linalg::solvers::Solve;
 use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
 use rotorsid_ident::{
     LsqParams, PeriodicModel, PeriodicParams, PeriodicSeries, identify_periodic, reconstruction_vaf,
@@ -65,7 +64,7 @@ use rotorsid_multibody::{
 use std::f64::consts::TAU;
 
 use crate::blade::{Blade, standstill_frequencies, strip_centre_model};
-use crate::flaplag::{FlapLagParams, strip_theory_a4};
+use crate::flaplag::{FlapLagParams, newton_on_period_map, strip_theory_a4};
 use crate::structure::StructuralTable;
 
 /// Errors of the rigid rotor.
@@ -1029,37 +1028,25 @@ fn shooting_with_monodromy(
     tolerance: f64,
     max_iterations: usize,
 ) -> Result<(PeriodicState, Mat<f64>), Error> {
-    let mut x = start;
-    let mut residual = f64::INFINITY;
     let w = model.op.rotor_speed;
-    for it in 0..=max_iterations {
-        let (px, phi) = period_map_with_jacobian(model, &x, steps_per_revolution)?;
-        let r: Vec<f64> = (0..4).map(|i| px[i] - x[i]).collect();
-        residual = scaled_norm(&r, w);
-        if residual <= tolerance {
-            return Ok((
-                PeriodicState {
-                    x0: x,
-                    residual,
-                    iterations: it,
-                },
-                phi,
-            ));
-        }
-        if it == max_iterations {
-            break;
-        }
-        let jm = Mat::from_fn(4, 4, |i, j| phi[(i, j)] - if i == j { 1.0 } else { 0.0 });
-        let rhs = Mat::from_fn(4, 1, |i, _| -r[i]);
-        let dx = jm.partial_piv_lu().solve(&rhs);
-        for i in 0..4 {
-            x[i] += dx[(i, 0)];
-        }
-    }
-    Err(Error::ShootingFailed {
-        iterations: max_iterations,
-        residual,
-    })
+    let (x0, residual, iterations, phi) = newton_on_period_map(
+        |x| period_map_with_jacobian(model, x, steps_per_revolution),
+        |r| scaled_norm(r, w),
+        start,
+        (tolerance, max_iterations),
+        |iterations, residual| Error::ShootingFailed {
+            iterations,
+            residual,
+        },
+    )?;
+    Ok((
+        PeriodicState {
+            x0,
+            residual,
+            iterations,
+        },
+        phi,
+    ))
 }
 
 /// The exact monodromy of the variational equations about the periodic
@@ -1267,20 +1254,6 @@ pub fn identify_rigid_rotor(
         floquet,
         vaf_percent,
     })
-}
-
-/// Max over `a` of the distance to the nearest of `b`.
-pub fn multiplier_distance(
-    a: &[rotorsid_floquet::faer::c64],
-    b: &[rotorsid_floquet::faer::c64],
-) -> f64 {
-    a.iter()
-        .map(|x| {
-            b.iter()
-                .map(|y| (x - y).norm())
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
 }
 
 /// A simple aerodynamic rotor for tests and examples: 3 blades, untwisted,

@@ -6,8 +6,8 @@
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::flaplag;
 use rotorsid_aeroelastic::rigid_rotor::*;
-use rotorsid_floquet::FloquetParams;
 use rotorsid_floquet::faer::{Mat, c64};
+use rotorsid_floquet::{FloquetParams, multiplier_distance};
 use std::f64::consts::TAU;
 
 fn fp() -> FloquetParams {

@@ -11,10 +11,11 @@ use rotorsid_aeroelastic::flaplag::{
 use rotorsid_aeroelastic::rigid_rotor::{
     ExperimentParams as RigidExperiment, InductionChoice, RigidOperation, RigidRotorModel,
     STATE_NAMES as RIGID_STATES, Springs, exact_monodromy as rigid_exact, identify_rigid_rotor,
-    multiplier_distance, unit_perturbations,
+    unit_perturbations,
 };
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::FloquetParams;
+use rotorsid_floquet::multiplier_distance;
 use serde_json::{Value, json};
 use std::f64::consts::TAU;
 
@@ -183,17 +184,7 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
             m.dominant_participation
         );
     }
-    let max_dist = id
-        .floquet
-        .multipliers
-        .iter()
-        .map(|a| {
-            exact_mu
-                .iter()
-                .map(|b| (a - b).norm())
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max);
+    let max_dist = multiplier_distance(&id.floquet.multipliers, &exact_mu);
     comparison_lines(
         &mut text,
         &id.floquet,

@@ -328,3 +328,16 @@ pub fn floquet_analysis(
         modes,
     })
 }
+
+/// The largest distance from each multiplier of `a` to its nearest in `b`
+/// (an order-free comparison of two spectra, e.g. identified against exact
+/// multipliers); 0 when `a` is empty.
+pub fn multiplier_distance(a: &[c64], b: &[c64]) -> f64 {
+    a.iter()
+        .map(|x| {
+            b.iter()
+                .map(|y| (x - y).norm())
+                .fold(f64::INFINITY, f64::min)
+        })
+        .fold(0.0, f64::max)
+}

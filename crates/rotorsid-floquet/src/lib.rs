@@ -76,7 +76,9 @@ mod monodromy;
 #[cfg(test)]
 mod tests;
 
-pub use analysis::{FloquetAnalysis, FloquetMode, FloquetParams, Verdict, floquet_analysis};
+pub use analysis::{
+    FloquetAnalysis, FloquetMode, FloquetParams, Verdict, floquet_analysis, multiplier_distance,
+};
 pub use monodromy::{
     ContinuousMonodromy, MonodromyParams, PeriodicLinearSystem, discretize_periodic,
     monodromy_continuous, monodromy_discrete, transition_continuous, transition_matrices,

@@ -163,17 +163,6 @@ fn multipliers_of(phi: &Mat<f64>) -> Vec<c64> {
     mu
 }
 
-/// Largest distance from each of `a` to its nearest in `b` (order-free comparison).
-fn multiplier_distance(a: &[c64], b: &[c64]) -> f64 {
-    a.iter()
-        .map(|x| {
-            b.iter()
-                .map(|y| (x - y).norm())
-                .fold(f64::INFINITY, f64::min)
-        })
-        .fold(0.0, f64::max)
-}
-
 /// Identify the periodic model of `ltp` from `initial.len()` free decays of
 /// `periods` periods at `n_per` samples per period.
 fn identify<S: PeriodicLinearSystem + Clone>(
