@@ -3,7 +3,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::OperatingPoint;
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{
@@ -12,7 +12,7 @@ use rotorsid_aeroelastic::system::{
 use rotorsid_integrate::System;
 
 fn benches(c: &mut Criterion) {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let s = b.schedule.at(&b.aero, 7.0).unwrap();
     let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
     let m = AeroelasticModel::new(
@@ -33,7 +33,7 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10);
     let p = DecayParams::reference(1.0);
     g.bench_function("simulate/nm80,40s", |bch| {
-        bch.iter(|| free_decay(&m, &st, &p).unwrap().n_samples)
+        bch.iter(|| free_decay(&m, &st, &p).unwrap().record.n_samples())
     });
     g.finish();
 }

@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::free_decay;
 use rotorsid_aeroelastic::linear::{isolated, linearize};
 use rotorsid_aeroelastic::steady::steady_state;
@@ -15,7 +15,7 @@ use rotorsid_capture::Experiments;
 use rotorsid_ident::{IdentParams, identify};
 
 fn benches(c: &mut Criterion) {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let o = StudyOptions::reference(Wake::DynamicInflow(DynamicInflowModel::PittPeters));
     let mut g = c.benchmark_group("analyze");
     g.sample_size(10);
@@ -27,10 +27,7 @@ fn benches(c: &mut Criterion) {
     g.bench_function("nm80/simulation_40s", |bch| {
         bch.iter(|| free_decay(&m, &st, &o.decay).unwrap())
     });
-    let rec = free_decay(&m, &st, &o.decay)
-        .unwrap()
-        .to_record(&m, &o.decay)
-        .unwrap();
+    let rec = free_decay(&m, &st, &o.decay).unwrap().record;
     let ex = Experiments::new(vec![rec]).unwrap();
     let states = state_names(&m, true);
     let names: Vec<&str> = states.iter().map(String::as_str).collect();

@@ -3,7 +3,7 @@
 //! `cargo run -p rotorsid-aeroelastic --example derive_nm80 > data/nm80/structure.csv`).
 
 fn main() {
-    let d = rotorsid_aeroelastic::blade::derive_nm80_structure().expect("derivation");
+    let d = rotorsid_aeroelastic::catalogue::derive_nm80_structure().expect("derivation");
     let comment = format!(
         "NM80-class blade derived from the NREL 5-MW blade (docs/nm80-blade.md): span scale {:.6}, \
          mass exponent d = {:.6}, mass factor c = {:.6}, stiffness factors flap {:.6} edge {:.6} torsion {:.6}; \
@@ -22,8 +22,5 @@ fn main() {
         d.derived_frequencies.edge_hz,
         d.derived_frequencies.torsion_hz,
     );
-    print!(
-        "{}",
-        rotorsid_aeroelastic::structure::structure_csv(&d.table, &comment)
-    );
+    print!("{}", rotorsid_blade::structure_csv(&d.table, &comment));
 }

@@ -1,13 +1,13 @@
 //! Time one 40 s free decay of the NM80-class blade at 7 m/s
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_decay`).
 
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
 
 fn main() {
-    let b = blade::nm80().expect("blade");
+    let b = catalogue::nm80().expect("blade");
     let sp = b.schedule.at(&b.aero, 7.0).expect("schedule");
     let op = rotorsid_aero::OperatingPoint::axial(7.0, sp.point.rotor_speed, sp.point.pitch);
     for wake in [
@@ -38,16 +38,16 @@ fn main() {
         println!(
             "{wake:?}: {} steps, {} samples in {:?}",
             run.steps,
-            run.n_samples,
+            run.record.n_samples(),
             t0.elapsed()
         );
-        let q2 = run.channel("q2").unwrap();
+        let q2 = run.record.channel("q2").unwrap();
         println!(
             "  q2 at 0, 1, 10, 40 s: {:.3e} {:.3e} {:.3e} {:.3e}",
             q2[0],
             q2[2000],
             q2[20000],
-            q2[run.n_samples - 1]
+            q2[run.record.n_samples() - 1]
         );
     }
 }

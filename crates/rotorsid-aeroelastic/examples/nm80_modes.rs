@@ -1,13 +1,13 @@
 //! Steady state and exact modes of the NM80-class blade at a few wind speeds
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_modes`).
 
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
 
 fn main() {
-    let b = blade::nm80().expect("blade");
+    let b = catalogue::nm80().expect("blade");
     for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
         let sp = b.schedule.at(&b.aero, u).expect("schedule");
         let op = rotorsid_aero::OperatingPoint::axial(u, sp.point.rotor_speed, sp.point.pitch);

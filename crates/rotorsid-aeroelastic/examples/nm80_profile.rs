@@ -3,7 +3,7 @@
 //! (defaults 1 s, frozen wake at 7 m/s; the steady state is solved first).
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
@@ -15,7 +15,7 @@ fn main() {
         Some("dynamic") => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
         _ => Wake::Frozen,
     };
-    let b = blade::nm80().expect("blade");
+    let b = catalogue::nm80().expect("blade");
     let sp = b.schedule.at(&b.aero, 7.0).expect("schedule");
     let op = rotorsid_aero::OperatingPoint::axial(7.0, sp.point.rotor_speed, sp.point.pitch);
     let m = AeroelasticModel::new(
@@ -31,10 +31,10 @@ fn main() {
     let (t0, c0) = (std::time::Instant::now(), cpu_seconds());
     let run = free_decay(&m, &s, &p).expect("decay");
     let cpu = cpu_seconds() - c0;
-    let last = &run.values[run.values.len() - run.channels.len()..];
+    let last = run.record.sample(run.record.n_samples() - 1);
     println!(
         "{} samples in {:?} (cpu {cpu:.2} s); last q1 {:e}, thrust {:e}",
-        run.n_samples,
+        run.record.n_samples(),
         t0.elapsed(),
         last[0],
         last[2 * m.n_dof() + 2]

@@ -3,15 +3,16 @@
 //! 16, with the VAF per hinge (`cargo run --release -p rotorsid-aeroelastic
 //! --example nm80_study [frozen|dynamic]`).
 
-use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade;
-use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
-use rotorsid_aeroelastic::linear::{isolated, linearize};
+use rotorsid_aeroelastic::catalogue;
+use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, identified_states};
+use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
-use rotorsid_capture::Experiments;
-use rotorsid_ident::{C64, IdentParams, identify, mac};
+use rotorsid_aeroelastic::study::{
+    StudyOptions, decay_ident_params, identify_decay, operating_model,
+};
+use rotorsid_aeroelastic::system::Wake;
+use rotorsid_ident::{C64, mac};
 
 fn main() {
     let dynamic = std::env::args().nth(1).as_deref() == Some("dynamic");
@@ -20,17 +21,9 @@ fn main() {
     } else {
         Wake::Frozen
     };
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
-        let s = b.schedule.at(&b.aero, u).unwrap();
-        let op = OperatingPoint::axial(u, s.point.rotor_speed, s.point.pitch);
-        let m = AeroelasticModel::new(
-            &b,
-            op,
-            CouplingParams::reference(wake),
-            StructureParams::REFERENCE,
-        )
-        .unwrap();
+        let m = operating_model(&b, u, &StudyOptions::reference(wake)).unwrap();
         let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
         let exact = linearize(&m, &st).unwrap();
         let ex: Vec<_> = exact
@@ -53,17 +46,10 @@ fn main() {
         for scale in [0.01, 1.0, 4.0, 16.0] {
             let p = DecayParams::reference(scale);
             let run = free_decay(&m, &st, &p).unwrap();
-            let rec = run.to_record(&m, &p).unwrap();
             let n = m.n_dof();
-            let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-            if dynamic {
-                states.push("a".into());
-            }
-            states.extend((1..=n).map(|i| format!("qd{i}")));
-            let names: Vec<&str> = states.iter().map(String::as_str).collect();
-            let mut ip = IdentParams::standard(1e14);
-            ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
-            let id = match isolated(|| identify(&Experiments::new(vec![rec]).unwrap(), &names, &ip))
+            let states = identified_states(&m, dynamic);
+            let id = match identify_decay(run.record, &states, &decay_ident_params(&m, 1e14), u)
+                .map(|(id, _)| id)
             {
                 Ok(x) => x,
                 Err(e) => {

@@ -1,7 +1,7 @@
 //! Cost of one coupled derivative, with and without aerodynamics
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_timing`).
 
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{
     AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams, Wake,
@@ -9,7 +9,7 @@ use rotorsid_aeroelastic::system::{
 use rotorsid_integrate::System;
 
 fn main() {
-    let b = blade::nm80().expect("blade");
+    let b = catalogue::nm80().expect("blade");
     let sp = b.schedule.at(&b.aero, 7.0).expect("schedule");
     let op = rotorsid_aero::OperatingPoint::axial(7.0, sp.point.rotor_speed, sp.point.pitch);
     for aero in [true, false] {

@@ -5,8 +5,16 @@
 //! scale; the blade is released at rest (q̇ = 0, inflow state at its steady
 //! value) and integrated with RK4; every sample records q, q̇, a, a′ (at the
 //! section nearest 75 % R), rotor thrust and power, and the x, y, z of every
-//! hinge point (and the tip) in the hub frame, each minus its steady value.
+//! hinge point (and the tip) in the hub frame, each minus its steady value,
+//! straight into a capture [`Recorder`] from the integrator's observer.
+//!
+//! The channel names have one definition here ([`hinge_angle_channel`],
+//! [`hinge_rate_channel`], [`INDUCTION_CHANNEL`], [`decay_channels`],
+//! [`identified_states`]), and the record starts with the states the study
+//! identifies, in its order (`q`, then `a` with a dynamic wake, then `q̇`), so
+//! that identification reads them as a view of the record, without a copy.
 
+use rotorsid_capture::{Channel, Record, Recorder};
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate_evaluated};
 
 use crate::Error;
@@ -63,19 +71,42 @@ impl DecayParams {
             perturbation: Perturbation::reference(),
         }
     }
+
+    /// The RK4 knobs of the experiment: step `dt`, the whole number of steps
+    /// per sample (checked), as many steps as fit in `duration` rounded
+    /// down to a whole sample, blow-up bound 1e12.
+    pub fn rk4_params(&self) -> Result<Rk4Params, Error> {
+        let steps_per_sample = 1.0 / (self.sample_rate * self.dt);
+        let every = steps_per_sample.round() as usize;
+        if !(self.dt > 0.0
+            && self.duration > 0.0
+            && every >= 1
+            && (steps_per_sample - every as f64).abs() < 1e-9
+            && self.amplitude_scale.is_finite())
+        {
+            return Err(Error::InvalidDecay {
+                dt: self.dt,
+                duration: self.duration,
+                sample_rate: self.sample_rate,
+            });
+        }
+        let n_steps = (self.duration / self.dt).round() as usize;
+        Ok(Rk4Params {
+            dt: self.dt,
+            n_steps: n_steps - n_steps % every,
+            observe_every: every,
+            bound: Some(1e12),
+        })
+    }
 }
 
-/// A recorded free decay (sample-major values, steady state subtracted).
+/// A recorded free decay.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DecayRun {
-    /// Channel names and units.
-    pub channels: Vec<(String, String)>,
-    /// Sample interval [s].
-    pub sample_interval: f64,
-    /// Number of samples.
-    pub n_samples: usize,
-    /// Values, sample after sample (n_samples × channels).
-    pub values: Vec<f64>,
+    /// The record ([`decay_channels`], steady state subtracted, t0 = 0), with
+    /// the blade, operating point, wake, amplitude scale and the subtracted
+    /// steady values in its metadata.
+    pub record: Record,
     /// The steady value of each channel (subtracted).
     pub steady_values: Vec<f64>,
     /// The initial state.
@@ -84,38 +115,62 @@ pub struct DecayRun {
     pub steps: usize,
 }
 
-impl DecayRun {
-    /// The column of channel `name`.
-    pub fn channel(&self, name: &str) -> Option<Vec<f64>> {
-        let c = self.channels.iter().position(|(n, _)| n == name)?;
-        let nc = self.channels.len();
-        Some(
-            (0..self.n_samples)
-                .map(|k| self.values[k * nc + c])
-                .collect(),
-        )
-    }
+/// The channel of hinge angle `i` (0-based DOF index): `q1`, `q2`, ... [rad].
+pub fn hinge_angle_channel(i: usize) -> String {
+    format!("q{}", i + 1)
 }
 
-/// Channel list of a model's decay record: `q1..qn [rad]`, `qd1..qdn
-/// [rad/s]`, `a [-]`, `a_prime [-]`, `thrust [N]`, `power [W]`, then
-/// `<hinge point>_x|_y|_z [m]`.
-pub fn decay_channels(model: &AeroelasticModel) -> Vec<(String, String)> {
+/// The channel of hinge rate `i` (0-based DOF index): `qd1`, `qd2`, ... [rad/s].
+pub fn hinge_rate_channel(i: usize) -> String {
+    format!("qd{}", i + 1)
+}
+
+/// The channel of the axial induction at the section nearest 75 % R [-].
+pub const INDUCTION_CHANNEL: &str = "a";
+
+/// Whether the decay record of `model` carries `a` among its leading
+/// states (`[q, a, q̇]`): with a dynamic wake, where `a` is a state.
+fn induction_leads(model: &AeroelasticModel) -> bool {
+    matches!(model.coupling.wake, Wake::DynamicInflow(_))
+}
+
+/// The states the study identifies for `model`: `q1..qn`, `a` (if
+/// `inflow_state`), `qd1..qdn`. With `inflow_state` equal to whether the
+/// wake is dynamic (the study's reference) they are the record's first
+/// channels, in this order.
+pub fn identified_states(model: &AeroelasticModel, inflow_state: bool) -> Vec<String> {
     let n = model.n_dof();
-    let mut ch = Vec::new();
-    for i in 0..n {
-        ch.push((format!("q{}", i + 1), "rad".to_string()));
+    let mut s: Vec<String> = (0..n).map(hinge_angle_channel).collect();
+    if inflow_state {
+        s.push(INDUCTION_CHANNEL.into());
     }
-    for i in 0..n {
-        ch.push((format!("qd{}", i + 1), "rad/s".to_string()));
+    s.extend((0..n).map(hinge_rate_channel));
+    s
+}
+
+/// Channel list of a model's decay record: `q1..qn [rad]`, then with a
+/// dynamic wake `a [-]` and `qd1..qdn [rad/s]`, otherwise `qd1..qdn` and
+/// `a`; then `a_prime [-]`, `thrust [N]`, `power [W]` and
+/// `<hinge point>_x|_y|_z [m]`.
+pub fn decay_channels(model: &AeroelasticModel) -> Vec<Channel> {
+    let n = model.n_dof();
+    let mut ch: Vec<Channel> = (0..n)
+        .map(|i| Channel::new(hinge_angle_channel(i), "rad"))
+        .collect();
+    let a = Channel::new(INDUCTION_CHANNEL, "-");
+    if induction_leads(model) {
+        ch.push(a.clone());
     }
-    ch.push(("a".into(), "-".into()));
-    ch.push(("a_prime".into(), "-".into()));
-    ch.push(("thrust".into(), "N".into()));
-    ch.push(("power".into(), "W".into()));
+    ch.extend((0..n).map(|i| Channel::new(hinge_rate_channel(i), "rad/s")));
+    if !induction_leads(model) {
+        ch.push(a);
+    }
+    ch.push(Channel::new("a_prime", "-"));
+    ch.push(Channel::new("thrust", "N"));
+    ch.push(Channel::new("power", "W"));
     for name in &model.layout.hinge_points {
         for c in ["x", "y", "z"] {
-            ch.push((format!("{name}_{c}"), "m".into()));
+            ch.push(Channel::new(format!("{name}_{c}"), "m"));
         }
     }
     ch
@@ -140,7 +195,12 @@ fn sample_evaluated(sys: &AeroelasticSystem<'_>, x: &[f64], i75: usize, out: &mu
     let m = sys.model();
     let n = m.n_dof();
     out[..n].copy_from_slice(&x[..n]);
-    out[n..2 * n].copy_from_slice(&x[n..2 * n]);
+    let (qd, ia) = if induction_leads(m) {
+        (n + 1, n)
+    } else {
+        (n, 2 * n)
+    };
+    out[qd..qd + n].copy_from_slice(&x[n..2 * n]);
     let a = match m.coupling.wake {
         Wake::DynamicInflow(_) => {
             let ne = m.n_induction();
@@ -152,7 +212,7 @@ fn sample_evaluated(sys: &AeroelasticSystem<'_>, x: &[f64], i75: usize, out: &mu
         }
     };
     let b = m.aero.n_blades() as f64;
-    out[2 * n] = a;
+    out[ia] = a;
     out[2 * n + 1] = sys.aero.sections[i75].a_prime_qs;
     out[2 * n + 2] = b * sys.totals.thrust;
     out[2 * n + 3] = b * sys.totals.power;
@@ -210,21 +270,8 @@ pub fn free_decay_with_progress(
     params: &DecayParams,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<DecayRun, Error> {
-    let steps_per_sample = 1.0 / (params.sample_rate * params.dt);
-    let every = steps_per_sample.round() as usize;
-    if !(params.dt > 0.0
-        && params.duration > 0.0
-        && every >= 1
-        && (steps_per_sample - every as f64).abs() < 1e-9
-        && params.amplitude_scale.is_finite())
-    {
-        return Err(Error::Simulation(format!(
-            "dt {} s, duration {} s, sample rate {} Hz: need dt, duration > 0 and a whole number of steps per sample",
-            params.dt, params.duration, params.sample_rate
-        )));
-    }
-    let n_steps = (params.duration / params.dt).round() as usize;
-    let n_steps = n_steps - n_steps % every;
+    let rk4 = params.rk4_params()?;
+    let every = rk4.observe_every;
     let channels = decay_channels(model);
     let nc = channels.len();
     let i75 = model.section_near(0.75);
@@ -234,88 +281,57 @@ pub fn free_decay_with_progress(
     sample(&mut sys, 0.0, &steady.x, &mut dxdt, i75, &mut steady_values);
     let mut x = perturbed_state(model, steady, &params.perturbation, params.amplitude_scale);
     let x_initial = x.clone();
-    let n_samples = n_steps / every + 1;
-    let mut values = vec![0.0; n_samples * nc];
+    let n_samples = rk4.n_steps / every + 1;
+    let sample_interval = params.dt * every as f64;
+    let mut recorder = Recorder::new(channels, sample_interval, 0.0, n_samples)?;
     let mut work = Rk4Work::new(model.state_dim());
-    let mut row = vec![0.0; nc];
     // The observer runs right after the first RK4 stage f(t_k, x_k) of the
     // next step: the system's scratch then holds the kinematics and loads
     // of the sampled state, so sampling costs no extra evaluation.
-    let summary = rk4_integrate_evaluated(
-        &mut sys,
-        &mut work,
-        &Rk4Params {
-            dt: params.dt,
-            n_steps,
-            observe_every: every,
-            bound: Some(1e12),
-        },
-        0.0,
-        &mut x,
-        |sys, k, _, x, _| {
-            sample_evaluated(sys, x, i75, &mut row);
-            for c in 0..nc {
-                values[k * nc + c] = row[c] - steady_values[c];
-            }
+    let summary =
+        rk4_integrate_evaluated(&mut sys, &mut work, &rk4, 0.0, &mut x, |sys, k, t, x, _| {
+            recorder.push_with(t, |row| {
+                sample_evaluated(sys, x, i75, row);
+                for (v, s) in row.iter_mut().zip(&steady_values) {
+                    *v -= s;
+                }
+            });
             progress(k + 1, n_samples);
-        },
-    )
-    .map_err(|e| Error::Simulation(e.to_string()))?;
+        })?;
+    let mut record = recorder.finish()?;
+    describe(&mut record, model, params, &steady_values);
     Ok(DecayRun {
-        channels,
-        sample_interval: params.dt * every as f64,
-        n_samples,
-        values,
+        record,
         steady_values,
         x_initial,
         steps: summary.n_steps,
     })
 }
 
-impl DecayRun {
-    /// The run as a capture [`rotorsid_capture::Record`] (t0 = 0), with the
-    /// blade, operating point, wake, amplitude scale and the subtracted
-    /// steady values in its metadata.
-    pub fn to_record(
-        &self,
-        model: &AeroelasticModel,
-        params: &DecayParams,
-    ) -> Result<rotorsid_capture::Record, Error> {
-        let channels = self
-            .channels
-            .iter()
-            .map(|(n, u)| rotorsid_capture::Channel::new(n.clone(), u.clone()))
-            .collect();
-        let mut r = rotorsid_capture::Record::from_sample_major(
-            channels,
-            self.sample_interval,
-            0.0,
-            self.values.clone(),
-        )
-        .map_err(|e| Error::Simulation(e.to_string()))?;
-        let md = &mut r.metadata;
-        md.insert("source".into(), "rotorsid-aeroelastic free decay".into());
-        md.insert("blade".into(), model.blade.clone().into());
-        md.insert("wind_speed_m_s".into(), model.op.wind_speed.into());
-        md.insert(
-            "rotor_speed_rpm".into(),
-            (model.op.rotor_speed * 30.0 / std::f64::consts::PI).into(),
-        );
-        md.insert("pitch_deg".into(), model.op.pitch.to_degrees().into());
-        md.insert("wake".into(), format!("{:?}", model.coupling.wake).into());
-        md.insert(
-            "induction".into(),
-            format!("{:?}", model.coupling.induction).into(),
-        );
-        md.insert("amplitude_scale".into(), params.amplitude_scale.into());
-        md.insert("dt_s".into(), params.dt.into());
-        md.insert("steady_state_subtracted".into(), true.into());
-        md.insert(
-            "steady_values".into(),
-            serde_json::Value::from(self.steady_values.clone()),
-        );
-        Ok(r)
-    }
+/// The record's metadata: the blade, operating point, wake, amplitude scale
+/// and the subtracted steady values.
+fn describe(record: &mut Record, model: &AeroelasticModel, params: &DecayParams, steady: &[f64]) {
+    let md = &mut record.metadata;
+    md.insert("source".into(), "rotorsid-aeroelastic free decay".into());
+    md.insert("blade".into(), model.blade.clone().into());
+    md.insert("wind_speed_m_s".into(), model.op.wind_speed.into());
+    md.insert(
+        "rotor_speed_rpm".into(),
+        (model.op.rotor_speed * 30.0 / std::f64::consts::PI).into(),
+    );
+    md.insert("pitch_deg".into(), model.op.pitch.to_degrees().into());
+    md.insert("wake".into(), format!("{:?}", model.coupling.wake).into());
+    md.insert(
+        "induction".into(),
+        format!("{:?}", model.coupling.induction).into(),
+    );
+    md.insert("amplitude_scale".into(), params.amplitude_scale.into());
+    md.insert("dt_s".into(), params.dt.into());
+    md.insert("steady_state_subtracted".into(), true.into());
+    md.insert(
+        "steady_values".into(),
+        serde_json::Value::from(steady.to_vec()),
+    );
 }
 
 #[cfg(test)]
@@ -331,7 +347,7 @@ mod tests {
     /// steps and a fresh evaluation of the system at every sampled state.
     #[test]
     fn samples_equal_a_fresh_evaluation_at_the_sampled_state() {
-        let b = crate::blade::nm80().unwrap();
+        let b = crate::catalogue::nm80().unwrap();
         let s = b.schedule.at(&b.aero, 10.0).unwrap();
         let op = OperatingPoint::axial(10.0, s.point.rotor_speed, s.point.pitch);
         let dynamic =
@@ -349,8 +365,8 @@ mod tests {
             p.duration = 0.02;
             p.sample_rate = 500.0; // every 4th step
             let run = free_decay(&m, &st, &p).unwrap();
-            assert_eq!(run.n_samples, 11);
-            let nc = run.channels.len();
+            assert_eq!(run.record.n_samples(), 11);
+            let nc = run.record.n_channels();
             let i75 = m.section_near(0.75);
             let mut sys = AeroelasticSystem::new(&m, &st.induction, &st.a_prime);
             let mut d = vec![0.0; m.state_dim()];
@@ -360,17 +376,17 @@ mod tests {
             let mut x = run.x_initial.clone();
             let mut work = Rk4Work::new(x.len());
             let mut row = vec![0.0; nc];
-            for k in 0..run.n_samples {
+            for k in 0..run.record.n_samples() {
                 let t = k as f64 * 4.0 * p.dt;
                 sample(&mut sys, t, &x, &mut d, i75, &mut row);
                 for c in 0..nc {
                     let want = row[c] - steady[c];
-                    let got = run.values[k * nc + c];
+                    let got = run.record.as_slice()[k * nc + c];
                     assert_eq!(
                         got.to_bits(),
                         want.to_bits(),
                         "{wake:?} sample {k} {}",
-                        run.channels[c].0
+                        run.record.channels()[c].name
                     );
                 }
                 for j in 0..4 {

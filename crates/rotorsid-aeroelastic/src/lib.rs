@@ -15,22 +15,21 @@
 //! study's free-decay experiment recorded as a capture record ([`experiment`]).
 //!
 //! # Modules
-//! * [`structure`]: distributed structural tables, ElastoDyn/BeamDyn readers, mass integrals;
-//! * [`nm80`]: the NM80-class derivation from the NREL 5-MW blade (docs/nm80-blade.md);
-//! * [`blade`]: [`blade::Blade`] (structure + rigid rotor + schedule), the
-//!   built-in `nm80` and `nrel5mw` blades, the schedule rule, strip-centre sections;
-//! * [`file`]: the blade TOML file (docs/blade-file.md) with located errors;
+//! The blade data it couples (structure tables, the `Blade` type, the blade
+//! file) are in `rotorsid-blade`.
 //! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
-//! * [`steady`], [`linear`], [`experiment`];
+//! * [`steady`], [`linear`], [`experiment`], [`study`];
+//! * [`catalogue`]: the built-in `nm80` and `nrel5mw` blades and the
+//!   NM80-class derivation with its frequency oracle (docs/nm80-blade.md);
 //! * [`flaplag`]: the periodic rigid flap–lag rotor of the reference study's section 5;
 //! * [`rigid_rotor`]: the same physics through the general crates (multibody + aero).
 //!
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
 //! ```
-//! use rotorsid_aeroelastic::{blade, linear, steady, system::*};
+//! use rotorsid_aeroelastic::{catalogue, linear, steady, system::*};
 //!
-//! let b = blade::nm80().unwrap();
+//! let b = catalogue::nm80().unwrap();
 //! let s = b.schedule.at(&b.aero, 7.0).unwrap();
 //! let op = rotorsid_aero::OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
 //! let model = AeroelasticModel::new(&b, op, CouplingParams::reference(Wake::Frozen),
@@ -45,82 +44,71 @@
 //!
 //! # External crates
 //! * `nalgebra`: the multibody crate's small vectors and rotations (section frames);
-//! * `toml` (with `serde`): the blade file, with spans for line numbers;
 //! * `serde_json`: record metadata; `serde`: serialisable results;
-//! * `thiserror`: the typed [`Error`].
+//! * `rayon`: the study's wind speeds in parallel;
+//! * `thiserror`: the typed [`Error`], which keeps the lower crates' errors
+//!   as its sources (an identification error stays an identification error).
 
-pub mod blade;
+pub mod catalogue;
 pub mod experiment;
-pub mod file;
 pub mod flaplag;
 pub mod linear;
-pub mod nm80;
 pub mod rigid_rotor;
 pub mod steady;
-pub mod structure;
 pub mod study;
 pub mod system;
 
-/// Errors of blade descriptions, files and calibrations.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+/// Errors of the coupled system, its experiments and the catalogue. The
+/// lower crates' errors are kept whole, each in its own variant.
+#[derive(Debug, thiserror::Error)]
 pub enum Error {
-    /// A file could not be read.
-    #[error("{path}: {message}")]
-    Io {
-        /// The path.
-        path: String,
-        /// The operating system's message.
-        message: String,
-    },
-    /// A malformed line in a text file.
-    #[error("{file}:{line}: field `{field}`: {rule}")]
-    Parse {
-        /// The file.
-        file: String,
-        /// 1-based line number.
-        line: usize,
-        /// The field or column concerned.
-        field: String,
-        /// The rule broken.
-        rule: String,
-    },
-    /// A structural table breaks a physical rule.
-    #[error("{source_name}: station {station}: field `{field}`: {rule}")]
-    Structure {
-        /// Where the table came from.
-        source_name: String,
-        /// 0-based station index.
-        station: usize,
-        /// The field concerned.
-        field: &'static str,
-        /// The rule broken.
-        rule: String,
-    },
-    /// The aerodynamic model rejected a description or failed.
-    #[error("aerodynamics: {0}")]
-    Aero(String),
+    /// A blade description, file or schedule (`rotorsid-blade`).
+    #[error(transparent)]
+    Blade(#[from] rotorsid_blade::Error),
+    /// The aerodynamic model rejected a description or failed (`rotorsid-aero`).
+    #[error(transparent)]
+    Aero(#[from] rotorsid_aero::Error),
     /// The structural (multibody) model rejected a description or failed.
-    #[error("structure: {0}")]
-    Multibody(rotorsid_multibody::Error),
-    /// Structure and aerodynamics do not describe the same blade.
-    #[error("blade `{blade}`: {why}")]
-    Mismatch {
-        /// The blade.
-        blade: String,
-        /// What does not match.
-        why: String,
+    #[error(transparent)]
+    Multibody(#[from] rotorsid_multibody::Error),
+    /// The eigen-solver of the exact linearization failed.
+    #[error(transparent)]
+    Eigen(#[from] rotorsid_multibody::EigenError),
+    /// The time simulation failed (blow-up; `rotorsid-integrate`).
+    #[error(transparent)]
+    Simulation(#[from] rotorsid_integrate::Error),
+    /// A record could not be made or stacked (`rotorsid-capture`).
+    #[error(transparent)]
+    Capture(#[from] rotorsid_capture::Error),
+    /// The identification at one operating point failed (`rotorsid-ident`:
+    /// e.g. a near-singular data matrix, with the channels involved).
+    #[error("identification at {wind_speed} m/s")]
+    Identification {
+        /// Wind speed [m/s].
+        wind_speed: f64,
+        /// The identification error.
+        #[source]
+        source: rotorsid_ident::Error,
+    },
+    /// The study's thread pool could not be built.
+    #[error(transparent)]
+    ThreadPool(#[from] rayon::ThreadPoolBuildError),
+    /// The knobs of a free-decay experiment are inconsistent.
+    #[error(
+        "free decay: dt {dt} s, duration {duration} s, sample rate {sample_rate} Hz: need dt, \
+         duration > 0 and a whole number of steps per sample"
+    )]
+    InvalidDecay {
+        /// RK4 step [s].
+        dt: f64,
+        /// Simulated time [s].
+        duration: f64,
+        /// Sampling rate [Hz].
+        sample_rate: f64,
     },
     /// The operating point is not supported.
     #[error("operating point: {0}")]
     Operating(String),
-    /// The schedule could not give an operating point.
-    #[error("schedule at {wind_speed} m/s: {why}")]
-    Schedule {
-        /// Wind speed [m/s].
-        wind_speed: f64,
-        /// Why.
-        why: String,
-    },
     /// The steady-state Newton iteration did not converge.
     #[error(
         "steady state at {wind_speed} m/s did not converge after {iterations} iterations \
@@ -138,12 +126,6 @@ pub enum Error {
         /// Why it stopped.
         why: String,
     },
-    /// The eigen-solver failed.
-    #[error("eigen-decomposition: {0}")]
-    Eigen(String),
-    /// The time simulation failed (blow-up).
-    #[error("simulation: {0}")]
-    Simulation(String),
     /// A calibration could not meet its target.
     #[error("calibration of the {what} failed: {why}")]
     Calibration {

@@ -10,8 +10,8 @@ use rotorsid_multibody::{
 
 use crate::Error;
 use crate::steady::SteadyState;
-use crate::structure::StructuralTable;
 use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, Wake, structure_model};
+use rotorsid_blade::StructuralTable;
 
 /// One mode of the linearized system.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -161,7 +161,7 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
             }
         }
     }
-    let raw = isolated(|| mb_modes(&a, ns, n)).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, ns, n))?;
     let real = if matches!(model.coupling.wake, Wake::DynamicInflow(_)) {
         "inflow"
     } else {
@@ -210,8 +210,7 @@ pub fn structural_modes(
             fd_step: 1e-7,
         },
         |_, _| {},
-    )
-    .map_err(Error::Multibody)?;
+    )?;
     let mut x = eq.q.clone();
     x.extend(std::iter::repeat_n(0.0, n));
     let a = mb_linearize(
@@ -225,7 +224,7 @@ pub fn structural_modes(
         },
         |_, _| {},
     );
-    let raw = isolated(|| mb_modes(&a, 2 * n, n)).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, 2 * n, n))?;
     Ok(label_modes(
         &raw,
         [&layout.lag, &layout.flap, &layout.torsion],

@@ -63,9 +63,9 @@ use rotorsid_multibody::{
 };
 use std::f64::consts::TAU;
 
-use crate::blade::{Blade, standstill_frequencies, strip_centre_model};
+use crate::catalogue::standstill_frequencies;
 use crate::flaplag::{FlapLagParams, newton_on_period_map, strip_theory_a4};
-use crate::structure::StructuralTable;
+use rotorsid_blade::{Blade, StructuralTable, strip_centre_model};
 
 /// Errors of the rigid rotor.
 #[derive(Debug, thiserror::Error)]
@@ -627,7 +627,7 @@ impl RigidRotorModel {
             }
         };
         let rigid = rigid.with_springs(springs, op.rotor_speed)?;
-        let aero = strip_centre_model(&blade.aero)?;
+        let aero = strip_centre_model(&blade.aero).map_err(crate::Error::from)?;
         Self::new(blade.name.clone(), rigid, &aero, op, induction, hub_height)
     }
 

@@ -73,8 +73,7 @@ pub fn rigid_induction(model: &AeroelasticModel) -> Result<(Vec<f64>, Vec<f64>),
         Induction::Annular => InductionModel::Annular,
     };
     let params = SolveParams::tight(ind, model.coupling.tip_loss, model.coupling.hub_loss);
-    let s = bem_solve(&model.aero, &mut data, &model.op, &params)
-        .map_err(|e| Error::Aero(e.to_string()))?;
+    let s = bem_solve(&model.aero, &mut data, &model.op, &params)?;
     let a_prime = data.sections.iter().map(|x| x.a_prime).collect();
     let a = match model.coupling.induction {
         Induction::Uniform => vec![s.axial_induction],

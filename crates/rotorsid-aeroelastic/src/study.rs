@@ -24,13 +24,15 @@ use rotorsid_ident::{
 use rotorsid_integrate::System;
 
 use crate::Error;
-use crate::blade::Blade;
-use crate::experiment::{DecayParams, DecayRun, free_decay_with_progress};
+use crate::experiment::{
+    DecayParams, DecayRun, free_decay_with_progress, hinge_angle_channel, identified_states,
+};
 use crate::linear::{ExactMode, Linearization, isolated, linearize};
 use crate::steady::{SteadyParams, SteadyState, steady_state};
 use crate::system::{
     AeroelasticModel, AeroelasticSystem, CouplingParams, Induction, StructureParams, Wake,
 };
+use rotorsid_blade::Blade;
 
 /// Knobs of one operating point's pipeline.
 #[derive(Debug, Clone, PartialEq)]
@@ -214,15 +216,48 @@ pub fn exact_as_mode(e: &ExactMode) -> Mode {
 }
 
 /// The identified state names for `model`: `q1..qn`, `a` (if
-/// `inflow_state`), `qd1..qdn`.
+/// `inflow_state`), `qd1..qdn` ([`identified_states`]).
 pub fn state_names(model: &AeroelasticModel, inflow_state: bool) -> Vec<String> {
-    let n = model.n_dof();
-    let mut s: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    if inflow_state {
-        s.push("a".into());
-    }
-    s.extend((1..=n).map(|i| format!("qd{i}")));
-    s
+    identified_states(model, inflow_state)
+}
+
+/// The identification knobs of a decay record of `model`: the standard
+/// knobs with `max_condition`, displacements `q1..qn`, and the lag, flap
+/// and torsion hinge groups (for the participations).
+pub fn decay_ident_params(model: &AeroelasticModel, max_condition: f64) -> IdentParams {
+    let mut ip = IdentParams::standard(max_condition);
+    ip.displacements = Some((0..model.n_dof()).map(hinge_angle_channel).collect());
+    let l = &model.layout;
+    let group = |idx: &[usize]| idx.iter().map(|&i| hinge_angle_channel(i)).collect();
+    ip.groups = vec![
+        ("lag".into(), group(&l.lag)),
+        ("flap".into(), group(&l.flap)),
+        ("torsion".into(), group(&l.torsion)),
+    ];
+    ip
+}
+
+/// Identify the decay `record` of the operating point at `wind_speed`
+/// [m/s] over `states` (on a thread of its own, [`isolated`]); the record
+/// is given back. An identification error stays one
+/// ([`Error::Identification`], e.g. a near-singular data matrix with the
+/// channels involved).
+pub fn identify_decay(
+    record: Record,
+    states: &[String],
+    params: &IdentParams,
+    wind_speed: f64,
+) -> Result<(TimeInvariantModel, Record), Error> {
+    let names: Vec<&str> = states.iter().map(String::as_str).collect();
+    let experiments = Experiments::new(vec![record])?;
+    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
+    let identified = isolated(|| identify(&experiments, &names, params))
+        .map_err(|source| Error::Identification { wind_speed, source })?;
+    let record = experiments
+        .into_records()
+        .pop()
+        .expect("one record was stacked");
+    Ok((identified, record))
 }
 
 /// The coupled model of `blade` at wind speed `wind` [m/s] on its schedule.
@@ -262,28 +297,14 @@ pub fn run_operating_point(
     let run: DecayRun = free_decay_with_progress(&model, &steady, &options.decay, |d, n| {
         progress(Stage::Simulation, d, n)
     })?;
-    let record = run.to_record(&model, &options.decay)?;
     timing.simulation_s = t.elapsed().as_secs_f64();
 
     progress(Stage::Identification, 0, 1);
     let t = Instant::now();
     let n = model.n_dof();
     let states = state_names(&model, options.inflow_state);
-    let names: Vec<&str> = states.iter().map(String::as_str).collect();
-    let mut ip = IdentParams::standard(options.max_condition);
-    ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
-    let l = &model.layout;
-    let group = |idx: &[usize]| idx.iter().map(|i| format!("q{}", i + 1)).collect();
-    ip.groups = vec![
-        ("lag".into(), group(&l.lag)),
-        ("flap".into(), group(&l.flap)),
-        ("torsion".into(), group(&l.torsion)),
-    ];
-    let experiments =
-        Experiments::new(vec![record.clone()]).map_err(|e| Error::Simulation(e.to_string()))?;
-    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
-    let identified = isolated(|| identify(&experiments, &names, &ip))
-        .map_err(|e| Error::Eigen(format!("identification at {wind} m/s: {e}")))?;
+    let ip = decay_ident_params(&model, options.max_condition);
+    let (identified, record) = identify_decay(run.record, &states, &ip, wind)?;
     timing.identification_s = t.elapsed().as_secs_f64();
 
     progress(Stage::Linearization, 0, 1);
@@ -417,8 +438,7 @@ pub fn run_study(
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("rotorsid-study-{i}"))
-        .build()
-        .map_err(|e| Error::Simulation(format!("thread pool: {e}")))?;
+        .build()?;
     let results: Vec<Result<OperatingPointResult, Error>> = pool.install(|| {
         winds
             .par_iter()
@@ -527,11 +547,46 @@ pub fn mode_deflection(
 mod tests {
     use super::*;
 
+    /// An identification that fails stays an identification error through
+    /// the study: a condition-number limit of 1 makes any data matrix
+    /// near-singular, and the error keeps the ident crate's `NearSingular`
+    /// with the names of the record channels involved (`q…`, `qd…`), not a
+    /// string under another heading.
+    #[test]
+    fn a_near_singular_identification_reports_as_identification_with_channel_names() {
+        let blade = crate::catalogue::nm80().unwrap();
+        let mut o = StudyOptions::reference(Wake::Frozen);
+        o.decay.duration = 0.5;
+        o.decay.amplitude_scale = 0.01;
+        o.max_condition = 1.0;
+        let e = run_operating_point(&blade, 7.0, &o, |_, _, _| {}).unwrap_err();
+        let Error::Identification {
+            wind_speed,
+            source:
+                rotorsid_ident::Error::NearSingular {
+                    involved, limit, ..
+                },
+        } = &e
+        else {
+            panic!("not an identification error: {e:?}");
+        };
+        assert_eq!((*wind_speed, *limit), (7.0, 1.0));
+        let names = state_names(&operating_model(&blade, 7.0, &o).unwrap(), false);
+        assert!(!involved.is_empty());
+        for i in involved {
+            assert_eq!(i.name.as_deref(), Some(names[i.index].as_str()), "{i:?}");
+        }
+        // the chain keeps both: where, and what the identification said
+        let cause = std::error::Error::source(&e).unwrap().to_string();
+        assert!(e.to_string().starts_with("identification at 7 m/s"), "{e}");
+        assert!(cause.contains(names[involved[0].index].as_str()), "{cause}");
+    }
+
     /// A short sweep (2 winds, 2 s) is bit-identical for 1 and 2 threads,
     /// and the tracks pair every wind's modes.
     #[test]
     fn study_is_deterministic_across_thread_counts() {
-        let blade = crate::blade::nm80().unwrap();
+        let blade = crate::catalogue::nm80().unwrap();
         let mut o = StudyOptions::reference(Wake::Frozen);
         o.decay.duration = 2.0;
         o.decay.amplitude_scale = 0.01;

@@ -37,8 +37,7 @@ use rotorsid_multibody::{
 };
 
 use crate::Error;
-use crate::blade::{Blade, strip_centre_model};
-use crate::structure::StructuralTable;
+use rotorsid_blade::{Blade, StructuralTable, strip_centre_model};
 
 /// How the induction behaves in time.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,7 +142,13 @@ pub fn structure_model(
         n_elements: params.n_elements,
         dummy_mass_fraction: params.dummy_mass_fraction,
     };
-    superelement_beam(hub, Vector3::zeros(), &stations, &se, sections).map_err(Error::Multibody)
+    Ok(superelement_beam(
+        hub,
+        Vector3::zeros(),
+        &stations,
+        &se,
+        sections,
+    )?)
 }
 
 /// The immutable coupled model at one operating point.

@@ -3,17 +3,18 @@
 //! non-linear simulation.
 
 use rotorsid_aero::{InductionModel, OperatingPoint, SolveParams, bem_solve};
-use rotorsid_aeroelastic::blade::{
-    self, Blade, Schedule, derive_nm80_structure, standstill_frequencies,
+use rotorsid_aeroelastic::Error;
+use rotorsid_aeroelastic::catalogue::{self, derive_nm80_structure, standstill_frequencies};
+use rotorsid_aeroelastic::experiment::{
+    DecayParams, free_decay, hinge_angle_channel, perturbed_state,
 };
-use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, perturbed_state};
 use rotorsid_aeroelastic::linear::{linearize, structural_modes};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::structure::Station;
 use rotorsid_aeroelastic::system::{
     AeroelasticModel, CouplingParams, Induction, StructureParams, Wake,
 };
-use rotorsid_aeroelastic::{Error, structure::structure_csv};
+use rotorsid_blade::structure_csv;
+use rotorsid_blade::{Blade, Schedule, Station};
 
 fn nm80_op(b: &Blade, u: f64) -> OperatingPoint {
     let s = b.schedule.at(&b.aero, u).unwrap();
@@ -35,12 +36,9 @@ fn committed_nm80_structure_is_the_derivation_and_meets_the_facts() {
     let d = derive_nm80_structure().unwrap();
     // The committed CSV is the derivation's output, digit for digit (the CSV
     // writes shortest round-trip floats).
-    let committed = blade::nm80_structure().unwrap();
-    let again = rotorsid_aeroelastic::structure::parse_structure_csv(
-        &structure_csv(&d.table, "x"),
-        "re-derived",
-    )
-    .unwrap();
+    let committed = catalogue::nm80_structure().unwrap();
+    let again =
+        rotorsid_blade::parse_structure_csv(&structure_csv(&d.table, "x"), "re-derived").unwrap();
     assert_eq!(committed.stations(), again.stations());
     let m = committed.mass_integrals();
     assert!((m.mass_kg - 9590.0).abs() < 1e-6, "{m:?}");
@@ -67,7 +65,7 @@ fn committed_nm80_structure_is_the_derivation_and_meets_the_facts() {
 
 #[test]
 fn nrel5mw_from_openfast_files_has_published_frequencies_and_stiffens_with_speed() {
-    let b = blade::nrel5mw().unwrap();
+    let b = catalogue::nrel5mw().unwrap();
     let f = standstill_frequencies(&b.structure, b.root_radius(), 3).unwrap();
     // Jonkman et al. 2009 / FAST modal data: first flap 0.68 Hz, first edge 1.09 Hz;
     // the issue asks for 5 %.
@@ -100,7 +98,7 @@ fn nrel5mw_from_openfast_files_has_published_frequencies_and_stiffens_with_speed
 
 #[test]
 fn schedule_follows_the_rule_and_holds_rated_power() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let rated = 1140.0 / 66.12 * std::f64::consts::PI / 30.0;
     let Schedule::Rule { rated_power, .. } = b.schedule else {
         panic!("the NM80 schedule is a rule")
@@ -140,7 +138,7 @@ fn schedule_follows_the_rule_and_holds_rated_power() {
 
 #[test]
 fn steady_state_converges_at_all_five_wind_speeds() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let Schedule::Rule { rated_power, .. } = b.schedule else {
         panic!("the NM80 schedule is a rule")
     };
@@ -184,7 +182,7 @@ fn steady_state_converges_at_all_five_wind_speeds() {
 
 #[test]
 fn steady_state_failure_is_a_clear_error() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let m = model(&b, 7.0, Wake::Frozen);
     let e = steady_state(
         &m,
@@ -217,7 +215,7 @@ fn stiff(b: &Blade) -> Blade {
 
 #[test]
 fn rigid_blade_power_and_thrust_equal_rotorsid_aero() {
-    let b = stiff(&blade::nm80().unwrap());
+    let b = stiff(&catalogue::nm80().unwrap());
     for (induction, model_) in [
         (Induction::Uniform, InductionModel::Uniform),
         (Induction::Annular, InductionModel::Annular),
@@ -254,7 +252,7 @@ fn rigid_blade_power_and_thrust_equal_rotorsid_aero() {
 
 #[test]
 fn aerodynamics_off_gives_the_multibody_frequencies() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let op = nm80_op(&b, 13.0);
     let mut c = CouplingParams::reference(Wake::Frozen);
     c.aerodynamics = false;
@@ -294,7 +292,7 @@ fn aerodynamics_off_gives_the_multibody_frequencies() {
 
 #[test]
 fn mode_order_and_labels_at_7_m_s() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let m = model(&b, 7.0, Wake::Frozen);
     let s = steady_state(&m, &SteadyParams::TIGHT).unwrap();
     let lin = linearize(&m, &s).unwrap();
@@ -369,7 +367,7 @@ fn vaf(y: &[f64], e: &[f64]) -> f64 {
 /// induction layouts.
 #[test]
 fn linearization_reproduces_small_amplitude_decay() {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let dynamic =
         Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters);
     for (wake, induction) in [
@@ -389,9 +387,13 @@ fn linearization_reproduces_small_amplitude_decay() {
         let x0 = perturbed_state(&m, &s, &p.perturbation, 0.01);
         let dx0: Vec<f64> = x0.iter().zip(&s.x).map(|(a, b)| a - b).collect();
         let n = m.n_dof();
-        let lr = linear_response(&lin.a, &dx0, p.dt, run.n_samples - 1, n);
+        let lr = linear_response(&lin.a, &dx0, p.dt, run.record.n_samples() - 1, n);
         for i in 0..n {
-            let y = run.channel(&format!("q{}", i + 1)).unwrap();
+            let y = run
+                .record
+                .channel(&hinge_angle_channel(i))
+                .unwrap()
+                .to_vec();
             let e: Vec<f64> = lr.iter().map(|r| r[i]).collect();
             let v = vaf(&y, &e);
             // the residual non-linearity at scale 0.01 is ~1e-2 of the scale-1

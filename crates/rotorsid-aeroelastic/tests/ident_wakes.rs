@@ -19,19 +19,21 @@
 //! indistinguishable at this tolerance, and the 10 s runs keep the file at a
 //! few seconds.
 
-use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade;
-use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, perturbed_state};
-use rotorsid_aeroelastic::linear::{Linearization, isolated, linearize};
-use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
-use rotorsid_aeroelastic::study::exact_as_mode;
-use rotorsid_aeroelastic::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, Induction, StructureParams, Wake,
+use rotorsid_aeroelastic::catalogue;
+use rotorsid_aeroelastic::experiment::{
+    DecayParams, free_decay, hinge_angle_channel, hinge_rate_channel, identified_states,
+    perturbed_state,
 };
-use rotorsid_capture::{Channel, Experiments, Record};
-use rotorsid_ident::{C64, IdentParams, TimeInvariantModel, identify, mac};
-use rotorsid_integrate::{Rk4Params, Rk4Work, rk4_integrate};
+use rotorsid_aeroelastic::linear::{Linearization, linearize};
+use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
+use rotorsid_aeroelastic::study::{
+    StudyOptions, decay_ident_params, exact_as_mode, identify_decay, operating_model,
+};
+use rotorsid_aeroelastic::system::{AeroelasticModel, AeroelasticSystem, Induction, Wake};
+use rotorsid_capture::{Channel, Record};
+use rotorsid_ident::{C64, TimeInvariantModel, mac};
+use rotorsid_integrate::{Rk4Work, rk4_integrate};
 
 /// Record length [s] (see the file's doc).
 const DURATION: f64 = 10.0;
@@ -39,24 +41,24 @@ const DURATION: f64 = 10.0;
 /// The coupled NM80-class model at 7 m/s on its schedule, its steady state
 /// and its exact linearization.
 fn setup(wake: Wake, induction: Induction) -> (AeroelasticModel, SteadyState, Linearization) {
-    let b = blade::nm80().unwrap();
-    let s = b.schedule.at(&b.aero, 7.0).unwrap();
-    let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
-    let mut coupling = CouplingParams::reference(wake);
-    coupling.induction = induction;
-    let m = AeroelasticModel::new(&b, op, coupling, StructureParams::REFERENCE).unwrap();
+    let b = catalogue::nm80().unwrap();
+    let mut options = StudyOptions::reference(wake);
+    options.induction = induction;
+    let m = operating_model(&b, 7.0, &options).unwrap();
     let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
     let exact = linearize(&m, &st).unwrap();
     (m, st, exact)
 }
 
-/// Identify `record` over `states` (displacements `q1..qn`).
-fn identify_states(record: Record, states: &[String], n: usize) -> TimeInvariantModel {
-    let names: Vec<&str> = states.iter().map(String::as_str).collect();
-    let mut ip = IdentParams::standard(1e12);
-    ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
-    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
-    isolated(|| identify(&Experiments::new(vec![record]).unwrap(), &names, &ip)).unwrap()
+/// Identify `record` of `model` over `states` (displacements `q1..qn`).
+fn identify_states(
+    model: &AeroelasticModel,
+    record: Record,
+    states: &[String],
+) -> TimeInvariantModel {
+    identify_decay(record, states, &decay_ident_params(model, 1e12), 7.0)
+        .unwrap()
+        .0
 }
 
 /// The acceptance for the first five oscillatory exact modes, each
@@ -127,15 +129,10 @@ fn check_structural_states(case: &str, wake: Wake, induction: Induction) {
     let mut params = DecayParams::reference(0.01);
     params.duration = DURATION;
     let t = std::time::Instant::now();
-    let record = free_decay(&m, &st, &params)
-        .unwrap()
-        .to_record(&m, &params)
-        .unwrap();
+    let record = free_decay(&m, &st, &params).unwrap().record;
     println!("{case}: simulation {:?}", t.elapsed());
     let n = m.n_dof();
-    let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    states.extend((1..=n).map(|i| format!("qd{i}")));
-    let id = identify_states(record, &states, n);
+    let id = identify_states(&m, record, &identified_states(&m, false));
     check(case, &exact, &id, n, &vec![1.0; n]);
 }
 
@@ -199,32 +196,23 @@ fn identified_matches_exact_dynamic_inflow_annular_with_a_states_7_m_s() {
     let ns = m.state_dim();
     let nw = ns - 2 * n;
     assert_eq!(nw, 22, "one Pitt–Peters state per section");
-    let params = DecayParams::reference(0.001);
+    let mut params = DecayParams::reference(0.001);
+    params.duration = DURATION;
     let mut x = perturbed_state(&m, &st, &params.perturbation, params.amplitude_scale);
     let mut sys = AeroelasticSystem::new(&m, &st.induction, &st.a_prime);
-    let every = (1.0 / (params.sample_rate * params.dt)).round() as usize;
-    let n_steps = (DURATION / params.dt).round() as usize;
-    let mut values = Vec::with_capacity((n_steps / every + 1) * ns);
+    let rk4 = params.rk4_params().unwrap();
+    let every = rk4.observe_every;
+    let mut values = Vec::with_capacity((rk4.n_steps / every + 1) * ns);
     let mut work = Rk4Work::new(ns);
     let t = std::time::Instant::now();
-    rk4_integrate(
-        &mut sys,
-        &mut work,
-        &Rk4Params {
-            dt: params.dt,
-            n_steps,
-            observe_every: every,
-            bound: Some(1e12),
-        },
-        0.0,
-        &mut x,
-        |_, _, _, x| values.extend(x.iter().zip(&st.x).map(|(v, s)| v - s)),
-    )
+    rk4_integrate(&mut sys, &mut work, &rk4, 0.0, &mut x, |_, _, _, x| {
+        values.extend(x.iter().zip(&st.x).map(|(v, s)| v - s))
+    })
     .unwrap();
     println!("dynamic inflow, annular: simulation {:?}", t.elapsed());
     // channel order of the state: q (n), q̇ (n), a (nw)
-    let mut names: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    names.extend((1..=n).map(|i| format!("qd{i}")));
+    let mut names: Vec<String> = (0..n).map(hinge_angle_channel).collect();
+    names.extend((0..n).map(hinge_rate_channel));
     names.extend((1..=nw).map(|i| format!("a{i}")));
     let scale: Vec<f64> = (0..ns)
         .map(|j| values.chunks(ns).map(|r| r[j].abs()).fold(0.0, f64::max))
@@ -250,7 +238,7 @@ fn identified_matches_exact_dynamic_inflow_annular_with_a_states_7_m_s() {
     let mut states: Vec<String> = names[..n].to_vec();
     states.extend(moving.iter().map(|&j| names[j].clone()));
     states.extend(names[n..2 * n].iter().cloned());
-    let id = identify_states(record, &states, n);
+    let id = identify_states(&m, record, &states);
     check(
         "dynamic inflow, annular, a states",
         &exact,

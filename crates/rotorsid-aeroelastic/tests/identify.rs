@@ -1,48 +1,27 @@
 //! Identification from simulated free decays against the exact
 //! linearization (the reference study's experiment, section 4.2).
 
-use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade;
-use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
+use rotorsid_aeroelastic::catalogue;
+use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, identified_states};
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
-use rotorsid_capture::Experiments;
-use rotorsid_ident::{IdentParams, identify};
+use rotorsid_aeroelastic::study::{
+    StudyOptions, decay_ident_params, identify_decay, operating_model,
+};
+use rotorsid_aeroelastic::system::Wake;
 
 fn check(wake: Wake, with_a: bool) {
-    let b = blade::nm80().unwrap();
-    let s = b.schedule.at(&b.aero, 7.0).unwrap();
-    let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
-    let m = AeroelasticModel::new(
-        &b,
-        op,
-        CouplingParams::reference(wake),
-        StructureParams::REFERENCE,
-    )
-    .unwrap();
+    let b = catalogue::nm80().unwrap();
+    let m = operating_model(&b, 7.0, &StudyOptions::reference(wake)).unwrap();
     let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
     let exact = linearize(&m, &st).unwrap();
     let params = DecayParams::reference(0.01);
     let t0 = std::time::Instant::now();
     let run = free_decay(&m, &st, &params).unwrap();
     let sim_time = t0.elapsed();
-    let record = run.to_record(&m, &params).unwrap();
-    let n = m.n_dof();
-    let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    if with_a {
-        states.push("a".into());
-    }
-    states.extend((1..=n).map(|i| format!("qd{i}")));
-    let names: Vec<&str> = states.iter().map(String::as_str).collect();
-    let mut ip = IdentParams::standard(1e12);
-    ip.displacements = Some((1..=n).map(|i| format!("q{i}")).collect());
-    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
-    let id = rotorsid_aeroelastic::linear::isolated(|| {
-        identify(&Experiments::new(vec![record]).unwrap(), &names, &ip)
-    })
-    .unwrap();
+    let states = identified_states(&m, with_a);
+    let (id, _) = identify_decay(run.record, &states, &decay_ident_params(&m, 1e12), 7.0).unwrap();
     println!(
         "{wake:?} a-state {with_a}: simulation {sim_time:?}, condition {:.2e}",
         id.lsq.condition_number
@@ -83,7 +62,7 @@ fn check(wake: Wake, with_a: bool) {
         .fit
         .vaf_percent
         .iter()
-        .take(n)
+        .take(m.n_dof())
         .fold(f64::INFINITY, |a, &v| a.min(v));
     println!("  lowest hinge VAF {worst:.5} %");
     // linear response at scale 0.01: VAF of every hinge above 99.9 %

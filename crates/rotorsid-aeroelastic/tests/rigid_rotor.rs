@@ -3,7 +3,7 @@
 //! axisymmetric limit, the hinge springs, and the trend against the
 //! reference equations of `flaplag`.
 
-use rotorsid_aeroelastic::blade;
+use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::flaplag;
 use rotorsid_aeroelastic::rigid_rotor::*;
 use rotorsid_floquet::faer::{Mat, c64};
@@ -34,7 +34,7 @@ fn experiment() -> ExperimentParams {
 /// first flap and edge frequencies, frozen BEM induction; hub height 57 m
 /// (stated: the built-in NM80 rotor has none).
 fn nm80(configure: impl Fn(&mut RigidOperation)) -> RigidRotorModel {
-    let b = blade::nm80().unwrap();
+    let b = catalogue::nm80().unwrap();
     let s = b.schedule.at(&b.aero, 8.0).unwrap();
     let mut op = RigidOperation::axial(8.0, s.point.rotor_speed, s.point.pitch);
     configure(&mut op);
@@ -191,8 +191,8 @@ fn axisymmetric_rotor_has_constant_coefficients_and_floquet_equals_exp_lambda_t(
 
 #[test]
 fn hinge_springs_reproduce_the_blade_frequencies_in_vacuum() {
-    let b = blade::nm80().unwrap();
-    let f = blade::standstill_frequencies(&b.structure, b.root_radius(), 3).unwrap();
+    let b = catalogue::nm80().unwrap();
+    let f = catalogue::standstill_frequencies(&b.structure, b.root_radius(), 3).unwrap();
     for omega in [1e-3, 1.6] {
         let mut op = RigidOperation::axial(0.0, omega, 0.0);
         op.aerodynamics = false;

@@ -11,12 +11,13 @@ use std::sync::Mutex;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::catalogue::builtin_blade;
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Progress, Stage, Study, StudyOptions, mode_deflection, run_study,
 };
 use rotorsid_aeroelastic::system::{Induction, Wake};
+use rotorsid_blade::Blade;
+use rotorsid_blade::read_blade_file;
 use serde::{Deserialize, Serialize};
 
 use crate::cmd_blade::{InductionArg, WakeArg};

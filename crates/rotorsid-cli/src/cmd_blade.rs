@@ -9,14 +9,17 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::experiment::{DecayParams, Perturbation, free_decay_with_progress};
-use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::catalogue::builtin_blade;
+use rotorsid_aeroelastic::experiment::{
+    DecayParams, Perturbation, free_decay_with_progress, hinge_angle_channel, hinge_rate_channel,
+};
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
 use rotorsid_aeroelastic::system::{
     AeroelasticModel, CouplingParams, Induction, StructureParams, Wake,
 };
+use rotorsid_blade::Blade;
+use rotorsid_blade::read_blade_file;
 use serde::Serialize;
 
 use crate::cmd_simulate::write_atomic;
@@ -217,8 +220,8 @@ pub fn simulate(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let record = run.to_record(&model, &params)?;
-    rotorsid_capture::write_csv(&record, out)
+    let record = &run.record;
+    rotorsid_capture::write_csv(record, out)
         .with_context(|| format!("writing {}", out.display()))?;
     outln!(
         "{}: {u} m/s, {:.2} rpm, pitch {:.2}°, steady state in {} iterations (residual {:.1e} N m); \
@@ -229,8 +232,8 @@ pub fn simulate(
         steady.iterations,
         steady.force_residual,
         run.steps,
-        run.n_samples,
-        run.channels.len(),
+        record.n_samples(),
+        record.n_channels(),
         out.display()
     );
     Ok(())
@@ -313,8 +316,8 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
     let steady: SteadyState = steady_state(&model, &SteadyParams::TIGHT)?;
     let lin = linearize(&model, &steady)?;
     let n = model.n_dof();
-    let mut states: Vec<String> = (1..=n).map(|i| format!("q{i}")).collect();
-    states.extend((1..=n).map(|i| format!("qd{i}")));
+    let mut states: Vec<String> = (0..n).map(hinge_angle_channel).collect();
+    states.extend((0..n).map(hinge_rate_channel));
     states.extend((0..model.n_inflow_state()).map(|i| format!("w{}", i + 1)));
     outln!(
         "{}: {} rpm, pitch {:.2}°, wind {}, aerodynamics {}; steady state: {} iterations, residual {:.1e} N m",

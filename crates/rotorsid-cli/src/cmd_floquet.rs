@@ -3,8 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::catalogue::builtin_blade;
 use rotorsid_aeroelastic::flaplag::{
     ExperimentParams, FlapLagParams, STATE_NAMES, exact_monodromy, identify_flaplag,
 };
@@ -13,6 +12,8 @@ use rotorsid_aeroelastic::rigid_rotor::{
     STATE_NAMES as RIGID_STATES, Springs, exact_monodromy as rigid_exact, identify_rigid_rotor,
     unit_perturbations,
 };
+use rotorsid_blade::Blade;
+use rotorsid_blade::read_blade_file;
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::FloquetParams;
 use rotorsid_floquet::multiplier_distance;

@@ -75,8 +75,8 @@ pub struct OutputModel {
     pub vaf_simulated_percent: Vec<f64>,
 }
 
-/// A record's selected channels as a column-sample matrix (a view when the
-/// selection is all channels in order).
+/// A record's selected channels as a column-sample matrix (a view, without
+/// a copy, when the selection is a run of consecutive channels in order).
 enum StateData<'a> {
     View(MatRef<'a, f64>),
     Owned(Mat<f64>),
@@ -98,12 +98,19 @@ fn state_data<'a>(record: &'a Record, names: &[&str]) -> Result<StateData<'a>, E
         .collect::<Result<Vec<_>, _>>()?;
     let nc = record.n_channels();
     let m = record.n_samples();
-    if cols.len() == nc && cols.iter().enumerate().all(|(i, &c)| i == c) {
-        return Ok(StateData::View(MatRef::from_column_major_slice(
-            record.as_slice(),
-            nc,
-            m,
-        )));
+    let first = cols.first().copied().unwrap_or(0);
+    if cols.iter().enumerate().all(|(i, &c)| c == first + i) {
+        // sample-major storage: sample k of channel c at k·nc + c, so the
+        // channels first..first+len are rows of a column-major view with
+        // column stride nc
+        return Ok(StateData::View(
+            MatRef::from_column_major_slice_with_stride(
+                &record.as_slice()[first..],
+                cols.len(),
+                m,
+                nc,
+            ),
+        ));
     }
     let data = record.as_slice();
     Ok(StateData::Owned(Mat::<f64>::from_fn(

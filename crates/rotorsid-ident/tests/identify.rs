@@ -135,3 +135,52 @@ fn concatenating_records_into_one_would_break_the_fit() {
     assert!(err(&stacked) < 1e-10, "stacked error {}", err(&stacked));
     assert!(err(&glued) > 1e-4, "glued error {}", err(&glued));
 }
+
+/// A selection that is a run of consecutive channels is read as a strided
+/// view of the record (no copy); a scattered one is gathered. The two
+/// paths give the same model bit for bit: the least squares sees the same
+/// numbers in the same order, only their addresses differ.
+#[test]
+fn a_consecutive_channel_view_and_a_gathered_copy_identify_the_same_bits() {
+    use rotorsid_capture::{Channel, Record};
+    let n = 8;
+    let sys = random_system(11, n);
+    let rec = decay(&sys, &random_x0(11, n), 4_000, 0.0, 0.0, 0);
+    let nm = names(n);
+    // [pre, x1..x8, post] (a view of rows 1..9) and [x1..x4, mid, x5..x8] (a gather)
+    let widen = |layout: &[Option<usize>]| {
+        let channels = layout
+            .iter()
+            .enumerate()
+            .map(|(j, c)| match c {
+                Some(i) => Channel::unitless(nm[*i].clone()),
+                None => Channel::unitless(format!("extra{j}")),
+            })
+            .collect();
+        let mut values = Vec::with_capacity(rec.n_samples() * layout.len());
+        for k in 0..rec.n_samples() {
+            let s = rec.sample(k);
+            values.extend(layout.iter().map(|c| c.map_or(0.5 * k as f64, |i| s[i])));
+        }
+        Record::from_sample_major(channels, rec.dt(), rec.t0(), values).unwrap()
+    };
+    let run: Vec<Option<usize>> = std::iter::once(None)
+        .chain((0..n).map(Some))
+        .chain(std::iter::once(None))
+        .collect();
+    let scattered: Vec<Option<usize>> = (0..4)
+        .map(Some)
+        .chain(std::iter::once(None))
+        .chain((4..n).map(Some))
+        .collect();
+    let states: Vec<&str> = nm.iter().map(String::as_str).collect();
+    let params = IdentParams::standard(1e8);
+    let a = identify(&experiments(vec![widen(&run)]), &states, &params).unwrap();
+    let b = identify(&experiments(vec![widen(&scattered)]), &states, &params).unwrap();
+    let c = identify(&experiments(vec![rec]), &states, &params).unwrap();
+    for other in [&b, &c] {
+        assert_eq!(a.a_d, other.a_d);
+        assert_eq!(a.lsq.singular_values, other.lsq.singular_values);
+        assert_eq!(a.fit.vaf_percent, other.fit.vaf_percent);
+    }
+}

@@ -5,13 +5,14 @@
 //! record-length check); `--quick`: 7, 13, 19 m/s with 10 s records (20 s).
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade::{Blade, nm80};
+use rotorsid_aeroelastic::catalogue::nm80;
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::steady_state;
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Study, StudyOptions, operating_model, run_operating_point, run_study,
 };
 use rotorsid_aeroelastic::system::{Induction, Wake};
+use rotorsid_blade::Blade;
 
 use super::figures::{self, Figure};
 use super::{Check, figure_failed};
@@ -284,11 +285,7 @@ fn trend_checks(s: &Study) -> Vec<Check> {
 }
 
 /// Exact 1st flap damping ratio at `wind` [-] (frozen wake).
-fn exact_flap_zeta(
-    blade: &Blade,
-    wind: f64,
-    induction: Induction,
-) -> Result<f64, rotorsid_aeroelastic::Error> {
+fn exact_flap_zeta(blade: &Blade, wind: f64, induction: Induction) -> anyhow::Result<f64> {
     let mut o = StudyOptions::reference(Wake::Frozen);
     o.induction = induction;
     let m = operating_model(blade, wind, &o)?;
@@ -298,9 +295,7 @@ fn exact_flap_zeta(
         .iter()
         .find(|m| m.label == "1st flap")
         .map(|m| m.damping_ratio)
-        .ok_or_else(|| {
-            rotorsid_aeroelastic::Error::Eigen(format!("no 1st flap mode at {wind} m/s"))
-        })
+        .ok_or_else(|| anyhow::anyhow!("no 1st flap mode at {wind} m/s"))
 }
 
 /// Check 3: the 1st flap damping dips at rated. Our schedule (2.75 MW
@@ -312,7 +307,7 @@ fn exact_flap_zeta(
 fn rated_dip_check(setup: &Setup) -> Check {
     let id = "study/flap_damping_dip_at_rated";
     let claim = "1st flap damping dips at rated wind speed";
-    let rated = match rotorsid_aeroelastic::nm80::rated_wind_speed(
+    let rated = match rotorsid_aeroelastic::catalogue::nm80_derivation::rated_wind_speed(
         &setup.blade.aero,
         &setup.blade.schedule,
         9.6,

@@ -522,32 +522,30 @@ pub fn read_structure_csv(path: &Path) -> Result<StructuralTable, Error> {
 /// The CSV columns of a structural table, in order.
 pub const STRUCTURE_CSV_HEADER: &str = "span_m,mass_per_length_kg_m,ei_flap_nm2,ei_edge_nm2,gj_nm2,flap_inertia_kg_m,edge_inertia_kg_m";
 
-/// Parse a structural table CSV (header [`STRUCTURE_CSV_HEADER`]; `#` comment lines allowed).
+/// Parse a structural table CSV (header [`STRUCTURE_CSV_HEADER`]; `#` comment
+/// lines and blank lines skipped; cells may be quoted; LF or CRLF line ends).
 pub fn parse_structure_csv(text: &str, file: &str) -> Result<StructuralTable, Error> {
-    let mut rows = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let (hline, header) = rows
+    let rows = crate::delimited::rows(text, file)?;
+    let mut rows = rows.iter();
+    let header = rows
         .next()
         .ok_or_else(|| parse_err(file, 1, "header", "file is empty"))?;
     let expected: Vec<&str> = STRUCTURE_CSV_HEADER.split(',').collect();
-    let got: Vec<&str> = header.split(',').map(str::trim).collect();
-    if got != expected {
+    if !header.cells.iter().eq(expected.iter().copied()) {
         return Err(parse_err(
             file,
-            hline + 1,
+            header.line,
             "header",
             format!("expected `{STRUCTURE_CSV_HEADER}`"),
         ));
     }
     let mut stations = Vec::new();
-    for (i, l) in rows {
-        let cells: Vec<&str> = l.split(',').map(str::trim).collect();
+    for row in rows {
+        let cells = &row.cells;
         if cells.len() != expected.len() {
             return Err(parse_err(
                 file,
-                i + 1,
+                row.line,
                 "row",
                 format!("expected {} values, found {}", expected.len(), cells.len()),
             ));
@@ -561,7 +559,7 @@ pub fn parse_structure_csv(text: &str, file: &str) -> Result<StructuralTable, Er
                 .ok_or_else(|| {
                     parse_err(
                         file,
-                        i + 1,
+                        row.line,
                         expected[j],
                         format!("`{c}` is not a finite number"),
                     )
@@ -651,6 +649,36 @@ mod tests {
         assert_eq!(
             read_elastodyn_blade(&lf, "a").unwrap(),
             read_elastodyn_blade(ELASTODYN, "a").unwrap()
+        );
+    }
+
+    /// The structure CSV on the `csv` crate: CRLF line ends, quoted cells
+    /// (a quoted header name, a quoted number), comment and blank lines read
+    /// as the plain LF file does, and an error after them still names the
+    /// file's own line.
+    #[test]
+    fn structure_csv_with_crlf_quotes_and_comments_reads_like_plain_lf() {
+        let plain =
+            format!("{STRUCTURE_CSV_HEADER}\n0,100,1e9,2e9,1e8,1,2\n10,80,5e8,1e9,5e7,0.5,1\n");
+        let want = parse_structure_csv(&plain, "plain.csv").unwrap();
+        let quoted_header = STRUCTURE_CSV_HEADER.replacen("span_m", "\"span_m\"", 1);
+        let fancy = format!(
+            "# a comment, with a comma\r\n\r\n{quoted_header}\r\n \"0\" , 100,1e9,2e9,1e8,1,2\r\n  # indented comment\r\n10,80,5e8,1e9,5e7,0.5,\"1\"\r\n"
+        );
+        let got = parse_structure_csv(&fancy, "fancy.csv").unwrap();
+        assert_eq!(got.stations(), want.stations());
+        // line 6 of the file (after two comments and a blank line)
+        let bad = fancy.replacen("0.5", "\"half\"", 1);
+        let e = parse_structure_csv(&bad, "bad.csv").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "bad.csv:6: field `flap_inertia_kg_m`: `half` is not a finite number"
+        );
+        let short = fancy.replacen(",\"1\"\r\n", "\r\n", 1);
+        let e = parse_structure_csv(&short, "short.csv").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "short.csv:6: field `row`: expected 7 values, found 6"
         );
     }
 

@@ -39,9 +39,9 @@
 
 use rotorsid_aero::Model as AeroModel;
 
+use rotorsid_blade::{Schedule, Station, StructuralTable};
+
 use crate::Error;
-use crate::blade::Schedule;
-use crate::structure::{Station, StructuralTable};
 
 /// Where the schedule's rated point lies.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -314,20 +314,9 @@ pub fn derive_nm80(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::structure::{read_beamdyn_blade, read_elastodyn_blade, table_from_openfast};
 
     fn nrel() -> StructuralTable {
-        let ed = read_elastodyn_blade(
-            include_str!("../../../data/nrel5mw/NRELOffshrBsline5MW_Blade.dat"),
-            "ed",
-        )
-        .unwrap();
-        let bd = read_beamdyn_blade(
-            include_str!("../../../data/nrel5mw/NRELOffshrBsline5MW_BeamDyn_Blade.dat"),
-            "bd",
-        )
-        .unwrap();
-        table_from_openfast(&ed, &bd, 61.5, 17_740.0 / 16_845.0 / 1.04536, "nrel").unwrap()
+        super::super::nrel5mw_structure().unwrap()
     }
 
     /// Rayleigh-quotient frequencies with the cantilever shape φ = ξ² (flap,
