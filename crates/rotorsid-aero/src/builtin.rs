@@ -2,7 +2,7 @@
 //! workspace root, see each folder's SOURCES.md): the NREL 5-MW and the NM80.
 
 use crate::Error;
-use crate::polar::{Interpolation, Polar};
+use crate::polar::{Interpolation, Polar, csv_table, table_value};
 use crate::rotor::{Model, RotorBuilder, RotorSpec, SectionAirfoil, SectionSpec};
 
 const NREL_BLADE: &str = include_str!("../../../data/nrel5mw/blade_aero.csv");
@@ -199,46 +199,27 @@ pub fn nm80(interpolation: Interpolation) -> Result<Model, Error> {
     nm80_with(nm80_spec(), interpolation)
 }
 
-/// Rows of a numeric CSV with a header line: (1-based line, first `n_cols` values).
+/// Rows of a numeric CSV with a header line: (1-based line, first `n_cols`
+/// values), read with the `csv` crate ([`crate::polar::csv_table`]).
 pub(crate) fn csv_rows(
     text: &str,
     name: &str,
     n_cols: usize,
 ) -> Result<Vec<(usize, Vec<f64>)>, Error> {
-    let header: Vec<String> = text
-        .lines()
-        .next()
-        .unwrap_or("")
-        .split(',')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let mut out = Vec::new();
-    for (i, l) in text.lines().enumerate().skip(1) {
-        let l = l.trim_end_matches('\r');
-        if l.trim().is_empty() {
-            continue;
-        }
-        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-        let mut row = Vec::with_capacity(n_cols);
-        for c in 0..n_cols {
-            let col = header
-                .get(c)
-                .cloned()
-                .unwrap_or_else(|| format!("column {}", c + 1));
-            let f = fields.get(c).ok_or_else(|| Error::MissingColumn {
-                source_name: name.into(),
-                line: i + 1,
-                column: col.clone(),
-            })?;
-            let v: f64 = f.parse().map_err(|_| Error::Parse {
-                source_name: name.into(),
-                line: i + 1,
-                field: col.clone(),
-                text: f.to_string(),
-            })?;
-            row.push(v);
-        }
-        out.push((i + 1, row));
-    }
-    Ok(out)
+    let (_, header, records) = csv_table(text, name, false)?;
+    records
+        .iter()
+        .map(|(line, fields)| {
+            let row = (0..n_cols)
+                .map(|c| {
+                    let col = header
+                        .get(c)
+                        .cloned()
+                        .unwrap_or_else(|| format!("column {}", c + 1));
+                    table_value(fields, c, name, *line, &col)
+                })
+                .collect::<Result<Vec<f64>, Error>>()?;
+            Ok((*line, row))
+        })
+        .collect()
 }

@@ -286,44 +286,28 @@ impl Polar {
     /// Parse the CSV format: a header line naming the columns `alpha_deg`, `cl`,
     /// `cd`, `cm` (any order, other columns ignored), then one row per angle,
     /// α in degrees. Blank lines and lines starting with `#` are skipped; `\r\n`
-    /// line ends are accepted. `source_name` labels errors.
+    /// line ends and quoted fields (`"cl"`) are accepted. `source_name` labels errors.
     pub fn from_csv_str(text: &str, source_name: &str) -> Result<Self, Error> {
-        let err_name = || source_name.to_string();
-        let mut lines = text
-            .lines()
-            .enumerate()
-            .map(|(i, l)| (i + 1, l.trim_end_matches('\r')))
-            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-        let (header_line, header) = lines.next().ok_or_else(|| Error::MissingColumn {
-            source_name: err_name(),
-            line: 1,
-            column: "alpha_deg".into(),
-        })?;
-        let names: Vec<&str> = header.split(',').map(str::trim).collect();
+        const COLUMNS: [&str; 4] = ["alpha_deg", "cl", "cd", "cm"];
+        let (header_line, names, records) = csv_table(text, source_name, true)?;
         let mut idx = [0usize; 4];
-        for (slot, col) in idx.iter_mut().zip(["alpha_deg", "cl", "cd", "cm"]) {
+        for (slot, col) in idx.iter_mut().zip(COLUMNS) {
             *slot = names
                 .iter()
                 .position(|n| n.eq_ignore_ascii_case(col))
                 .ok_or_else(|| Error::MissingColumn {
-                    source_name: err_name(),
+                    source_name: source_name.to_string(),
                     line: header_line,
                     column: col.to_string(),
                 })?;
         }
         let mut cols: [Vec<f64>; 4] = Default::default();
-        let mut rows = Vec::new();
-        for (line, l) in lines {
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            for (c, col) in ["alpha_deg", "cl", "cd", "cm"].iter().enumerate() {
-                let f = fields.get(idx[c]).ok_or_else(|| Error::MissingColumn {
-                    source_name: err_name(),
-                    line,
-                    column: col.to_string(),
-                })?;
-                cols[c].push(parse_f64(f, source_name, line, col)?);
+        let mut rows = Vec::with_capacity(records.len());
+        for (line, fields) in &records {
+            for (c, col) in COLUMNS.iter().enumerate() {
+                cols[c].push(table_value(fields, idx[c], source_name, *line, col)?);
             }
-            rows.push(line);
+            rows.push(*line);
         }
         from_degree_columns(source_name, cols, &rows)
     }
@@ -378,17 +362,77 @@ impl Polar {
             }
             let fields: Vec<&str> = t.split_whitespace().collect();
             for (c, col) in ["alpha_deg", "cl", "cd", "cm"].iter().enumerate() {
-                let f = fields.get(c).ok_or_else(|| Error::MissingColumn {
-                    source_name: source_name.to_string(),
-                    line,
-                    column: col.to_string(),
-                })?;
-                cols[c].push(parse_f64(f, source_name, line, col)?);
+                cols[c].push(table_value(&fields, c, source_name, line, col)?);
             }
             rows.push(line);
         }
         from_degree_columns(source_name, cols, &rows)
     }
+}
+
+/// One row of a table: its 1-based line and trimmed fields.
+pub(crate) type TableRow = (usize, Vec<String>);
+
+/// A delimited (comma) table read with the `csv` crate: the header's 1-based
+/// line and trimmed names, then each non-blank row's line and trimmed fields.
+/// Quoted fields and `\r\n` line ends are accepted; lines starting with `#`
+/// are skipped when `comments` is set. A text without a header is a missing
+/// first column.
+pub(crate) fn csv_table(
+    text: &str,
+    source_name: &str,
+    comments: bool,
+) -> Result<(usize, Vec<String>, Vec<TableRow>), Error> {
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .comment(comments.then_some(b'#'))
+        .from_reader(text.as_bytes());
+    let mut rows: Vec<TableRow> = Vec::new();
+    let mut record = csv::StringRecord::new();
+    loop {
+        let more = reader.read_record(&mut record).map_err(|e| Error::Parse {
+            source_name: source_name.to_string(),
+            line: e.position().map_or(0, |p| p.line() as usize),
+            field: "record".into(),
+            text: e.to_string(),
+        })?;
+        if !more {
+            break;
+        }
+        let line = record.position().map_or(1, |p| p.line() as usize);
+        let fields: Vec<String> = record.iter().map(|f| f.trim().to_string()).collect();
+        let blank = fields.len() <= 1 && fields.iter().all(String::is_empty);
+        let comment = comments && fields.first().is_some_and(|f| f.starts_with('#'));
+        if !(blank || comment) {
+            rows.push((line, fields));
+        }
+    }
+    if rows.is_empty() {
+        return Err(Error::MissingColumn {
+            source_name: source_name.to_string(),
+            line: 1,
+            column: "alpha_deg".into(),
+        });
+    }
+    let (header_line, names) = rows.remove(0);
+    Ok((header_line, names, rows))
+}
+
+/// Field `index` of a table row as a finite number; `column` names it in errors.
+pub(crate) fn table_value<S: AsRef<str>>(
+    fields: &[S],
+    index: usize,
+    source_name: &str,
+    line: usize,
+    column: &str,
+) -> Result<f64, Error> {
+    let f = fields.get(index).ok_or_else(|| Error::MissingColumn {
+        source_name: source_name.to_string(),
+        line,
+        column: column.to_string(),
+    })?;
+    parse_f64(f.as_ref(), source_name, line, column)
 }
 
 fn parse_f64(text: &str, source_name: &str, line: usize, field: &str) -> Result<f64, Error> {

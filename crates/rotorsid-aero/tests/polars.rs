@@ -56,6 +56,27 @@ fn csv_reader_accepts_crlf_comments_and_any_column_order() {
     assert!((p.alpha()[2] - PI).abs() < 1e-15);
 }
 
+#[test]
+fn csv_reader_reads_quoted_fields_like_plain_ones_and_locates_errors_under_quotes() {
+    let plain = "alpha_deg,cl,cd,cm\n-10,-0.5,0.02,0\n0,0.1,0.01,-0.05\n10,1.1,0.03,-0.1\n";
+    let quoted = "\"alpha_deg\",\"cl\",\"cd\",\"cm\",\"note, with a comma\"\r\n  # indented comment\r\n\"-10\",-0.5,0.02,0,\"a\"\r\n0,\"0.1\",0.01,-0.05,\"b\"\"c\"\r\n10,1.1,\"0.03\",-0.1,\r\n";
+    let a = Polar::from_csv_str(plain, "p.csv").unwrap();
+    let b = Polar::from_csv_str(quoted, "q.csv").unwrap();
+    assert_eq!(
+        (a.alpha(), a.cl(), a.cd(), a.cm()),
+        (b.alpha(), b.cl(), b.cd(), b.cm())
+    );
+    // A field that spans two lines inside quotes: the next row's line is counted right.
+    let e = expect_err(Polar::from_csv_str(
+        "alpha_deg,cl,cd,cm,note\n0,0,0,0,\"two\nlines\"\n1,zz,0,0,x\n",
+        "f.csv",
+    ));
+    assert!(
+        matches!(e, Error::Parse { line: 4, ref field, .. } if field == "cl"),
+        "{e}"
+    );
+}
+
 fn expect_err(r: Result<Polar, Error>) -> Error {
     match r {
         Ok(_) => panic!("expected an error"),

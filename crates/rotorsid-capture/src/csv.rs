@@ -1,12 +1,11 @@
 //! CSV reading and writing (`time,<name> [unit],...`) with a JSON sidecar.
 
-use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::Location;
+use crate::delimited::{Dialect, parse_table};
 use crate::{Channel, Error, Metadata, Record};
 
 /// Knobs of CSV reading.
@@ -17,6 +16,22 @@ pub struct CsvParams {
     /// full precision; files with times printed to few digits may need a
     /// larger value.
     pub time_tolerance: f64,
+}
+
+impl CsvParams {
+    /// An error unless the tolerance is finite and non-negative.
+    pub(crate) fn check(&self) -> Result<(), Error> {
+        if self.time_tolerance.is_finite() && self.time_tolerance >= 0.0 {
+            Ok(())
+        } else {
+            Err(Error::InvalidParams {
+                reason: format!(
+                    "time_tolerance = {} must be finite and >= 0",
+                    self.time_tolerance
+                ),
+            })
+        }
+    }
 }
 
 impl Default for CsvParams {
@@ -73,7 +88,13 @@ pub fn read_csv(path: &Path, params: &CsvParams) -> Result<Record, Error> {
     } else {
         None
     };
-    let mut record = parse_csv_with(&bytes, Some(path), params, sidecar.as_ref().map(|s| s.dt))?;
+    let mut record = parse_table(
+        &bytes,
+        Some(path),
+        params,
+        Dialect::ROTORSID,
+        sidecar.as_ref().map(|s| s.dt),
+    )?;
     if let Some(sc) = sidecar {
         record.metadata = sc.metadata;
     }
@@ -82,206 +103,10 @@ pub fn read_csv(path: &Path, params: &CsvParams) -> Result<Record, Error> {
 
 /// Parse CSV bytes into a record; `file` is only used in error messages.
 ///
-/// Never panics, whatever the bytes.
+/// Fields may be quoted (`"q1 [rad]"`, `"a ""b"""`); lines end in `\n` or
+/// `\r\n`. Never panics, whatever the bytes.
 pub fn parse_csv(bytes: &[u8], file: Option<&Path>, params: &CsvParams) -> Result<Record, Error> {
-    parse_csv_with(bytes, file, params, None)
-}
-
-fn split_fields(line: &str) -> impl Iterator<Item = &str> {
-    line.split(',').map(str::trim)
-}
-
-/// Parse `name [unit]`.
-fn parse_header_field(field: &str, at: &Location) -> Result<Channel, Error> {
-    let bad = || Error::BadUnit {
-        at: at.clone(),
-        field: field.to_string(),
-    };
-    match (field.find('['), field.find(']')) {
-        (None, None) => Ok(Channel::unitless(field)),
-        (Some(open), Some(close)) => {
-            if close != field.len() - 1 || close < open || field[open + 1..].contains('[') {
-                return Err(bad());
-            }
-            let name = field[..open].trim();
-            let unit = field[open + 1..close].trim();
-            Ok(Channel::new(name, unit))
-        }
-        _ => Err(bad()),
-    }
-}
-
-fn parse_csv_with(
-    bytes: &[u8],
-    file: Option<&Path>,
-    params: &CsvParams,
-    fallback_dt: Option<f64>,
-) -> Result<Record, Error> {
-    if !(params.time_tolerance.is_finite() && params.time_tolerance >= 0.0) {
-        return Err(Error::InvalidParams {
-            reason: format!(
-                "time_tolerance = {} must be finite and >= 0",
-                params.time_tolerance
-            ),
-        });
-    }
-    let file_buf = file.map(Path::to_path_buf);
-    let at = |line: usize, column: usize| Location {
-        file: file_buf.clone(),
-        line,
-        column,
-    };
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let mut lines = bytes
-        .split(|&b| b == b'\n')
-        .enumerate()
-        .map(|(i, l)| (i + 1, l.strip_suffix(b"\r").unwrap_or(l)));
-    let as_text = |line_no: usize, l: &[u8]| -> Result<String, Error> {
-        match std::str::from_utf8(l) {
-            Ok(s) => Ok(s.to_string()),
-            Err(e) => {
-                let column = 1 + l[..e.valid_up_to()].iter().filter(|&&b| b == b',').count();
-                Err(Error::NotUtf8 {
-                    at: at(line_no, column),
-                })
-            }
-        }
-    };
-
-    // Header.
-    let (header_line, header) = loop {
-        match lines.next() {
-            None => return Err(Error::EmptyFile { file: file_buf }),
-            Some((no, l)) => {
-                let text = as_text(no, l)?;
-                if !text.trim().is_empty() {
-                    break (no, text);
-                }
-            }
-        }
-    };
-    let mut fields = split_fields(&header);
-    let time_field = fields.next().unwrap_or("");
-    let time_ok = match parse_header_field(time_field, &at(header_line, 1)) {
-        Ok(c) => c.name == "time" && c.unit.as_deref().is_none_or(|u| u == "s"),
-        Err(_) => false,
-    };
-    if !time_ok {
-        return Err(Error::MissingTime {
-            at: at(header_line, 1),
-            found: time_field.to_string(),
-        });
-    }
-    let mut channels = Vec::new();
-    let mut seen: HashMap<String, usize> = HashMap::new();
-    seen.insert("time".to_string(), 1);
-    for (j, field) in fields.enumerate() {
-        let column = j + 2;
-        let loc = at(header_line, column);
-        let channel = parse_header_field(field, &loc)?;
-        if channel.name.is_empty() {
-            return Err(Error::EmptyChannelName { at: loc });
-        }
-        if let Some(&first_column) = seen.get(&channel.name) {
-            return Err(Error::DuplicateChannel {
-                at: loc,
-                name: channel.name,
-                first_column,
-            });
-        }
-        seen.insert(channel.name.clone(), column);
-        channels.push(channel);
-    }
-    if channels.is_empty() {
-        return Err(Error::NoChannels {
-            at: at(header_line, 1),
-        });
-    }
-    let n_fields = channels.len() + 1;
-
-    // Rows.
-    let mut times: Vec<f64> = Vec::new();
-    let mut row_lines: Vec<usize> = Vec::new();
-    let mut values: Vec<f64> = Vec::new();
-    for (no, l) in lines {
-        let text = as_text(no, l)?;
-        if text.trim().is_empty() {
-            continue;
-        }
-        let found = text.split(',').count();
-        if found != n_fields {
-            return Err(Error::Ragged {
-                at: at(no, found.min(n_fields) + 1),
-                expected: n_fields,
-                found,
-            });
-        }
-        for (j, field) in split_fields(&text).enumerate() {
-            let v: f64 = field.parse().map_err(|_| Error::NotNumeric {
-                at: at(no, j + 1),
-                text: field.to_string(),
-            })?;
-            if !v.is_finite() {
-                return Err(Error::NonFinite {
-                    at: at(no, j + 1),
-                    text: field.to_string(),
-                });
-            }
-            if j == 0 {
-                times.push(v);
-            } else {
-                values.push(v);
-            }
-        }
-        row_lines.push(no);
-    }
-    if times.is_empty() {
-        return Err(Error::NoSamples { file: file_buf });
-    }
-
-    // Uniform time.
-    let n = times.len();
-    let dt = if n >= 2 {
-        let dt1 = times[1] - times[0];
-        if !(dt1 > 0.0) {
-            return Err(Error::NonIncreasingTime {
-                at: at(row_lines[1], 1),
-                previous: times[0],
-                found: times[1],
-            });
-        }
-        for k in 2..n {
-            let step = times[k] - times[k - 1];
-            if !((step - dt1).abs() <= params.time_tolerance * dt1) {
-                return Err(Error::NonUniformTime {
-                    at: at(row_lines[k], 1),
-                    expected: dt1,
-                    found: step,
-                    tolerance: params.time_tolerance,
-                });
-            }
-        }
-        (times[n - 1] - times[0]) / (n - 1) as f64
-    } else {
-        match fallback_dt {
-            Some(dt) => dt,
-            None => {
-                return Err(Error::InvalidRecord {
-                    file: file_buf,
-                    reason: "a single sample and no `dt` in a JSON sidecar".into(),
-                });
-            }
-        }
-    };
-    Record::from_sample_major(channels, dt, times[0], values)
-        .map(|r| r.with_source(file_buf.clone()))
-        .map_err(|e| match e {
-            Error::InvalidRecord { reason, .. } => Error::InvalidRecord {
-                file: file_buf.clone(),
-                reason,
-            },
-            other => other,
-        })
+    parse_table(bytes, file, params, Dialect::ROTORSID, None)
 }
 
 /// Format a number so that it reads back to the same bits (shortest

@@ -154,6 +154,21 @@ pub enum Error {
         /// The relative tolerance used.
         tolerance: f64,
     },
+    /// A time off the uniform grid `t_0 + k dt` of another tool's file by
+    /// more than the tolerance plus the file's time precision.
+    #[error(
+        "{at}: time {found} s is off the uniform grid (expected {expected} s within {allowed} s)"
+    )]
+    OffGridTime {
+        /// Where (the time column of the offending row).
+        at: Location,
+        /// The grid time `t_0 + k dt` [s].
+        expected: f64,
+        /// The time in the file [s].
+        found: f64,
+        /// The largest accepted deviation [s].
+        allowed: f64,
+    },
     /// The second time is not after the first.
     #[error("{at}: time {found} s does not increase from {previous} s")]
     NonIncreasingTime {
@@ -216,6 +231,7 @@ impl Error {
             | Error::NotNumeric { at, .. }
             | Error::NonFinite { at, .. }
             | Error::NonUniformTime { at, .. }
+            | Error::OffGridTime { at, .. }
             | Error::NonIncreasingTime { at, .. } => Some(at),
             _ => None,
         }

@@ -28,8 +28,10 @@
 //!
 //! External crates: `ndarray` holds the samples (a plain 2-D array other
 //! crates can view without copying), `serde`/`serde_json` the metadata and
-//! sidecar, `thiserror` the error type. The CSV parser is our own (the
-//! format is small, and owning it gives exact line and column errors).
+//! sidecar, `thiserror` the error type, `csv` (BurntSushi's, the standard
+//! Rust CSV reader, well kept) splits delimited text: quoted fields, `\n` or
+//! `\r\n`, any delimiter, and the line each record starts on, so that every
+//! error still names file, line and field.
 //!
 //! # Example
 //!
@@ -51,6 +53,7 @@
 //! ```
 
 mod csv;
+mod delimited;
 mod error;
 mod record;
 mod recorder;
@@ -59,6 +62,7 @@ pub use crate::csv::{
     CsvParams, Sidecar, format_value, parse_csv, read_csv, sidecar_path, to_csv_string,
     write_atomic, write_csv,
 };
+pub use crate::delimited::{Delimiter, parse_delimited, parse_delimited_with};
 pub use error::{Error, Location};
 pub use record::{Channel, Experiments, Metadata, Record};
 pub use recorder::Recorder;

@@ -375,11 +375,19 @@ proptest! {
     #[test]
     fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..300)) {
         let _ = parse_csv(&bytes, None, &CsvParams::default());
+        let _ = parse_delimited(&bytes, None, &CsvParams::default());
     }
 
     #[test]
     fn csv_like_text_never_panics(text in "[time,a-c0-9.eE+\\-\\[\\] \r\nNaif]{0,200}") {
         let _ = parse_csv(text.as_bytes(), None, &CsvParams::default());
+        let _ = parse_delimited(text.as_bytes(), None, &CsvParams::default());
+    }
+
+    #[test]
+    fn quoted_tab_text_never_panics(text in "[Time\"(),a-c0-9.eE+\\-\\[\\] \t\r\n;_sNaif]{0,200}") {
+        let _ = parse_csv(text.as_bytes(), None, &CsvParams::default());
+        let _ = parse_delimited(text.as_bytes(), None, &CsvParams::default());
     }
 
     #[test]
@@ -412,4 +420,123 @@ fn unusable_time_tolerance_and_missing_file_are_clear_errors() {
     // The operating-system error is in the message and not chained again as
     // a source (an `anyhow` `{:#}` chain would print it twice).
     assert!(std::error::Error::source(&e).is_none());
+}
+
+#[test]
+fn quoted_fields_and_crlf_read_like_plain_ones() {
+    let plain = parse("time,a [m],b\n0,1,2\n0.5,3,4\n").unwrap();
+    // Quoted header and data fields, a doubled quote inside a name, CRLF.
+    let quoted = parse("\"time\",\"a [m]\",\"b\"\r\n\"0\",\"1\",2\r\n0.5,\"3\",\"4\"\r\n").unwrap();
+    assert_eq!(quoted.channels(), plain.channels());
+    assert_eq!(quoted.as_slice(), plain.as_slice());
+    assert_eq!(quoted.dt(), plain.dt());
+    let r = parse("time,\"x, y [m]\",\"say \"\"hi\"\"\"\n0,1,2\n1,3,4\n").unwrap();
+    assert_eq!(r.channel_names(), ["x, y", "say \"hi\""]);
+    assert_eq!(r.channels()[0].unit.as_deref(), Some("m"));
+    // A comma inside quotes is not a delimiter: still 3 fields, and the
+    // quoted number is not a number.
+    let (e, _, l, c) = err("time,a,b\n0,\"1,5\",2\n");
+    assert!(matches!(e, Error::NotNumeric { .. }), "{e}");
+    assert_eq!((l, c), (2, 2));
+    // Line numbers count the lines inside a quoted field.
+    let (e, _, l, c) = err("time,\"a\nb\",c\n0,1,x\n");
+    assert!(matches!(e, Error::NotNumeric { .. }), "{e}");
+    assert_eq!((l, c), (3, 3));
+}
+
+#[test]
+fn other_tools_tables_tab_whitespace_semicolon_and_units_rows() {
+    let want = parse("time,a [m],b [rad]\n0,1,2\n0.5,3,4\n1,5,6\n").unwrap();
+    let texts = [
+        "Time\ta [m]\tb [rad]\n0\t1\t2\n0.5\t3\t4\n1\t5\t6\n",
+        "  Time   a   b\n  (s)  (m)  (rad)\n 0  1  2\n  0.5 3   4\r\n1\t5 6\n",
+        "time [s];a_[m];b (rad)\n0;1;2\n0.5;3;4\n1;5;6\n",
+        "A title line\nanother, with a comma\nTime,a,b\ns,m,rad\n0,1,2\n0.5,3,4\n1,5,6\n",
+        "Time_[s] a_[m] b_[rad]\n0.0000 1.000E+00 2\n0.5000 3 4\n1.0000 5 6\n",
+        "Time [s]  a [m]  b (rad)\n0 1 2\n0.5 3 4\n1 5 6\n",
+    ];
+    for text in texts {
+        let r = parse_delimited(text.as_bytes(), None, &CsvParams::default())
+            .unwrap_or_else(|e| panic!("{text:?}: {e}"));
+        assert_eq!(r.channels(), want.channels(), "{text:?}");
+        assert_eq!(r.as_slice(), want.as_slice(), "{text:?}");
+        assert_eq!((r.t0(), r.dt()), (want.t0(), want.dt()), "{text:?}");
+    }
+    // A semicolon table whose header has one channel name: given delimiter.
+    let r = parse_delimited_with(
+        b"time;a\n0;1,5\n1;2,5\n",
+        None,
+        &CsvParams::default(),
+        Delimiter::Byte(b';'),
+    );
+    assert!(matches!(r, Err(Error::NotNumeric { .. })), "{r:?}");
+    // rotorsid's own CSVs read the same through the generic reader.
+    let r = sample_record();
+    let text = to_csv_string(&r);
+    let a = parse(&text).unwrap();
+    let b = parse_delimited(text.as_bytes(), None, &CsvParams::default()).unwrap();
+    assert_eq!(a.as_slice(), b.as_slice());
+    assert_eq!((a.t0(), a.dt()), (b.t0(), b.dt()));
+    assert_eq!(a.channels(), b.channels());
+}
+
+#[test]
+fn other_tools_times_may_be_rounded_to_their_printed_digits_but_not_skip() {
+    // A 1/160 s step printed with 4 decimals (OpenFAST's time format):
+    // steps 0.0062 and 0.0063 alternate, each time within half a digit.
+    let mut text = String::from("Time\tx\n(s)\t(m)\n");
+    for k in 0..200 {
+        text.push_str(&format!("{:.4}\t{}\n", k as f64 / 160.0, k));
+    }
+    let r = parse_delimited(text.as_bytes(), None, &CsvParams::default()).unwrap();
+    assert!((r.dt() - 1.0 / 160.0).abs() < 1e-6, "{}", r.dt());
+    // rotorsid's step rule would reject these times (a 1.6 % step change).
+    assert!(matches!(
+        parse_csv(
+            text.replace('\t', ",")
+                .replace("Time", "time")
+                .replace("(s),(m)\n", "")
+                .as_bytes(),
+            None,
+            &CsvParams::default()
+        ),
+        Err(Error::NonUniformTime { .. })
+    ));
+    // A missing sample is an error naming its line.
+    let skipped = "Time x\n0.00 1\n0.10 2\n0.20 3\n0.40 4\n0.50 5\n";
+    let e = parse_delimited(
+        skipped.as_bytes(),
+        Some(Path::new("a.out")),
+        &CsvParams::default(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::OffGridTime { .. }), "{e}");
+    assert_eq!(e.location().map(|l| l.line), Some(5), "{e}");
+    assert!(
+        e.to_string().starts_with("a.out:5:1: time 0.4 s is off"),
+        "{e}"
+    );
+    // A slow drift is caught too: step k is 0.1 + 0.004 k/39, each within
+    // the 5 % step tolerance of the first, but the times bow away from the
+    // straight line by about 0.004·40/8 = 0.02 s > 0.05·0.1 s.
+    let drift: String = std::iter::once("Time x\n".to_string())
+        .chain((0..40).map(|k| {
+            let t = 0.1 * k as f64 + 0.004 * (k * (k + 1)) as f64 / 78.0;
+            format!("{t:.6} 0\n")
+        }))
+        .collect();
+    let e = parse_delimited(
+        drift.as_bytes(),
+        None,
+        &CsvParams {
+            time_tolerance: 0.05,
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, Error::OffGridTime { .. }), "{e}");
+    // No `Time` header at all.
+    let e = parse_delimited(b"t x\n0 1\n", None, &CsvParams::default()).unwrap_err();
+    assert!(matches!(e, Error::MissingTime { .. }), "{e}");
+    let e = parse_delimited(b"Time [ms] x\n0 1\n1 1\n", None, &CsvParams::default()).unwrap_err();
+    assert!(matches!(e, Error::MissingTime { .. }), "{e}");
 }
