@@ -179,6 +179,24 @@ pub enum Error {
         /// The second time [s].
         found: f64,
     },
+    /// A binary file that is not of its format, or ends early.
+    #[error("{}: byte {offset}: {reason}", file_str(.file))]
+    Binary {
+        /// The file.
+        file: Option<PathBuf>,
+        /// 0-based byte offset of the offending field.
+        offset: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A header (OpenFAST, HAWC2 `.sel`) that is not of its format.
+    #[error("{at}: {reason}")]
+    BadHeader {
+        /// Where.
+        at: Location,
+        /// What is wrong.
+        reason: String,
+    },
     /// A requested channel that the record does not have.
     #[error("{}:1: no channel `{name}` (channels: {})", file_str(.file), .available.join(", "))]
     UnknownChannel {
@@ -232,6 +250,7 @@ impl Error {
             | Error::NonFinite { at, .. }
             | Error::NonUniformTime { at, .. }
             | Error::OffGridTime { at, .. }
+            | Error::BadHeader { at, .. }
             | Error::NonIncreasingTime { at, .. } => Some(at),
             _ => None,
         }

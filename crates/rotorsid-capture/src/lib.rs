@@ -55,6 +55,9 @@
 mod csv;
 mod delimited;
 mod error;
+mod hawc2;
+mod openfast;
+mod read;
 mod record;
 mod recorder;
 
@@ -64,5 +67,8 @@ pub use crate::csv::{
 };
 pub use crate::delimited::{Delimiter, parse_delimited, parse_delimited_with};
 pub use error::{Error, Location};
+pub use hawc2::{Hawc2Sel, parse_hawc2_dat, parse_hawc2_sel, read_hawc2};
+pub use openfast::{parse_openfast_out, parse_openfast_outb};
+pub use read::{Format, detect_format, read_record, read_record_with};
 pub use record::{Channel, Experiments, Metadata, Record};
 pub use recorder::Recorder;
