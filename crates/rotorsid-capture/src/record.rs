@@ -200,6 +200,11 @@ impl Record {
         self.data.view()
     }
 
+    /// The samples, mutable (for the preprocessing in place).
+    pub(crate) fn data_mut(&mut self) -> ndarray::ArrayViewMut2<'_, f64> {
+        self.data.view_mut()
+    }
+
     /// The samples as one flat sample-major slice (sample 0, sample 1, ...).
     pub fn as_slice(&self) -> &[f64] {
         self.data
