@@ -7,7 +7,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use crate::Error;
 use crate::momentum::{brent, induction_from_thrust_coefficient, prandtl_loss, thrust_coefficient};
 use crate::polar::{Coefficients, Interpolation, Polar};
-use crate::rotor::{BladeFrame, Model, OperatingPoint, blade_frame, free_stream_in_blade_frame};
+use crate::rotor::{
+    BladeFrame, Model, OperatingPoint, Section, blade_frame, free_stream_in_blade_frame,
+};
 
 /// Below this a velocity component counts as zero [m/s].
 pub const SMALL_SPEED: f64 = 1e-6;
@@ -341,18 +343,20 @@ fn solve_phi<F: FnMut(f64) -> f64>(
     None
 }
 
-/// Section force (y_B, z_B) per unit span and moment about x_B at the load point.
+/// Section force (y_B, z_B) per unit span and moment about x_B at the load
+/// point of section `sec` (its chord, aerodynamic centre and load point).
 #[inline]
 fn section_forces(
     rho: f64,
-    chord: f64,
+    sec: &Section,
     w: f64,
     u_n: f64,
     u_t: f64,
     theta: f64,
     coef: &Coefficients,
-    ac_minus_lp: f64,
 ) -> (f64, f64, f64) {
+    let chord = sec.chord;
+    let ac_minus_lp = sec.aero_centre - sec.load_point;
     let q = 0.5 * rho * w * w;
     let (fy, fz) = if w > 0.0 {
         // lift ⟂ to the relative flow, drag along it
@@ -537,16 +541,7 @@ fn rigid_blade(
         let w = u_n.hypot(u_t);
         let phi = if w > 0.0 { u_n.atan2(u_t) } else { 0.0 };
         let coef = ctx.coef(phi);
-        let (fy, fz, mx) = section_forces(
-            rho,
-            sec.chord,
-            w,
-            u_n,
-            u_t,
-            theta,
-            &coef,
-            sec.aero_centre - sec.load_point,
-        );
+        let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
         *st = SectionState {
             a,
             a_prime: ap,
@@ -926,16 +921,7 @@ pub fn blade_loads_selected(
             model
                 .section_polar(i)
                 .eval_hinted_wrapped(alpha, model.interpolation(), &mut hints[i]);
-        let (fy, fz, mx) = section_forces(
-            rho,
-            sec.chord,
-            w,
-            u_n,
-            u_t,
-            theta,
-            &coef,
-            sec.aero_centre - sec.load_point,
-        );
+        let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
         torque += ws * (r * cb * fy + mx * sb);

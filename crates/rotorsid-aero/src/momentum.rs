@@ -91,21 +91,15 @@ pub(crate) fn brent<F: FnMut(f64) -> f64>(
     xtol: f64,
     max_iter: usize,
 ) -> Root {
-    if fa == 0.0 {
-        return Root {
-            x: a,
-            fx: fa,
-            iterations: 0,
-            converged: true,
-        };
-    }
-    if fb == 0.0 {
-        return Root {
-            x: b,
-            fx: fb,
-            iterations: 0,
-            converged: true,
-        };
+    for (x, fx) in [(a, fa), (b, fb)] {
+        if fx == 0.0 {
+            return Root {
+                x,
+                fx,
+                iterations: 0,
+                converged: true,
+            };
+        }
     }
     let mut c = a;
     let mut fc = fa;

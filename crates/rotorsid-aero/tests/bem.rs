@@ -97,6 +97,14 @@ fn op_tsr(model: &Model, wind: f64, tsr: f64, pitch: f64) -> OperatingPoint {
     OperatingPoint::axial(wind, tsr * wind / model.tip_radius(), pitch)
 }
 
+/// Load parameters in the blade frame, with both tip and hub losses on or off.
+fn blade_frame_params(losses: bool) -> LoadParams {
+    LoadParams {
+        tip_loss: losses,
+        hub_loss: losses,
+        frame: LoadFrame::Blade,
+    }
+}
 #[test]
 fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
     let betz = 16.0 / 27.0;
@@ -193,11 +201,7 @@ fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade
         let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
         let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
         let input = BladeInput::new(&model, 0.0);
-        let params = LoadParams {
-            tip_loss: true,
-            hub_loss: true,
-            frame: LoadFrame::Blade,
-        };
+        let params = blade_frame_params(true);
         let t = blade_loads(
             &model,
             &mut check,
@@ -251,11 +255,7 @@ fn every_uniform_solution_satisfies_the_rotor_momentum_balance() {
         // blade_loads with the same state gives back a_qs = a
         let a_prime: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
         let mut check = Data::new(&model);
-        let params = LoadParams {
-            tip_loss: false,
-            hub_loss: false,
-            frame: LoadFrame::Blade,
-        };
+        let params = blade_frame_params(false);
         let t = blade_loads(
             &model,
             &mut check,
@@ -430,11 +430,7 @@ fn section_loads_match_a_hand_computed_case() {
     let mut input = BladeInput::new(&model, 0.3);
     input.torsion[0] = 0.5f64.to_radians();
     input.velocity[0] = [0.0, 0.4, 1.5];
-    let params = LoadParams {
-        tip_loss: false,
-        hub_loss: false,
-        frame: LoadFrame::Blade,
-    };
+    let params = blade_frame_params(false);
     let t = blade_loads(
         &model,
         &mut data,
@@ -507,11 +503,7 @@ fn section_motion_downwind_is_damped_in_attached_flow() {
     solve(&model, &mut data, &op, InductionModel::Annular, true);
     let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
     let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
-    let params = LoadParams {
-        tip_loss: true,
-        hub_loss: true,
-        frame: LoadFrame::Blade,
-    };
+    let params = blade_frame_params(true);
     let mut input = BladeInput::new(&model, 0.0);
     let i = 14; // r = 50.2 m, NACA64, attached
     let h = 1e-3;
@@ -729,11 +721,7 @@ fn selected_section_induction_leaves_the_loads_unchanged_bit_for_bit() {
         input.velocity[i] = [0.0, 0.3 * (i as f64 * 0.7).cos(), -0.5 + 0.1 * i as f64];
     }
     let a_prime: Vec<f64> = (0..n).map(|i| 0.002 * i as f64).collect();
-    let params = LoadParams {
-        tip_loss: true,
-        hub_loss: true,
-        frame: LoadFrame::Blade,
-    };
+    let params = blade_frame_params(true);
     let mut all = Data::new(&model);
     let t_all = blade_loads(
         &model,

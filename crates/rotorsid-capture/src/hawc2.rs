@@ -87,7 +87,7 @@ pub fn parse_hawc2_sel(bytes: &[u8], file: Option<&Path>) -> Result<Hawc2Sel, Er
             ));
         }
     };
-    let mut channels = Vec::with_capacity(n_ch);
+    let mut channels = Vec::new();
     for i in 0..n_ch {
         let no = 13 + i;
         let line = lines.get(no - 1).ok_or_else(|| {
@@ -174,8 +174,8 @@ pub fn parse_hawc2_dat(
         (values, (1..=n).collect::<Vec<_>>(), resolution)
     } else {
         let mut rows = Rows::new(bytes, Delimiter::Whitespace, file, 1);
-        let mut values = Vec::with_capacity(n * m);
-        let mut lines = Vec::with_capacity(n);
+        let mut values = Vec::new();
+        let mut lines = Vec::new();
         let mut resolution = 0.0f64;
         while rows.advance()? {
             if rows.fields.len() != m {

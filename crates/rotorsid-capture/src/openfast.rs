@@ -185,8 +185,10 @@ pub fn parse_openfast_outb(
         r.f64("time scale or first time")?,
         r.f64("time offset or increment")?,
     );
+    // (FileID 3 stores no scaling; nothing is allocated before the bytes
+    // that justify it have been seen.)
     let (scl, off) = if id == file_id::NO_COMPRESS_WITHOUT_TIME {
-        (vec![1.0f32; n_ch], vec![0.0f32; n_ch])
+        (Vec::new(), Vec::new())
     } else {
         (r.f32s(n_ch, "ColScl")?, r.f32s(n_ch, "ColOff")?)
     };

@@ -282,6 +282,24 @@ impl Record {
         Ok(())
     }
 
+    /// The whole number of samples from the reference's start to this
+    /// record's (same `dt`, and `t0` on the reference's grid to 1e-6 dt);
+    /// `whose` names the reference in the error.
+    fn grid_offset(&self, reference: &Record, whose: &str) -> Result<f64, Error> {
+        self.check_same_dt(reference)?;
+        let offset = (self.t0 - reference.t0) / self.dt;
+        let offset_round = offset.round();
+        if (offset - offset_round).abs() > 1e-6 {
+            return Err(Error::Mismatch {
+                reason: format!(
+                    "start time {} s is not on the {whose} sample grid (t0 = {} s, dt = {} s)",
+                    self.t0, reference.t0, reference.dt
+                ),
+            });
+        }
+        Ok(offset_round)
+    }
+
     /// Subtract a reference in place, giving the perturbation `x − x_ref`.
     ///
     /// Channels are matched by name (the reference may have more). A
@@ -301,17 +319,7 @@ impl Record {
             }
             return Ok(());
         }
-        self.check_same_dt(reference)?;
-        let offset = (self.t0 - reference.t0) / self.dt;
-        let offset_round = offset.round();
-        if (offset - offset_round).abs() > 1e-6 {
-            return Err(Error::Mismatch {
-                reason: format!(
-                    "start time {} s is not on the reference's sample grid (t0 = {} s, dt = {} s)",
-                    self.t0, reference.t0, reference.dt
-                ),
-            });
-        }
+        let offset_round = self.grid_offset(reference, "reference's")?;
         if offset_round < 0.0 || offset_round as usize + self.n_samples() > reference.n_samples() {
             return Err(Error::Mismatch {
                 reason: format!(
@@ -341,17 +349,7 @@ impl Record {
     /// steady response at the same azimuth.
     pub fn subtract_periodic(&mut self, period: &Record) -> Result<(), Error> {
         let cols = self.reference_columns(period)?;
-        self.check_same_dt(period)?;
-        let offset = (self.t0 - period.t0) / self.dt;
-        let offset_round = offset.round();
-        if (offset - offset_round).abs() > 1e-6 {
-            return Err(Error::Mismatch {
-                reason: format!(
-                    "start time {} s is not on the period's sample grid (t0 = {} s, dt = {} s)",
-                    self.t0, period.t0, period.dt
-                ),
-            });
-        }
+        let offset_round = self.grid_offset(period, "period's")?;
         let p = period.n_samples() as i64;
         let offset = offset_round as i64;
         for (k, mut row) in self.data.rows_mut().into_iter().enumerate() {
