@@ -232,6 +232,24 @@ pub fn parse_model(text: &str, origin: &str) -> Result<ModelFile, Error> {
     let mut builder = ModelBuilder::new(hub, gravity);
     let mut initial = Vec::new();
     for b in &raw.body {
+        let name = b.name.get_ref();
+        let reserved = if name.trim().is_empty() {
+            Some("a body name must not be empty")
+        } else if name == "hub" {
+            Some("`hub` is reserved for the root frame (`parent = \"hub\"`): choose another name")
+        } else {
+            None
+        };
+        if let Some(reason) = reserved {
+            return Err(at(
+                b.name.span(),
+                "body.name".into(),
+                Error::InvalidParameter {
+                    what: format!("body `{name}`"),
+                    reason: reason.into(),
+                },
+            ));
+        }
         let inertia = match b.inertia.get_ref() {
             RawInertia::Principal(d) => Matrix3::from_diagonal(&Vector3::from(*d)),
             RawInertia::Full(m) => Matrix3::from_fn(|i, j| m[i][j]),

@@ -157,6 +157,14 @@ fn every_validation_error_is_reported_with_its_line() {
     expect("name = \"lower\"", "name = \"upper\"", "name", |e| {
         matches!(e, Error::DuplicateName { kind: "body", .. })
     });
+    // `hub` is the root frame in `parent = "hub"`: a body of that name would
+    // make its children silently hang from the root (reserved), and a body
+    // needs a name to be a parent or a label.
+    for reserved in ["name = \"hub\"", "name = \"\"", "name = \"  \""] {
+        expect("name = \"upper\"", reserved, "body.name", |e| {
+            matches!(e, Error::InvalidParameter { .. })
+        });
+    }
     expect("name = \"root\"", "name = \"elbow\"", "name", |e| {
         matches!(e, Error::DuplicateName { kind: "point", .. })
     });
