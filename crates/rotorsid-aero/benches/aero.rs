@@ -1,10 +1,12 @@
-//! Benchmarks: steady uniform and annular BEM solves and one allocation-free
-//! section-loads evaluation, on a 20-section NREL 5-MW rotor.
+//! Benchmarks: steady uniform and annular BEM solves, one allocation-free
+//! section-loads evaluation and one unsteady attached-flow derivative and
+//! output evaluation, on a 20-section NREL 5-MW rotor.
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::builtin::{nrel5mw, nrel5mw_polars, nrel5mw_spec};
+use rotorsid_aero::unsteady::{self, SectionConstants, SectionInput};
 use rotorsid_aero::{
     AxialInduction, BladeInput, Data, InductionModel, Interpolation, LoadFrame, LoadParams, Model,
     OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams, bem_solve, blade_loads,
@@ -73,6 +75,35 @@ fn bench(c: &mut Criterion) {
                 &params,
             )
         })
+    });
+    // unsteady attached flow on the same 20 sections, moving inputs
+    let sections: Vec<SectionConstants> = model
+        .sections()
+        .iter()
+        .map(|s| SectionConstants {
+            chord: s.chord,
+            lift_slope: 2.0 * std::f64::consts::PI,
+            zero_lift_angle: -0.03,
+        })
+        .collect();
+    let umodel = unsteady::Model::new(sections, unsteady::Params::jones()).unwrap();
+    let mut udata = unsteady::Data::new(&umodel);
+    let inputs: Vec<SectionInput> = (0..umodel.n_sections())
+        .map(|i| SectionInput {
+            speed: 10.0 + 3.0 * i as f64,
+            alpha: 0.05 + 0.002 * i as f64,
+            normal_velocity_rate: 0.3,
+            pitch_rate: 0.01 * i as f64,
+            pitch_acceleration: 0.1,
+        })
+        .collect();
+    let x: Vec<f64> = (0..umodel.state_dim()).map(|j| 0.001 * j as f64).collect();
+    let mut dxdt = vec![0.0; umodel.state_dim()];
+    c.bench_function("aero/unsteady/derivative/n_sections=20", |b| {
+        b.iter(|| unsteady::derivative(&umodel, black_box(&inputs), black_box(&x), &mut dxdt))
+    });
+    c.bench_function("aero/unsteady/outputs/n_sections=20", |b| {
+        b.iter(|| unsteady::outputs(&umodel, &mut udata, black_box(&inputs), black_box(&x)))
     });
 }
 

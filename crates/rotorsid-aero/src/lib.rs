@@ -38,6 +38,11 @@
 //! - [`dynamic_inflow`]: the induction as a continuous state, τ da/dt = a_qs − a
 //!   (Pitt–Peters/Johnson, Øye, Øye's two-time-constant filter), with
 //!   [`dynamic_inflow::derivative`] for the same RK4 as the structure.
+//! - [`unsteady`]: unsteady attached-flow section aerodynamics as states
+//!   (Wagner's indicial response by Jones' two-pole approximation, driven by
+//!   the 3/4-chord downwash, plus the added-mass lift and moment), with
+//!   [`unsteady::derivative`] for the same RK4 and the exact Theodorsen and
+//!   Wagner references in [`unsteady::theodorsen`].
 //! - [`builtin`]: the NREL 5-MW and NM80 rigid rotors from embedded data.
 //!
 //! Frames (ground, hub, blade, chord) are defined in [`rotor`]'s module docs;
@@ -73,6 +78,7 @@ pub mod inflow;
 pub mod momentum;
 pub mod polar;
 pub mod rotor;
+pub mod unsteady;
 
 /// Dynamic inflow (the module [`inflow`] under the name the docs use).
 pub use inflow as dynamic_inflow;
