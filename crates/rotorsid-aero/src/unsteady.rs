@@ -64,7 +64,7 @@
 
 pub mod theodorsen;
 
-use crate::Error;
+use crate::{Error, Interpolation, Polar};
 
 /// Number of states per section.
 pub const STATES_PER_SECTION: usize = 2;
@@ -152,6 +152,62 @@ pub struct SectionConstants {
     pub lift_slope: f64,
     /// Zero-lift angle of attack α₀ [rad].
     pub zero_lift_angle: f64,
+}
+
+/// Points of the least-squares line in [`SectionConstants::from_polar`].
+const LINE_POINTS: usize = 41;
+
+impl SectionConstants {
+    /// The attached-flow line of a polar: c_lα and α₀ of the least-squares
+    /// line through cl(α) at 41 equally spaced angles in
+    /// [`alpha_min`, `alpha_max`] [rad] (the linear range of the airfoil,
+    /// e.g. −5°…5°; a line through a linear polar is recovered exactly).
+    ///
+    /// # Errors
+    /// [`Error::InvalidParams`] naming the polar if the range is empty or not
+    /// finite, or the fitted slope is not positive (no attached flow there).
+    pub fn from_polar(
+        chord: f64,
+        polar: &Polar,
+        interpolation: Interpolation,
+        alpha_min: f64,
+        alpha_max: f64,
+    ) -> Result<Self, Error> {
+        if !(alpha_min.is_finite() && alpha_max.is_finite() && alpha_min < alpha_max) {
+            return Err(Error::InvalidParams(format!(
+                "polar `{}`: attached range {alpha_min}..{alpha_max} rad is empty or not finite",
+                polar.name()
+            )));
+        }
+        let n = LINE_POINTS as f64;
+        let at = |i: usize| alpha_min + (alpha_max - alpha_min) * i as f64 / (n - 1.0);
+        let mean_alpha = 0.5 * (alpha_min + alpha_max);
+        let mean_cl = (0..LINE_POINTS)
+            .map(|i| polar.eval(at(i), interpolation).cl)
+            .sum::<f64>()
+            / n;
+        let (mut sxy, mut sxx) = (0.0, 0.0);
+        for i in 0..LINE_POINTS {
+            let dx = at(i) - mean_alpha;
+            sxy += dx * (polar.eval(at(i), interpolation).cl - mean_cl);
+            sxx += dx * dx;
+        }
+        let lift_slope = sxy / sxx;
+        if !(lift_slope.is_finite() && lift_slope > 0.0) {
+            return Err(Error::InvalidParams(format!(
+                "polar `{}`: lift slope {lift_slope} /rad over {:.2}..{:.2} deg is not positive \
+                 (choose the attached-flow range)",
+                polar.name(),
+                alpha_min.to_degrees(),
+                alpha_max.to_degrees()
+            )));
+        }
+        Ok(SectionConstants {
+            chord,
+            lift_slope,
+            zero_lift_angle: mean_alpha - mean_cl / lift_slope,
+        })
+    }
 }
 
 /// The unsteady model: section constants and the indicial approximation.

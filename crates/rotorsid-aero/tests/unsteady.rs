@@ -6,7 +6,6 @@
 
 use std::f64::consts::PI;
 
-use rotorsid_aero::Error;
 use rotorsid_aero::unsteady::theodorsen::{
     SERIES_LIMIT, bessel_asymptotic, bessel_j0_j1_y0_y1, bessel_series, theodorsen, wagner,
     wagner_from_imaginary,
@@ -14,6 +13,7 @@ use rotorsid_aero::unsteady::theodorsen::{
 use rotorsid_aero::unsteady::{
     self, Data, Model, Params, SectionConstants, SectionInput, SectionOutput,
 };
+use rotorsid_aero::{Error, Interpolation, Polar};
 use rotorsid_integrate::{Rk4Work, System, rk4_step};
 
 /// Flat plate, c = 2 m (b = 1 m), c_lα = 2π, α₀ = 0.
@@ -475,6 +475,50 @@ fn invalid_sections_and_constants_are_typed_errors() {
     };
     assert!(matches!(
         Model::new(vec![good], p),
+        Err(Error::InvalidParams(_))
+    ));
+}
+
+#[test]
+fn section_constants_from_a_polar_recover_its_attached_line() {
+    // linear (cl = 5.9 (α + 2°)) from −10° to 10°, stalled outside
+    let deg: Vec<f64> = (-20..=20).map(|d| f64::from(d).to_radians()).collect();
+    let (slope, a0) = (5.9, -2f64.to_radians());
+    let cl: Vec<f64> = deg
+        .iter()
+        .map(|&a| {
+            if a.abs() <= 10f64.to_radians() + 1e-12 {
+                slope * (a - a0)
+            } else {
+                0.8
+            }
+        })
+        .collect();
+    let n = deg.len();
+    let polar = Polar::new("line", deg, cl, vec![0.01; n], vec![0.0; n]).unwrap();
+    for interp in [Interpolation::Linear, Interpolation::Smooth] {
+        let s = SectionConstants::from_polar(
+            1.5,
+            &polar,
+            interp,
+            -5f64.to_radians(),
+            5f64.to_radians(),
+        )
+        .unwrap();
+        assert!((s.lift_slope - slope).abs() < 1e-9, "{s:?}");
+        assert!((s.zero_lift_angle - a0).abs() < 1e-12, "{s:?}");
+        assert_eq!(s.chord, 1.5);
+    }
+    // past the stall (lift falling from 1.24 at 10° to the plateau) there
+    // is no attached line: a typed error
+    assert!(matches!(
+        SectionConstants::from_polar(
+            1.5,
+            &polar,
+            Interpolation::Linear,
+            9f64.to_radians(),
+            19f64.to_radians()
+        ),
         Err(Error::InvalidParams(_))
     ));
 }
