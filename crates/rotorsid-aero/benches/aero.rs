@@ -105,6 +105,17 @@ fn bench(c: &mut Criterion) {
     c.bench_function("aero/unsteady/outputs/n_sections=20", |b| {
         b.iter(|| unsteady::outputs(&umodel, &mut udata, black_box(&inputs), black_box(&x)))
     });
+    c.bench_function("aero/unsteady/evaluate/n_sections=20", |b| {
+        b.iter(|| {
+            unsteady::evaluate(
+                &umodel,
+                &mut udata,
+                black_box(&inputs),
+                black_box(&x),
+                &mut dxdt,
+            )
+        })
+    });
 }
 
 criterion_group! {

@@ -62,6 +62,7 @@
 //! assert!(data.sections[0].cl_lag.abs() < 1e-15); // steady: the polar itself
 //! ```
 
+pub mod stall;
 pub mod theodorsen;
 
 use crate::{Error, Interpolation, Polar};
@@ -357,8 +358,10 @@ pub struct SectionOutput {
 /// Per-evaluation results, allocated once.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Data {
-    /// One output per section, filled by [`outputs`].
+    /// One output per section, filled by [`outputs`] and [`evaluate`].
     pub sections: Vec<SectionOutput>,
+    /// One dynamic-stall output per section, filled by [`stall::outputs`].
+    pub stall: Vec<stall::Output>,
 }
 
 impl Data {
@@ -366,60 +369,44 @@ impl Data {
     pub fn new(model: &Model) -> Self {
         Data {
             sections: vec![SectionOutput::default(); model.n_sections()],
+            stall: vec![stall::Output::default(); model.n_sections()],
         }
     }
 }
 
-/// The floored speed and α₃/₄ of a section.
+/// One section's outputs and state derivative from a single pass (one
+/// division: 1/W).
 #[inline]
-fn speed_and_alpha_34(c: &SectionConstants, p: &Params, input: &SectionInput) -> (f64, f64) {
-    let w = input.speed.max(p.min_speed);
-    (w, input.alpha + input.pitch_rate * c.chord / (2.0 * w))
-}
-
-/// dx/dt of one section's two states [1/s · rad].
-#[inline]
-pub fn section_derivative(
+pub fn section_evaluate(
     c: &SectionConstants,
     p: &Params,
     input: &SectionInput,
     x: [f64; 2],
-) -> [f64; 2] {
-    let (w, a34) = speed_and_alpha_34(c, p, input);
+) -> (SectionOutput, [f64; 2]) {
+    let w = input.speed.max(p.min_speed);
+    let inv_w = 1.0 / w;
+    let a34 = input.alpha + 0.5 * input.pitch_rate * c.chord * inv_w;
     let rate = 2.0 * w / c.chord;
-    [
+    let dxdt = [
         rate * p.b1 * (p.a1 * a34 - x[0]),
         rate * p.b2 * (p.a2 * a34 - x[1]),
-    ]
-}
-
-/// The outputs of one section for its states `x`.
-#[inline]
-pub fn section_output(
-    c: &SectionConstants,
-    p: &Params,
-    input: &SectionInput,
-    x: [f64; 2],
-) -> SectionOutput {
-    let (w, a34) = speed_and_alpha_34(c, p, input);
+    ];
     let alpha_eff = (1.0 - p.a1 - p.a2) * a34 + x[0] + x[1];
     let w_mid_rate = input.normal_velocity_rate + input.pitch_acceleration * 0.25 * c.chord;
-    let inv_w2 = 1.0 / (w * w);
-    let pi = std::f64::consts::PI;
-    let cl_added_mass = 0.5 * pi * c.chord * w_mid_rate * inv_w2;
+    let scale = std::f64::consts::PI * c.chord * inv_w * inv_w;
+    let cl_added_mass = 0.5 * scale * w_mid_rate;
     let cm_added_mass = -0.125
-        * pi
-        * c.chord
-        * inv_w2
+        * scale
         * (w_mid_rate + w * input.pitch_rate + 0.125 * c.chord * input.pitch_acceleration);
-    SectionOutput {
+    let output = SectionOutput {
         alpha_34: a34,
         alpha_eff,
         cl_lag: c.lift_slope * (alpha_eff - a34),
         cl_added_mass,
         cm_added_mass,
         cl_attached: c.lift_slope * (alpha_eff - c.zero_lift_angle) + cl_added_mass,
-    }
+    };
+    (output, dxdt)
 }
 
 /// Check the slice lengths against the model (a programming error if wrong).
@@ -434,18 +421,52 @@ fn check_lengths(model: &Model, inputs: &[SectionInput], x: &[f64], what: &str) 
     );
 }
 
+/// Run `f(section, output, dxdt)` for every section (the one loop of
+/// [`evaluate`], [`derivative`] and [`outputs`]).
+#[inline]
+fn each_section(
+    model: &Model,
+    inputs: &[SectionInput],
+    x: &[f64],
+    what: &str,
+    mut f: impl FnMut(usize, SectionOutput, [f64; 2]),
+) {
+    check_lengths(model, inputs, x, what);
+    for (i, (c, input)) in model.sections.iter().zip(inputs).enumerate() {
+        let j = STATES_PER_SECTION * i;
+        let (o, d) = section_evaluate(c, &model.params, input, [x[j], x[j + 1]]);
+        f(i, o, d);
+    }
+}
+
+/// Outputs into `data.sections` and dx/dt of the whole state in one pass:
+/// what a coupled derivative calls. Allocation-free.
+///
+/// # Panics
+/// If `inputs`, `x` or `dxdt` do not match the model (a programming error).
+pub fn evaluate(
+    model: &Model,
+    data: &mut Data,
+    inputs: &[SectionInput],
+    x: &[f64],
+    dxdt: &mut [f64],
+) {
+    assert_eq!(dxdt.len(), x.len(), "unsteady::evaluate: dxdt length");
+    each_section(model, inputs, x, "evaluate", |i, o, d| {
+        data.sections[i] = o;
+        dxdt[STATES_PER_SECTION * i..STATES_PER_SECTION * (i + 1)].copy_from_slice(&d);
+    });
+}
+
 /// dx/dt of the whole state (layout in the module docs). Allocation-free.
 ///
 /// # Panics
 /// If `inputs`, `x` or `dxdt` do not match the model (a programming error).
 pub fn derivative(model: &Model, inputs: &[SectionInput], x: &[f64], dxdt: &mut [f64]) {
-    check_lengths(model, inputs, x, "derivative");
     assert_eq!(dxdt.len(), x.len(), "unsteady::derivative: dxdt length");
-    for (i, (c, input)) in model.sections.iter().zip(inputs).enumerate() {
-        let j = STATES_PER_SECTION * i;
-        let d = section_derivative(c, &model.params, input, [x[j], x[j + 1]]);
-        dxdt[j..j + 2].copy_from_slice(&d);
-    }
+    each_section(model, inputs, x, "derivative", |i, _, d| {
+        dxdt[STATES_PER_SECTION * i..STATES_PER_SECTION * (i + 1)].copy_from_slice(&d);
+    });
 }
 
 /// Every section's [`SectionOutput`] into `data.sections`. Allocation-free.
@@ -453,11 +474,7 @@ pub fn derivative(model: &Model, inputs: &[SectionInput], x: &[f64], dxdt: &mut 
 /// # Panics
 /// If `inputs` or `x` do not match the model (a programming error).
 pub fn outputs(model: &Model, data: &mut Data, inputs: &[SectionInput], x: &[f64]) {
-    check_lengths(model, inputs, x, "outputs");
-    for (i, (c, input)) in model.sections.iter().zip(inputs).enumerate() {
-        let j = STATES_PER_SECTION * i;
-        data.sections[i] = section_output(c, &model.params, input, [x[j], x[j + 1]]);
-    }
+    each_section(model, inputs, x, "outputs", |i, o, _| data.sections[i] = o);
 }
 
 /// The equilibrium state for constant inputs: xᵢ = Aᵢ α₃/₄ (then α_E = α₃/₄
@@ -467,10 +484,10 @@ pub fn outputs(model: &Model, data: &mut Data, inputs: &[SectionInput], x: &[f64
 /// If `inputs` or `x` do not match the model (a programming error).
 pub fn steady_state(model: &Model, inputs: &[SectionInput], x: &mut [f64]) {
     check_lengths(model, inputs, x, "steady_state");
-    let p = &model.params;
+    let p = model.params;
     for (i, (c, input)) in model.sections.iter().zip(inputs).enumerate() {
-        let (_, a34) = speed_and_alpha_34(c, p, input);
-        x[STATES_PER_SECTION * i] = p.a1 * a34;
-        x[STATES_PER_SECTION * i + 1] = p.a2 * a34;
+        let (o, _) = section_evaluate(c, &p, input, [0.0, 0.0]);
+        x[STATES_PER_SECTION * i] = p.a1 * o.alpha_34;
+        x[STATES_PER_SECTION * i + 1] = p.a2 * o.alpha_34;
     }
 }

@@ -522,3 +522,134 @@ fn section_constants_from_a_polar_recover_its_attached_line() {
         Err(Error::InvalidParams(_))
     ));
 }
+
+#[test]
+fn evaluate_is_derivative_and_outputs_bit_for_bit() {
+    let sections: Vec<SectionConstants> = (0..5)
+        .map(|i| SectionConstants {
+            chord: 1.0 + 0.3 * f64::from(i),
+            lift_slope: 6.0,
+            zero_lift_angle: -0.02,
+        })
+        .collect();
+    let model = Model::new(sections, Params::jones()).unwrap();
+    let inputs: Vec<SectionInput> = (0..5)
+        .map(|i| SectionInput {
+            speed: 0.4 + 9.0 * f64::from(i), // the first below the speed floor
+            alpha: 0.1 - 0.03 * f64::from(i),
+            normal_velocity_rate: 0.7,
+            pitch_rate: -0.2,
+            pitch_acceleration: 1.5,
+        })
+        .collect();
+    let x: Vec<f64> = (0..10).map(|j| 0.003 * f64::from(j) - 0.01).collect();
+    let (mut d1, mut d2) = (vec![0.0; 10], vec![0.0; 10]);
+    let (mut a, mut b) = (Data::new(&model), Data::new(&model));
+    unsteady::evaluate(&model, &mut a, &inputs, &x, &mut d1);
+    unsteady::derivative(&model, &inputs, &x, &mut d2);
+    unsteady::outputs(&model, &mut b, &inputs, &x);
+    assert_eq!(d1, d2);
+    assert_eq!(a, b);
+    assert!(a.sections.iter().all(|o| o.cl_attached.is_finite()));
+}
+
+mod stall {
+    use super::*;
+    use rotorsid_aero::unsteady::stall::{self, separation_point};
+
+    /// Kirchhoff's lift with a prescribed separation point f(α): attached
+    /// below 8°, linear to fully separated at 24°.
+    fn f_of(alpha: f64) -> f64 {
+        let d = alpha.abs().to_degrees();
+        (1.0 - (d - 8.0) / 16.0).clamp(0.0, 1.0)
+    }
+    const SLOPE: f64 = 6.0;
+    const A0: f64 = -0.03;
+    fn kirchhoff(alpha: f64) -> f64 {
+        let f = f_of(alpha);
+        SLOPE * (alpha - A0) * (0.5 * (1.0 + f.sqrt())).powi(2)
+    }
+    fn model() -> Model {
+        let s = SectionConstants {
+            chord: 1.5,
+            lift_slope: SLOPE,
+            zero_lift_angle: A0,
+        };
+        Model::new(vec![s], Params::jones()).unwrap()
+    }
+
+    #[test]
+    fn stall_steady_flow_is_exactly_the_polar() {
+        let model = model();
+        let mut data = Data::new(&model);
+        for deg in [-30.0, -12.0, 0.0, 5.0, 10.0, 16.0, 23.0, 40.0] {
+            let alpha = f64::to_radians(deg);
+            let input = [stall::Input {
+                speed: 20.0,
+                alpha,
+                cl_steady: kirchhoff(alpha),
+            }];
+            let mut f = [0.0];
+            stall::steady_state(&model, &input, &mut f);
+            // Kirchhoff's relation inverted
+            assert!((f[0] - f_of(alpha)).abs() < 1e-12, "{deg}: {}", f[0]);
+            let mut df = [1.0];
+            stall::derivative(&model, &stall::Params::oye(), &input, &f, &mut df);
+            assert_eq!(df[0], 0.0);
+            stall::outputs(&model, &mut data, &input, &f);
+            assert_eq!(data.stall[0].cl, input[0].cl_steady, "{deg}");
+        }
+        // a polar above its attached line (f clipped to 1) is still exact
+        assert_eq!(separation_point(1.2, 1.0), 1.0);
+        assert_eq!(separation_point(0.2, 1.0), 0.0);
+    }
+
+    #[test]
+    fn stall_separation_point_relaxes_with_oye_time_constant() {
+        let model = model();
+        let params = stall::Params::oye();
+        let alpha = 16f64.to_radians(); // f_st = 0.5
+        let input = stall::Input {
+            speed: 30.0,
+            alpha,
+            cl_steady: kirchhoff(alpha),
+        };
+        struct Lag<'a>(&'a Model, stall::Params, [stall::Input; 1]);
+        impl System for Lag<'_> {
+            fn dim(&self) -> usize {
+                1
+            }
+            fn derivative(&mut self, _t: f64, x: &[f64], d: &mut [f64]) {
+                stall::derivative(self.0, &self.1, &self.2, x, d);
+            }
+        }
+        let mut sys = Lag(&model, params, [input]);
+        let tau = params.time_constant_chords * 1.5 / 30.0; // A c/W = 0.2 s
+        let n = 2000;
+        let dt = tau / n as f64;
+        let mut f = [1.0]; // attached before the step
+        let mut work = Rk4Work::new(1);
+        for i in 0..n {
+            rk4_step(&mut sys, &mut work, i as f64 * dt, dt, &mut f);
+        }
+        let f_st = f_of(alpha);
+        let want = f_st + (1.0 - f_st) * (-1.0f64).exp();
+        assert!((f[0] - want).abs() < 1e-12, "f(τ) = {} vs {want}", f[0]);
+        // the lift is f c_l,inv + (1 − f) c_l,fs (Øye's form)
+        let mut data = Data::new(&model);
+        stall::outputs(&model, &mut data, &[input], &f);
+        let cl_inv = SLOPE * (alpha - A0);
+        let cl_fs = (input.cl_steady - f_st * cl_inv) / (1.0 - f_st);
+        let direct = f[0] * cl_inv + (1.0 - f[0]) * cl_fs;
+        assert!((data.stall[0].cl - direct).abs() < 1e-12);
+        // and lies above the steady polar while separation lags
+        assert!(data.stall[0].cl > input.cl_steady);
+        assert!(
+            stall::Params {
+                time_constant_chords: 0.0
+            }
+            .validate()
+            .is_err()
+        );
+    }
+}
