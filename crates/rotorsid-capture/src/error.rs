@@ -154,6 +154,21 @@ pub enum Error {
         /// The relative tolerance used.
         tolerance: f64,
     },
+    /// A time off the uniform grid `t_0 + k dt` of another tool's file by
+    /// more than the tolerance plus the file's time precision.
+    #[error(
+        "{at}: time {found} s is off the uniform grid (expected {expected} s within {allowed} s)"
+    )]
+    OffGridTime {
+        /// Where (the time column of the offending row).
+        at: Location,
+        /// The grid time `t_0 + k dt` [s].
+        expected: f64,
+        /// The time in the file [s].
+        found: f64,
+        /// The largest accepted deviation [s].
+        allowed: f64,
+    },
     /// The second time is not after the first.
     #[error("{at}: time {found} s does not increase from {previous} s")]
     NonIncreasingTime {
@@ -163,6 +178,24 @@ pub enum Error {
         previous: f64,
         /// The second time [s].
         found: f64,
+    },
+    /// A binary file that is not of its format, or ends early.
+    #[error("{}: byte {offset}: {reason}", file_str(.file))]
+    Binary {
+        /// The file.
+        file: Option<PathBuf>,
+        /// 0-based byte offset of the offending field.
+        offset: usize,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A header (OpenFAST, HAWC2 `.sel`) that is not of its format.
+    #[error("{at}: {reason}")]
+    BadHeader {
+        /// Where.
+        at: Location,
+        /// What is wrong.
+        reason: String,
     },
     /// A requested channel that the record does not have.
     #[error("{}:1: no channel `{name}` (channels: {})", file_str(.file), .available.join(", "))]
@@ -216,6 +249,8 @@ impl Error {
             | Error::NotNumeric { at, .. }
             | Error::NonFinite { at, .. }
             | Error::NonUniformTime { at, .. }
+            | Error::OffGridTime { at, .. }
+            | Error::BadHeader { at, .. }
             | Error::NonIncreasingTime { at, .. } => Some(at),
             _ => None,
         }
