@@ -15,6 +15,7 @@ use std::fs;
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use rotorsid_capture::write_atomic;
 use serde::Serialize;
 
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
@@ -56,15 +57,8 @@ impl Check {
         measured: f64,
         tolerance: f64,
     ) -> Self {
-        Check {
-            id: id.into(),
-            claim: claim.into(),
-            reference: reference.into(),
-            measured,
-            tolerance,
-            pass: (measured - expected).abs() <= tolerance,
-            differs: None,
-        }
+        let pass = (measured - expected).abs() <= tolerance;
+        Self::holds(id, claim, reference, measured, tolerance, pass)
     }
 
     /// A check whose verdict is a stated condition on `measured`.
@@ -369,12 +363,12 @@ pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
     fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
     write_atomic(
         &dir.join("report.json"),
-        &serde_json::to_string_pretty(report)?,
+        serde_json::to_string_pretty(report)?.as_bytes(),
     )?;
     let figs = root.join("docs").join(FIGURE_DIR);
     fs::create_dir_all(&figs).with_context(|| figs.display().to_string())?;
     for f in &report.figures {
-        write_atomic(&figs.join(format!("{}.svg", f.stem)), &f.svg)?;
+        write_atomic(&figs.join(format!("{}.svg", f.stem)), f.svg.as_bytes())?;
     }
     for entry in fs::read_dir(&figs).with_context(|| figs.display().to_string())? {
         let path = entry?.path();
@@ -387,14 +381,10 @@ pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
             fs::remove_file(&path).with_context(|| path.display().to_string())?;
         }
     }
-    write_atomic(&root.join("docs/validation.md"), &render_markdown(report))?;
-    Ok(())
-}
-
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let tmp = path.with_extension("tmp");
-    fs::write(&tmp, text).with_context(|| tmp.display().to_string())?;
-    fs::rename(&tmp, path).with_context(|| path.display().to_string())?;
+    write_atomic(
+        &root.join("docs/validation.md"),
+        render_markdown(report).as_bytes(),
+    )?;
     Ok(())
 }
 
@@ -570,16 +560,16 @@ mod tests {
         fs::create_dir_all(&figs).unwrap();
         fs::write(figs.join("old.svg"), "<svg/>").unwrap();
         fs::write(figs.join("keep.txt"), "not a figure").unwrap();
-        let chart = figures::Chart {
+        let chart = rotorsid_plot::Chart {
             title: "t".into(),
             x_label: "x [m]".into(),
             y_label: "y [m]".into(),
             log_y: false,
-            legend: figures::Legend::UpperRight,
-            series: vec![figures::Series {
+            legend: rotorsid_plot::Legend::UpperRight,
+            series: vec![rotorsid_plot::Series {
                 name: "s".into(),
                 points: vec![(0.0, 0.0), (1.0, 1.0)],
-                style: figures::Style::Line,
+                style: rotorsid_plot::Style::Line,
                 color: 0,
             }],
         };
@@ -592,7 +582,7 @@ mod tests {
                 title: "t".into(),
                 caption: "A caption.".into(),
                 checks: vec!["x/y".into()],
-                svg: chart.to_svg().unwrap(),
+                svg: chart.to_svg(&rotorsid_plot::Theme::DOCS).unwrap(),
             }],
         };
         write_outputs(&root, &report).unwrap();

@@ -6,7 +6,7 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::builtin::{nrel5mw, nrel5mw_polars, nrel5mw_spec};
 use rotorsid_aero::{
-    AxialInduction, BladeInput, Data, InductionModel, Interpolation, LoadFrame, LoadParams, Model,
+    AxialInduction, BladeInput, Data, InductionLayout, Interpolation, LoadFrame, LoadParams, Model,
     OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams, bem_solve, blade_loads,
 };
 
@@ -41,8 +41,8 @@ fn bench(c: &mut Criterion) {
     let model = rotor20();
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(8.0, 7.55 * 8.0 / 63.0, 0.0);
-    let uniform = SolveParams::tight(InductionModel::Uniform, true, true);
-    let annular = SolveParams::tight(InductionModel::Annular, true, true);
+    let uniform = SolveParams::tight(InductionLayout::Uniform, true, true);
+    let annular = SolveParams::tight(InductionLayout::Annular, true, true);
     c.bench_function("aero/bem_uniform/n_sections=20", |b| {
         b.iter(|| bem_solve(&model, &mut data, black_box(&op), &uniform).unwrap())
     });

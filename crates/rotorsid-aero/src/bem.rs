@@ -5,6 +5,7 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Error;
+use crate::choice::InductionLayout;
 use crate::momentum::{brent, induction_from_thrust_coefficient, prandtl_loss, thrust_coefficient};
 use crate::polar::{Coefficients, Interpolation, Polar};
 use crate::rotor::{BladeFrame, Model, OperatingPoint, blade_frame, free_stream_in_blade_frame};
@@ -16,16 +17,23 @@ const PHI_EPS: f64 = 1e-6;
 /// How the induction of a steady solve is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InductionModel {
-    /// One axial induction a for the whole rotor from the rotor thrust balance
-    /// C_T = 4a(1 − a) (Buhl above a = 0.4); a′ per section from the torque
-    /// balance (the reference study's model).
-    Uniform,
-    /// a and a′ per annulus with Prandtl losses and Buhl's correction, solved
-    /// as a 1-D residual in the inflow angle (Ning 2014).
-    Annular,
+    /// Solved by momentum balance in the given layout:
+    /// [`InductionLayout::Uniform`] finds one axial induction a for the whole
+    /// rotor from the rotor thrust balance C_T = 4a(1 − a) (Buhl above a = 0.4)
+    /// and a′ per section from the torque balance (the reference study's model);
+    /// [`InductionLayout::Annular`] finds a and a′ per annulus with Prandtl
+    /// losses and Buhl's correction, as a 1-D residual in the inflow angle
+    /// (Ning 2014).
+    Momentum(InductionLayout),
     /// The induction already in [`Data`] (`sections[i].a`, `.a_prime`) is kept
     /// (frozen wake).
     Frozen,
+}
+
+impl From<InductionLayout> for InductionModel {
+    fn from(layout: InductionLayout) -> Self {
+        InductionModel::Momentum(layout)
+    }
 }
 
 /// Knobs of a steady solve.
@@ -53,9 +61,9 @@ pub struct SolveParams {
 impl SolveParams {
     /// Tight tolerances suited to tests and the CLI: φ to 1e-10 rad, uniform a to
     /// 1e-10, 100 iterations, 10 bracket points per quadrant, 8 azimuths.
-    pub fn tight(induction: InductionModel, tip_loss: bool, hub_loss: bool) -> Self {
+    pub fn tight(induction: impl Into<InductionModel>, tip_loss: bool, hub_loss: bool) -> Self {
         Self {
-            induction,
+            induction: induction.into(),
             tip_loss,
             hub_loss,
             phi_tolerance: 1e-10,
@@ -617,9 +625,11 @@ pub fn bem_solve(
     let q_area = 0.5 * model.spec().air_density * model.rotor_area();
     let mut uniform_a = None;
     let (thrust, torque) = match params.induction {
-        InductionModel::Annular => run(data, Mode::Annular, &mut iterations, &mut without_root),
+        InductionModel::Momentum(InductionLayout::Annular) => {
+            run(data, Mode::Annular, &mut iterations, &mut without_root)
+        }
         InductionModel::Frozen => run(data, Mode::Frozen, &mut iterations, &mut without_root),
-        InductionModel::Uniform => {
+        InductionModel::Momentum(InductionLayout::Uniform) => {
             let a = if v_ax.abs() < SMALL_SPEED {
                 0.0
             } else {
@@ -772,6 +782,20 @@ pub enum AxialInduction<'a> {
     Uniform(f64),
     /// One value per section (annular model).
     PerSection(&'a [f64]),
+}
+
+impl<'a> AxialInduction<'a> {
+    /// The induction elements `a` of a layout (a dynamic-inflow state's
+    /// `x[..n]`): `a[0]` for the whole rotor, or one per section.
+    ///
+    /// # Panics
+    /// If `a` is empty with [`InductionLayout::Uniform`] (a programming error).
+    pub fn of(layout: InductionLayout, a: &'a [f64]) -> Self {
+        match layout {
+            InductionLayout::Uniform => AxialInduction::Uniform(a[0]),
+            InductionLayout::Annular => AxialInduction::PerSection(a),
+        }
+    }
 }
 
 /// Knobs of [`blade_loads`].

@@ -10,6 +10,7 @@
 //! loads use is always `x[..n]`.
 
 use crate::Error;
+use crate::choice::InductionLayout;
 use crate::momentum::{thrust_coefficient, thrust_coefficient_slope};
 use crate::rotor::Model;
 
@@ -36,25 +37,16 @@ pub enum DynamicInflowModel {
     },
 }
 
-/// Whether the induction elements are the whole rotor or its annuli.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum InflowLayout {
-    /// One element: the rotor's uniform a.
-    Uniform,
-    /// One element per section (annulus).
-    Annular,
-}
-
 /// Number of induction elements of a layout.
-pub fn n_elements(model: &Model, layout: InflowLayout) -> usize {
+pub fn n_elements(model: &Model, layout: InductionLayout) -> usize {
     match layout {
-        InflowLayout::Uniform => 1,
-        InflowLayout::Annular => model.n_sections(),
+        InductionLayout::Uniform => 1,
+        InductionLayout::Annular => model.n_sections(),
     }
 }
 
 /// Length of the dynamic-inflow state.
-pub fn state_dim(model: &Model, inflow: &DynamicInflowModel, layout: InflowLayout) -> usize {
+pub fn state_dim(model: &Model, inflow: &DynamicInflowModel, layout: InductionLayout) -> usize {
     let n = n_elements(model, layout);
     match inflow {
         DynamicInflowModel::OyeTwoTimeConstant { .. } => 2 * n,
@@ -126,7 +118,7 @@ pub fn steady_state(inflow: &DynamicInflowModel, a_qs: &[f64], x: &mut [f64]) {
 pub fn derivative(
     model: &Model,
     inflow: &DynamicInflowModel,
-    layout: InflowLayout,
+    layout: InductionLayout,
     wind_speed: f64,
     a_qs: &[f64],
     x: &[f64],
@@ -162,8 +154,8 @@ pub fn derivative(
                 let y = x[n + i];
                 let inv_tau1 = inverse_time_constant(inflow, a, radius, wind_speed);
                 let rr = match layout {
-                    InflowLayout::Uniform => uniform_radius_fraction,
-                    InflowLayout::Annular => model.sections()[i].radius / radius,
+                    InductionLayout::Uniform => uniform_radius_fraction,
+                    InductionLayout::Annular => model.sections()[i].radius / radius,
                 };
                 let inv_tau2 = inv_tau1 / (0.39 - 0.26 * rr * rr);
                 let w_int = y + k * a_qs[i];

@@ -25,9 +25,12 @@
 //! - [`RotorBuilder`] → [`Model`] (immutable, validated: blades, hub and tip
 //!   radius, cone, tilt, air density, sections and their polars); [`Data`]
 //!   (every per-section buffer, allocated once by [`Data::new`]).
-//! - [`bem_solve`]: the steady rigid rotor with [`InductionModel::Uniform`],
-//!   [`InductionModel::Annular`] (Ning 2014: a bracketed 1-D residual in φ,
-//!   never a fixed point) or [`InductionModel::Frozen`]; returns a [`RotorSummary`].
+//! - [`InductionLayout`] (uniform or annular induction) and [`Wake`] (frozen,
+//!   dynamic inflow, quasi-steady): the modelling choices, one type each, with
+//!   the names files and JSON use ([`choice`]).
+//! - [`bem_solve`]: the steady rigid rotor with [`InductionModel::Momentum`] in
+//!   either layout (annular: Ning 2014, a bracketed 1-D residual in φ, never a
+//!   fixed point) or [`InductionModel::Frozen`]; returns a [`RotorSummary`].
 //! - [`blade_loads`]: allocation-free loads of one blade for a given induction,
 //!   geometry (radius, elastic torsion) and structural velocity, with each
 //!   section's quasi-steady induction a_qs — the call a coupled RK4 derivative makes;
@@ -46,14 +49,14 @@
 //!
 //! # Example: the NREL 5-MW rotor near its optimum
 //! ```
-//! use rotorsid_aero::{bem_solve, builtin, Data, InductionModel, Interpolation,
+//! use rotorsid_aero::{bem_solve, builtin, Data, InductionLayout, Interpolation,
 //!     OperatingPoint, SolveParams};
 //!
 //! let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
 //! let mut data = Data::new(&model);
 //! let omega = 7.55 * 8.0 / 63.0; // tip-speed ratio 7.55 at 8 m/s [rad/s]
 //! let op = OperatingPoint::axial(8.0, omega, 0.0);
-//! let params = SolveParams::tight(InductionModel::Annular, true, true);
+//! let params = SolveParams::tight(InductionLayout::Annular, true, true);
 //! let rotor = bem_solve(&model, &mut data, &op, &params).unwrap();
 //! assert!(rotor.cp > 0.45 && rotor.cp < 0.51, "C_P = {}", rotor.cp);
 //! // per-section results: angle of attack, induction, loads per unit span
@@ -68,6 +71,7 @@
 
 pub mod bem;
 pub mod builtin;
+pub mod choice;
 pub mod error;
 pub mod inflow;
 pub mod momentum;
@@ -82,6 +86,7 @@ pub use bem::{
     RotorSummary, SectionInduction, SectionState, SolveParams, area_weighted_induction, bem_solve,
     blade_loads, blade_loads_selected, uniform_quasi_steady_induction,
 };
+pub use choice::{InductionLayout, UnknownName, Wake};
 pub use error::Error;
 pub use polar::{Coefficients, Interpolation, Polar, ViternaParams, blend, viterna_extend};
 pub use rotor::{

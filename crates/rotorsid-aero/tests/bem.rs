@@ -5,9 +5,9 @@ use std::f64::consts::PI;
 
 use rotorsid_aero::momentum::thrust_coefficient;
 use rotorsid_aero::{
-    AxialInduction, BladeInput, Data, Error, InductionModel, Interpolation, LoadFrame, LoadParams,
-    Model, OperatingPoint, Polar, RotorBuilder, RotorSpec, RotorSummary, SectionAirfoil,
-    SectionSpec, SolveParams, bem_solve, blade_frame, blade_loads, builtin,
+    AxialInduction, BladeInput, Data, Error, InductionLayout, InductionModel, Interpolation,
+    LoadFrame, LoadParams, Model, OperatingPoint, Polar, RotorBuilder, RotorSpec, RotorSummary,
+    SectionAirfoil, SectionSpec, SolveParams, bem_solve, blade_frame, blade_loads, builtin,
 };
 
 /// The steady solve with tight tolerances, Prandtl tip and hub losses both on
@@ -106,7 +106,13 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         let model = ideal_rotor(tsr, n);
         let mut data = Data::new(&model);
         let op = op_tsr(&model, 10.0, tsr, 0.0);
-        let s = solve(&model, &mut data, &op, InductionModel::Annular, false);
+        let s = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Annular),
+            false,
+        );
         for (i, st) in data.sections.iter().enumerate() {
             // the design is an exact BEM solution: a = 1/3 to the φ tolerance
             assert!(
@@ -131,7 +137,13 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         last_gap = gap;
         // uniform induction on the same rotor: the rotor balance gives the same a,
         // short only by the hub hole (r_hub/R)² = 4e-4 in C_T
-        let su = solve(&model, &mut data, &op, InductionModel::Uniform, false);
+        let su = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Uniform),
+            false,
+        );
         assert!(
             (su.axial_induction - 1.0 / 3.0).abs() < 1e-3,
             "uniform a = {}",
@@ -147,7 +159,7 @@ fn ideal_rotor_optimum_over_pitch_is_at_a_one_third() {
     let tsr = 12.0;
     let model = ideal_rotor(tsr, 80);
     let mut data = Data::new(&model);
-    let params = SolveParams::tight(InductionModel::Annular, false, false);
+    let params = SolveParams::tight(InductionLayout::Annular, false, false);
     let mut best = (0.0, 0.0, 0.0);
     for k in -20..=20 {
         let pitch = (0.1 * k as f64).to_radians();
@@ -188,7 +200,13 @@ fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade
         (18.0, 4.2, 14.0),
     ] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = solve(&model, &mut data, &op, InductionModel::Annular, true);
+        let s = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Annular),
+            true,
+        );
         assert_eq!(s.sections_without_root, 0);
         let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
         let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
@@ -240,7 +258,13 @@ fn every_uniform_solution_satisfies_the_rotor_momentum_balance() {
     let mut data = Data::new(&model);
     for (wind, tsr, pitch) in [(8.0, 7.55, 0.0), (11.4, 7.0, 0.0), (18.0, 4.2, 14.0)] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = solve(&model, &mut data, &op, InductionModel::Uniform, false);
+        let s = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Uniform),
+            false,
+        );
         assert!(
             (s.ct - thrust_coefficient(s.axial_induction, 1.0)).abs() < 1e-8,
             "C_T {} vs 4a(1-a) at a = {}",
@@ -278,7 +302,7 @@ fn nrel5mw_peak_power_coefficient_near_0482_at_tsr_755() {
     // C_P curve is flat at its peak (C_P(7.55) is within 0.001 of the maximum).
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
-    let params = SolveParams::tight(InductionModel::Annular, true, true);
+    let params = SolveParams::tight(InductionLayout::Annular, true, true);
     let mut best = (0.0, 0.0);
     for k in 0..=60 {
         let tsr = 6.0 + 0.05 * k as f64;
@@ -306,7 +330,7 @@ fn nrel5mw_reaches_rated_power_near_11_4_m_s_at_12_1_rpm() {
     // ±0.3 m/s on the crossing (the C_P difference above, 1 %, is 0.3 % in speed).
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
-    let params = SolveParams::tight(InductionModel::Annular, true, true);
+    let params = SolveParams::tight(InductionLayout::Annular, true, true);
     let omega = 12.1 * PI / 30.0;
     let p = |data: &mut Data, u: f64| {
         bem_solve(&model, data, &OperatingPoint::axial(u, omega, 0.0), &params)
@@ -346,8 +370,20 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         // same momentum theory both ways (no losses): the means differ only
         // because mean(4a(1 − a)) ≠ 4ā(1 − ā) (≈ var(a)/(1 − 2ā) in a) and a′
         // enters differently; measured ≤ 1.2 %. Tolerance 3 % of a.
-        let u = solve(&model, &mut data, &op, InductionModel::Uniform, false);
-        let an = solve(&model, &mut data, &op, InductionModel::Annular, false);
+        let u = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Uniform),
+            false,
+        );
+        let an = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Annular),
+            false,
+        );
         assert!(
             (u.axial_induction - an.axial_induction).abs() < 0.03 * an.axial_induction,
             "λ {tsr}: uniform {} vs annular mean {}",
@@ -356,7 +392,13 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         );
         // with Prandtl losses the annular a (at the blade) rises outboard; the
         // annulus mean of a·F matches the uniform a (measured 0.3 % at λ = 7.55; tolerance 3 %)
-        let an = solve(&model, &mut data, &op, InductionModel::Annular, true);
+        let an = solve(
+            &model,
+            &mut data,
+            &op,
+            InductionModel::Momentum(InductionLayout::Annular),
+            true,
+        );
         let (mut num, mut den) = (0.0, 0.0);
         for (sec, st) in model.sections().iter().zip(&data.sections) {
             num += st.a * st.loss_factor * sec.radius * sec.span_weight;
@@ -504,7 +546,13 @@ fn section_motion_downwind_is_damped_in_attached_flow() {
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(8.0, 7.55 * 8.0 / 63.0, 0.0);
-    solve(&model, &mut data, &op, InductionModel::Annular, true);
+    solve(
+        &model,
+        &mut data,
+        &op,
+        InductionModel::Momentum(InductionLayout::Annular),
+        true,
+    );
     let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
     let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
     let params = LoadParams {
@@ -546,8 +594,8 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
     let mut data = Data::new(&model);
     for (wind, omega) in [(0.0, 1.2), (10.0, 0.0), (0.0, 0.0)] {
         for ind in [
-            InductionModel::Annular,
-            InductionModel::Uniform,
+            InductionModel::Momentum(InductionLayout::Annular),
+            InductionModel::Momentum(InductionLayout::Uniform),
             InductionModel::Frozen,
         ] {
             let op = OperatingPoint::axial(wind, omega, 0.0);
@@ -586,7 +634,7 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
         &model,
         &mut data,
         &OperatingPoint::axial(10.0, 0.0, 0.0),
-        &SolveParams::tight(InductionModel::Annular, true, true),
+        &SolveParams::tight(InductionLayout::Annular, true, true),
     )
     .unwrap();
     assert_eq!(s.power, 0.0);
@@ -594,7 +642,10 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
     // (the annular solve must refuse them as out of range).
     for (wind, omega) in [(1e300, 1.0), (8.0, 1e300)] {
         let op = OperatingPoint::axial(wind, omega, 0.0);
-        for ind in [InductionModel::Annular, InductionModel::Uniform] {
+        for ind in [
+            InductionModel::Momentum(InductionLayout::Annular),
+            InductionModel::Momentum(InductionLayout::Uniform),
+        ] {
             match bem_solve(&model, &mut data, &op, &SolveParams::tight(ind, true, true)) {
                 Err(Error::InvalidParams(m)) => assert!(m.contains("out of range"), "{m}"),
                 // the uniform rotor balance may already fail, with its residual
@@ -624,7 +675,7 @@ fn robust_over_tip_speed_ratios_1_to_15_and_pitch_minus_5_to_90() {
                     model,
                     &mut data,
                     &op,
-                    &SolveParams::tight(InductionModel::Annular, true, true),
+                    &SolveParams::tight(InductionLayout::Annular, true, true),
                 )
                 .unwrap();
                 assert_eq!(s.sections_without_root, 0, "TSR {tsr}, pitch {pitch}");
@@ -636,7 +687,7 @@ fn robust_over_tip_speed_ratios_1_to_15_and_pitch_minus_5_to_90() {
                     model,
                     &mut data,
                     &op,
-                    &SolveParams::tight(InductionModel::Uniform, true, true),
+                    &SolveParams::tight(InductionLayout::Uniform, true, true),
                 ) {
                     Ok(u) => assert!(u.cp.is_finite() && u.axial_induction.is_finite()),
                     Err(Error::UniformNotConverged { residual, .. }) => {
@@ -679,7 +730,7 @@ fn yaw_and_shear_change_the_inflow_as_the_frames_say() {
     assert!((v[2] - 10.0 * op.yaw.cos()).abs() < 1e-12 && (v[1] + 5.0).abs() < 1e-12);
     // a yawed rotor makes less power than the aligned one
     let mut data = Data::new(&model);
-    let params = SolveParams::tight(InductionModel::Annular, true, true);
+    let params = SolveParams::tight(InductionLayout::Annular, true, true);
     op.rotor_speed = 7.55 * 10.0 / 63.0;
     let yawed = bem_solve(&model, &mut data, &op, &params).unwrap();
     let aligned = bem_solve(
@@ -701,7 +752,13 @@ fn nm80_built_in_rotor_is_near_the_estimated_schedule() {
     assert_eq!(model.n_sections(), 23);
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(10.0, 17.24 * PI / 30.0, 0.1f64.to_radians());
-    let s = solve(&model, &mut data, &op, InductionModel::Annular, true);
+    let s = solve(
+        &model,
+        &mut data,
+        &op,
+        InductionModel::Momentum(InductionLayout::Annular),
+        true,
+    );
     assert!(
         (s.power / 1.55e6 - 1.0).abs() < 0.2,
         "P = {} MW",

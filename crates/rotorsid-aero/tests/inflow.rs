@@ -4,10 +4,10 @@
 use std::f64::consts::PI;
 
 use rotorsid_aero::dynamic_inflow::{
-    self, DynamicInflowModel, InflowLayout, inverse_time_constant, state_dim, steady_state,
+    self, DynamicInflowModel, inverse_time_constant, state_dim, steady_state,
 };
 use rotorsid_aero::{
-    AxialInduction, BladeInput, Data, InductionModel, Interpolation, LoadFrame, LoadParams, Model,
+    AxialInduction, BladeInput, Data, InductionLayout, Interpolation, LoadFrame, LoadParams, Model,
     OperatingPoint, SolveParams, bem_solve, blade_loads, builtin,
 };
 use rotorsid_integrate::{Rk4Work, System, rk4_step};
@@ -22,13 +22,13 @@ struct Filter<'a> {
 
 impl System for Filter<'_> {
     fn dim(&self) -> usize {
-        state_dim(self.model, &self.inflow, InflowLayout::Uniform)
+        state_dim(self.model, &self.inflow, InductionLayout::Uniform)
     }
     fn derivative(&mut self, _t: f64, x: &[f64], dxdt: &mut [f64]) {
         dynamic_inflow::derivative(
             self.model,
             &self.inflow,
-            InflowLayout::Uniform,
+            InductionLayout::Uniform,
             self.wind,
             &[self.a_qs],
             x,
@@ -188,7 +188,7 @@ impl System for Rotor<'_> {
         dynamic_inflow::derivative(
             self.model,
             &self.inflow,
-            InflowLayout::Uniform,
+            InductionLayout::Uniform,
             v,
             &[a_qs],
             x,
@@ -209,7 +209,7 @@ fn coupled_pitch_step_decays_with_the_linearised_time_constant() {
         &model,
         &mut data,
         &op0,
-        &SolveParams::tight(InductionModel::Uniform, false, false),
+        &SolveParams::tight(InductionLayout::Uniform, false, false),
     )
     .unwrap();
     let a_prime: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
@@ -272,8 +272,8 @@ fn every_model_and_layout_is_at_rest_at_its_steady_state() {
         },
     ] {
         for (layout, q) in [
-            (InflowLayout::Uniform, &a_qs[..1]),
-            (InflowLayout::Annular, &a_qs[..]),
+            (InductionLayout::Uniform, &a_qs[..1]),
+            (InductionLayout::Annular, &a_qs[..]),
         ] {
             let dim = state_dim(&model, &inflow, layout);
             let mut x = vec![0.0; dim];

@@ -3,11 +3,12 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::Wake;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams, Wake,
+    AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams,
 };
 use rotorsid_integrate::System;
 

@@ -4,13 +4,14 @@
 //! the 40 s free decay, the identification and the exact linearization.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::free_decay;
 use rotorsid_aeroelastic::linear::{isolated, linearize};
 use rotorsid_aeroelastic::steady::steady_state;
 use rotorsid_aeroelastic::study::{StudyOptions, operating_model, run_study, state_names};
-use rotorsid_aeroelastic::system::Wake;
+
 use rotorsid_capture::Experiments;
 use rotorsid_ident::{IdentParams, identify};
 

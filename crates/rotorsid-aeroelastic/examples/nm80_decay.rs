@@ -1,10 +1,11 @@
 //! Time one 40 s free decay of the NM80-class blade at 7 m/s
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_decay`).
 
+use rotorsid_aero::Wake;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 
 fn main() {
     let b = blade::nm80().expect("blade");

@@ -1,10 +1,11 @@
 //! Steady state and exact modes of the NM80-class blade at a few wind speeds
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_modes`).
 
+use rotorsid_aero::Wake;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 
 fn main() {
     let b = blade::nm80().expect("blade");

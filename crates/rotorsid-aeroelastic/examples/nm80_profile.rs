@@ -2,11 +2,12 @@
 //! `valgrind --tool=callgrind target/release/examples/nm80_profile [seconds] [frozen|dynamic]`
 //! (defaults 1 s, frozen wake at 7 m/s; the steady state is solved first).
 
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -4,12 +4,13 @@
 //! --example nm80_study [frozen|dynamic]`).
 
 use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::linear::{isolated, linearize};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 use rotorsid_capture::Experiments;
 use rotorsid_ident::{C64, IdentParams, identify, mac};
 

@@ -1,10 +1,11 @@
 //! Cost of one coupled derivative, with and without aerodynamics
 //! (`cargo run --release -p rotorsid-aeroelastic --example nm80_timing`).
 
+use rotorsid_aero::Wake;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams, Wake,
+    AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams,
 };
 use rotorsid_integrate::System;
 

@@ -61,7 +61,7 @@ pub struct ScheduledPoint {
 
 /// The BEM knobs of the schedule's power evaluation.
 fn schedule_bem() -> SolveParams {
-    SolveParams::tight(rotorsid_aero::InductionModel::Annular, true, true)
+    SolveParams::tight(rotorsid_aero::InductionLayout::Annular, true, true)
 }
 
 impl Schedule {

@@ -7,11 +7,12 @@
 //! section nearest 75 % R), rotor thrust and power, and the x, y, z of every
 //! hinge point (and the tip) in the hub frame, each minus its steady value.
 
+use rotorsid_aero::Wake;
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate_evaluated};
 
 use crate::Error;
 use crate::steady::SteadyState;
-use crate::system::{AeroelasticModel, AeroelasticSystem, Wake};
+use crate::system::{AeroelasticModel, AeroelasticSystem};
 
 /// Perturbation fractions of the steady deflection, cycled along each group.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -28,6 +28,7 @@
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
 //! ```
+//! use rotorsid_aero::Wake;
 //! use rotorsid_aeroelastic::{blade, linear, steady, system::*};
 //!
 //! let b = blade::nm80().unwrap();

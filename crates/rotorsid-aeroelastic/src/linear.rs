@@ -2,6 +2,7 @@
 //! Jacobian of the full state derivative, the inflow state included when it
 //! is on) and its modes, labelled by the participation of the hinge groups.
 
+use rotorsid_aero::Wake;
 use rotorsid_integrate::System;
 use rotorsid_multibody::{
     EquilibriumParams, Hub, LinearizeParams, StateForm, linearize as mb_linearize,
@@ -11,7 +12,7 @@ use rotorsid_multibody::{
 use crate::Error;
 use crate::steady::SteadyState;
 use crate::structure::StructuralTable;
-use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, Wake, structure_model};
+use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, structure_model};
 
 /// One mode of the linearized system.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

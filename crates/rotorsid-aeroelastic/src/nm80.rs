@@ -389,7 +389,7 @@ mod tests {
             op.fine_pitch_rad,
         );
         let params =
-            rotorsid_aero::SolveParams::tight(rotorsid_aero::InductionModel::Annular, true, true);
+            rotorsid_aero::SolveParams::tight(rotorsid_aero::InductionLayout::Annular, true, true);
         let s = rotorsid_aero::bem_solve(&aero, &mut data, &point, &params).unwrap();
         assert_eq!(p, s.power);
         // above the 2.75 MW electrical rating by a plausible loss (5–15 %)

@@ -47,7 +47,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rotorsid_aero::{
-    AxialInduction, BladeInput, InductionModel, LoadFrame as AeroFrame, LoadParams,
+    AxialInduction, BladeInput, InductionLayout, LoadFrame as AeroFrame, LoadParams,
     Model as AeroModel, OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams,
     bem_solve, blade_frame, free_stream_in_blade_frame,
 };
@@ -581,7 +581,7 @@ impl RigidRotorModel {
                     &aero,
                     &mut d,
                     &axial,
-                    &SolveParams::tight(InductionModel::Annular, true, true),
+                    &SolveParams::tight(InductionLayout::Annular, true, true),
                 )
                 .map_err(Error::Aero)?;
                 (

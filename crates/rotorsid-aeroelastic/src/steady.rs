@@ -11,10 +11,10 @@
 //! balances for annular induction). The start is the rigid rotor's steady
 //! BEM (`bem_solve`, same induction model, on the strip-centre sections).
 
-use rotorsid_aero::{InductionModel, SolveParams, bem_solve};
+use rotorsid_aero::{InductionLayout, SolveParams, Wake, bem_solve};
 
 use crate::Error;
-use crate::system::{AeroelasticModel, AeroelasticSystem, Induction, Wake};
+use crate::system::{AeroelasticModel, AeroelasticSystem};
 
 /// Knobs of the steady-state Newton iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -68,17 +68,17 @@ pub struct SteadyState {
 /// (induction per element, a′ per section).
 pub fn rigid_induction(model: &AeroelasticModel) -> Result<(Vec<f64>, Vec<f64>), Error> {
     let mut data = rotorsid_aero::Data::new(&model.aero);
-    let ind = match model.coupling.induction {
-        Induction::Uniform => InductionModel::Uniform,
-        Induction::Annular => InductionModel::Annular,
-    };
-    let params = SolveParams::tight(ind, model.coupling.tip_loss, model.coupling.hub_loss);
+    let params = SolveParams::tight(
+        model.coupling.induction,
+        model.coupling.tip_loss,
+        model.coupling.hub_loss,
+    );
     let s = bem_solve(&model.aero, &mut data, &model.op, &params)
         .map_err(|e| Error::Aero(e.to_string()))?;
     let a_prime = data.sections.iter().map(|x| x.a_prime).collect();
     let a = match model.coupling.induction {
-        Induction::Uniform => vec![s.axial_induction],
-        Induction::Annular => data.sections.iter().map(|x| x.a).collect(),
+        InductionLayout::Uniform => vec![s.axial_induction],
+        InductionLayout::Annular => data.sections.iter().map(|x| x.a).collect(),
     };
     Ok((a, a_prime))
 }

@@ -16,6 +16,7 @@
 use std::time::Instant;
 
 use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_capture::{Experiments, Record};
 use rotorsid_ident::{
     IdentParams, Mode, ModePair, PairParams, TimeInvariantModel, TrackParams, identify, pair_modes,
@@ -28,17 +29,15 @@ use crate::blade::Blade;
 use crate::experiment::{DecayParams, DecayRun, free_decay_with_progress};
 use crate::linear::{ExactMode, Linearization, isolated, linearize};
 use crate::steady::{SteadyParams, SteadyState, steady_state};
-use crate::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, Induction, StructureParams, Wake,
-};
+use crate::system::{AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams};
 
 /// Knobs of one operating point's pipeline.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyOptions {
     /// Wake model.
     pub wake: Wake,
-    /// Induction layout.
-    pub induction: Induction,
+    /// InductionLayout layout.
+    pub induction: InductionLayout,
     /// The free-decay experiment (duration, step, sampling, amplitude scale).
     pub decay: DecayParams,
     /// Include the induction `a` as an identified state (meaningful with a
@@ -63,7 +62,7 @@ impl StudyOptions {
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
-            induction: Induction::Uniform,
+            induction: InductionLayout::Uniform,
             decay: DecayParams::reference(1.0),
             inflow_state: matches!(wake, Wake::DynamicInflow(_)),
             max_condition: 1e12,

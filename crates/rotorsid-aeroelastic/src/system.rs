@@ -8,7 +8,7 @@
 //! [rad/s] (the multibody second-order form, the reference study's state;
 //! the Hamiltonian form's inertial momenta carry the large hub-induced part
 //! b(q) ~ Ω J, which spoils finite-difference linearization), and, only with
-//! [`Wake::DynamicInflow`], the dynamic-inflow state of
+//! [`Wake::DynamicInflow`](rotorsid_aero::Wake::DynamicInflow), the dynamic-inflow state of
 //! `rotorsid_aero::dynamic_inflow` (`w[..n_el]` is the axial induction: one
 //! value with uniform induction, one per section with annular induction).
 //!
@@ -23,9 +23,8 @@
 
 use nalgebra::Vector3;
 use rotorsid_aero::{
-    AxialInduction, BladeInput, BladeTotals, LoadFrame as AeroFrame, LoadParams,
-    Model as AeroModel, OperatingPoint, SectionInduction,
-    dynamic_inflow::{self, DynamicInflowModel, InflowLayout},
+    AxialInduction, BladeInput, BladeTotals, InductionLayout, LoadFrame as AeroFrame, LoadParams,
+    Model as AeroModel, OperatingPoint, SectionInduction, Wake, dynamic_inflow,
 };
 use rotorsid_integrate::System;
 use rotorsid_multibody::superelement::{
@@ -40,33 +39,13 @@ use crate::Error;
 use crate::blade::{Blade, strip_centre_model};
 use crate::structure::StructuralTable;
 
-/// How the induction behaves in time.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Wake {
-    /// Frozen wake: a and a′ fixed at their steady values (state [q, q̇]).
-    Frozen,
-    /// Dynamic inflow: a is a state relaxing to its quasi-steady value; a′ frozen.
-    DynamicInflow(DynamicInflowModel),
-    /// Quasi-steady: a solved for momentum equilibrium at every evaluation; a′ frozen.
-    QuasiSteady,
-}
-
-/// Uniform (one a for the rotor) or annular (one a per section) induction.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Induction {
-    /// One a from the thrust of B identical blades (the reference study).
-    Uniform,
-    /// One a per annulus.
-    Annular,
-}
-
 /// Knobs of the coupling.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CouplingParams {
     /// Wake model.
     pub wake: Wake,
     /// Induction layout.
-    pub induction: Induction,
+    pub induction: InductionLayout,
     /// Prandtl tip loss in the induction.
     pub tip_loss: bool,
     /// Prandtl hub loss in the induction.
@@ -81,7 +60,7 @@ impl CouplingParams {
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
-            induction: Induction::Uniform,
+            induction: InductionLayout::Uniform,
             tip_loss: true,
             hub_loss: true,
             aerodynamics: true,
@@ -262,17 +241,14 @@ impl AeroelasticModel {
 
     /// Number of induction elements (1 uniform, sections annular).
     pub fn n_induction(&self) -> usize {
-        match self.coupling.induction {
-            Induction::Uniform => 1,
-            Induction::Annular => self.aero.n_sections(),
-        }
+        dynamic_inflow::n_elements(&self.aero, self.coupling.induction)
     }
 
     /// Length of the inflow part of the state (0 unless dynamic inflow).
     pub fn n_inflow_state(&self) -> usize {
         match self.coupling.wake {
             Wake::DynamicInflow(m) => {
-                dynamic_inflow::state_dim(&self.aero, &m, self.layout_inflow())
+                dynamic_inflow::state_dim(&self.aero, &m, self.coupling.induction)
             }
             _ => 0,
         }
@@ -281,13 +257,6 @@ impl AeroelasticModel {
     /// State dimension 2n + n_w.
     pub fn state_dim(&self) -> usize {
         2 * self.n_dof() + self.n_inflow_state()
-    }
-
-    pub(crate) fn layout_inflow(&self) -> InflowLayout {
-        match self.coupling.induction {
-            Induction::Uniform => InflowLayout::Uniform,
-            Induction::Annular => InflowLayout::Annular,
-        }
     }
 
     /// Index of the aerodynamic section nearest to `fraction`·R.
@@ -353,8 +322,8 @@ impl<'m> AeroelasticSystem<'m> {
             a_qs: vec![0.0; ne],
             qs: [vec![0.0; ne], vec![0.0; ne], vec![0.0; ne], vec![0.0; ne]],
             section_induction: match model.coupling.induction {
-                Induction::Annular => SectionInduction::All,
-                Induction::Uniform => SectionInduction::Only(model.section_near(0.75)),
+                InductionLayout::Annular => SectionInduction::All,
+                InductionLayout::Uniform => SectionInduction::Only(model.section_near(0.75)),
             },
             axes_inertial: model.frame,
             totals: BladeTotals {
@@ -444,10 +413,7 @@ impl<'m> AeroelasticSystem<'m> {
 
     fn loads_with(&mut self, a: &[f64]) -> BladeTotals {
         let m = self.model;
-        let ind = match m.coupling.induction {
-            Induction::Uniform => AxialInduction::Uniform(a[0]),
-            Induction::Annular => AxialInduction::PerSection(a),
-        };
+        let ind = AxialInduction::of(m.coupling.induction, a);
         let params = LoadParams {
             tip_loss: m.coupling.tip_loss,
             hub_loss: m.coupling.hub_loss,
@@ -464,8 +430,8 @@ impl<'m> AeroelasticSystem<'m> {
             self.section_induction,
         );
         match m.coupling.induction {
-            Induction::Uniform => self.a_qs[0] = totals.a_qs_uniform,
-            Induction::Annular => {
+            InductionLayout::Uniform => self.a_qs[0] = totals.a_qs_uniform,
+            InductionLayout::Annular => {
                 for (q, s) in self.a_qs.iter_mut().zip(&self.aero.sections) {
                     *q = s.a_qs;
                 }
@@ -607,7 +573,7 @@ impl System for AeroelasticSystem<'_> {
                     dynamic_inflow::derivative(
                         &m.aero,
                         &model,
-                        m.layout_inflow(),
+                        m.coupling.induction,
                         m.op.wind_speed,
                         &self.a_qs,
                         w,

@@ -2,6 +2,7 @@
 //! schedule, steady state, aero-off equivalence, linearization against the
 //! non-linear simulation.
 
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aero::{InductionModel, OperatingPoint, SolveParams, bem_solve};
 use rotorsid_aeroelastic::blade::{
     self, Blade, Schedule, derive_nm80_structure, standstill_frequencies,
@@ -10,9 +11,7 @@ use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, perturbed_state}
 use rotorsid_aeroelastic::linear::{linearize, structural_modes};
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::structure::Station;
-use rotorsid_aeroelastic::system::{
-    AeroelasticModel, CouplingParams, Induction, StructureParams, Wake,
-};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 use rotorsid_aeroelastic::{Error, structure::structure_csv};
 
 fn nm80_op(b: &Blade, u: f64) -> OperatingPoint {
@@ -144,7 +143,7 @@ fn steady_state_converges_at_all_five_wind_speeds() {
     let Schedule::Rule { rated_power, .. } = b.schedule else {
         panic!("the NM80 schedule is a rule")
     };
-    for induction in [Induction::Uniform, Induction::Annular] {
+    for induction in [InductionLayout::Uniform, InductionLayout::Annular] {
         for u in [7.0, 10.0, 13.0, 16.0, 19.0] {
             let mut c = CouplingParams::reference(Wake::Frozen);
             c.induction = induction;
@@ -219,8 +218,14 @@ fn stiff(b: &Blade) -> Blade {
 fn rigid_blade_power_and_thrust_equal_rotorsid_aero() {
     let b = stiff(&blade::nm80().unwrap());
     for (induction, model_) in [
-        (Induction::Uniform, InductionModel::Uniform),
-        (Induction::Annular, InductionModel::Annular),
+        (
+            InductionLayout::Uniform,
+            InductionModel::Momentum(InductionLayout::Uniform),
+        ),
+        (
+            InductionLayout::Annular,
+            InductionModel::Momentum(InductionLayout::Annular),
+        ),
     ] {
         for u in [7.0, 13.0, 19.0] {
             let mut c = CouplingParams::reference(Wake::Frozen);
@@ -373,10 +378,10 @@ fn linearization_reproduces_small_amplitude_decay() {
     let dynamic =
         Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters);
     for (wake, induction) in [
-        (Wake::Frozen, Induction::Uniform),
-        (dynamic, Induction::Uniform),
-        (Wake::QuasiSteady, Induction::Uniform),
-        (dynamic, Induction::Annular),
+        (Wake::Frozen, InductionLayout::Uniform),
+        (dynamic, InductionLayout::Uniform),
+        (Wake::QuasiSteady, InductionLayout::Uniform),
+        (dynamic, InductionLayout::Annular),
     ] {
         let mut c = CouplingParams::reference(wake);
         c.induction = induction;

@@ -21,13 +21,14 @@
 
 use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, perturbed_state};
 use rotorsid_aeroelastic::linear::{Linearization, isolated, linearize};
 use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
 use rotorsid_aeroelastic::study::exact_as_mode;
 use rotorsid_aeroelastic::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, Induction, StructureParams, Wake,
+    AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams,
 };
 use rotorsid_capture::{Channel, Experiments, Record};
 use rotorsid_ident::{C64, IdentParams, TimeInvariantModel, identify, mac};
@@ -38,7 +39,7 @@ const DURATION: f64 = 10.0;
 
 /// The coupled NM80-class model at 7 m/s on its schedule, its steady state
 /// and its exact linearization.
-fn setup(wake: Wake, induction: Induction) -> (AeroelasticModel, SteadyState, Linearization) {
+fn setup(wake: Wake, induction: InductionLayout) -> (AeroelasticModel, SteadyState, Linearization) {
     let b = blade::nm80().unwrap();
     let s = b.schedule.at(&b.aero, 7.0).unwrap();
     let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
@@ -122,7 +123,7 @@ fn check(case: &str, exact: &Linearization, id: &TimeInvariantModel, n: usize, q
 }
 
 /// (a) and (b): the study's record of `free_decay`, states `q`, `q̇`.
-fn check_structural_states(case: &str, wake: Wake, induction: Induction) {
+fn check_structural_states(case: &str, wake: Wake, induction: InductionLayout) {
     let (m, st, exact) = setup(wake, induction);
     let mut params = DecayParams::reference(0.01);
     params.duration = DURATION;
@@ -148,7 +149,7 @@ fn identified_matches_exact_quasi_steady_wake_uniform_induction_7_m_s() {
     check_structural_states(
         "quasi-steady, uniform",
         Wake::QuasiSteady,
-        Induction::Uniform,
+        InductionLayout::Uniform,
     );
 }
 
@@ -156,7 +157,7 @@ fn identified_matches_exact_quasi_steady_wake_uniform_induction_7_m_s() {
 /// steady value): the state is [q, q̇].
 #[test]
 fn identified_matches_exact_frozen_wake_annular_induction_7_m_s() {
-    check_structural_states("frozen, annular", Wake::Frozen, Induction::Annular);
+    check_structural_states("frozen, annular", Wake::Frozen, InductionLayout::Annular);
 }
 
 /// (c) Pitt–Peters dynamic inflow with annular induction: the state is
@@ -193,7 +194,7 @@ fn identified_matches_exact_frozen_wake_annular_induction_7_m_s() {
 fn identified_matches_exact_dynamic_inflow_annular_with_a_states_7_m_s() {
     let (m, st, exact) = setup(
         Wake::DynamicInflow(DynamicInflowModel::PittPeters),
-        Induction::Annular,
+        InductionLayout::Annular,
     );
     let n = m.n_dof();
     let ns = m.state_dim();

@@ -2,12 +2,13 @@
 //! linearization (the reference study's experiment, section 4.2).
 
 use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::blade;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay};
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
-use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 use rotorsid_capture::Experiments;
 use rotorsid_ident::{IdentParams, identify};
 

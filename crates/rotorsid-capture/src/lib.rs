@@ -22,7 +22,9 @@
 //! Files: [`read_csv`] / [`write_csv`] use the header
 //! `time,<name> [unit],...` (units optional, `\n` or `\r\n` line ends) and a
 //! JSON sidecar (`run.csv` → `run.json`, [`Sidecar`]) for the metadata.
-//! Writes are atomic ([`write_atomic`]). Malformed input gives an [`Error`]
+//! Writes are atomic ([`write_atomic`], [`write_atomic_with`]: fsync, a
+//! unique temporary name, a directory refused), the one writer every
+//! rotorsid command uses. Malformed input gives an [`Error`]
 //! naming file, line and column (the 1-based CSV field); parsing never
 //! panics, whatever the bytes.
 //!
@@ -50,14 +52,15 @@
 //! assert_eq!(err.to_string(), "<input>:3:2: not a number: `x`");
 //! ```
 
+mod atomic;
 mod csv;
 mod error;
 mod record;
 mod recorder;
 
+pub use crate::atomic::{write_atomic, write_atomic_with};
 pub use crate::csv::{
-    CsvParams, Sidecar, format_value, parse_csv, read_csv, sidecar_path, to_csv_string,
-    write_atomic, write_csv,
+    CsvParams, Sidecar, format_value, parse_csv, read_csv, sidecar_path, to_csv_string, write_csv,
 };
 pub use error::{Error, Location};
 pub use record::{Channel, Experiments, Metadata, Record};

@@ -10,18 +10,16 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Progress, Stage, Study, StudyOptions, mode_deflection, run_study,
 };
-use rotorsid_aeroelastic::system::{Induction, Wake};
+use rotorsid_capture::write_atomic_with;
+use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
 use serde::{Deserialize, Serialize};
 
-use crate::cmd_blade::{InductionArg, WakeArg};
-use crate::cmd_simulate::write_atomic;
-use crate::plots::{Chart, Series, Style};
+use crate::args::{induction_parser, load_blade, study_options, wake_parser};
+use crate::json::write_json;
 
 /// Arguments of `rotorsid analyze`.
 #[derive(Debug, Clone, Args)]
@@ -33,11 +31,11 @@ pub struct AnalyzeArgs {
     #[arg(long, value_delimiter = ',', default_value = "7,10,13,16,19")]
     pub winds: Vec<f64>,
     /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state, identified with a).
-    #[arg(long, value_enum, default_value = "dynamic")]
-    pub wake: WakeArg,
+    #[arg(long, value_parser = wake_parser(), default_value = "dynamic")]
+    pub wake: Wake,
     /// Induction layout.
-    #[arg(long, value_enum, default_value = "uniform")]
-    pub induction: InductionArg,
+    #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
+    pub induction: InductionLayout,
     /// Free-decay duration [s].
     #[arg(long, default_value_t = 40.0)]
     pub duration: f64,
@@ -127,63 +125,6 @@ pub struct Summary {
     pub operating_points: Vec<PointSummary>,
 }
 
-/// Load a built-in blade or a blade file.
-pub fn load_blade(spec: &str) -> Result<Blade> {
-    match builtin_blade(spec) {
-        Some(b) => Ok(b?),
-        None => {
-            let p = Path::new(spec);
-            if !p.exists() {
-                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
-            }
-            Ok(read_blade_file(p)?)
-        }
-    }
-}
-
-/// The study options of a wake / induction / duration / scale choice.
-pub fn study_options(
-    wake: WakeArg,
-    induction: InductionArg,
-    duration: f64,
-    amplitude_scale: f64,
-) -> Result<StudyOptions> {
-    if !(duration > 0.0 && duration.is_finite()) {
-        bail!("--duration {duration} must be > 0");
-    }
-    if !amplitude_scale.is_finite() {
-        bail!("--amplitude-scale {amplitude_scale} must be finite");
-    }
-    let wake = match wake {
-        WakeArg::Frozen => Wake::Frozen,
-        WakeArg::Dynamic => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
-        WakeArg::QuasiSteady => Wake::QuasiSteady,
-    };
-    let mut o = StudyOptions::reference(wake);
-    o.induction = match induction {
-        InductionArg::Uniform => Induction::Uniform,
-        InductionArg::Annular => Induction::Annular,
-    };
-    o.decay.duration = duration;
-    o.decay.amplitude_scale = amplitude_scale;
-    Ok(o)
-}
-
-fn wake_name(w: WakeArg) -> &'static str {
-    match w {
-        WakeArg::Frozen => "frozen",
-        WakeArg::Dynamic => "dynamic",
-        WakeArg::QuasiSteady => "quasi-steady",
-    }
-}
-
-fn induction_name(i: InductionArg) -> &'static str {
-    match i {
-        InductionArg::Uniform => "uniform",
-        InductionArg::Annular => "annular",
-    }
-}
-
 /// The summary of one operating point, modes in track order (`tracks`:
 /// per track, its exact-mode index here and its number and label).
 pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]) -> PointSummary {
@@ -222,8 +163,8 @@ pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]
 pub fn summarize(
     study: &Study,
     blade: &str,
-    wake: &str,
-    induction: &str,
+    wake: Wake,
+    induction: InductionLayout,
     options: &StudyOptions,
 ) -> Summary {
     let operating_points = study
@@ -241,8 +182,8 @@ pub fn summarize(
         .collect();
     Summary {
         blade: blade.into(),
-        wake: wake.into(),
-        induction: induction.into(),
+        wake: wake.name().into(),
+        induction: induction.name().into(),
         amplitude_scale: options.decay.amplitude_scale,
         duration_s: options.decay.duration,
         operating_points,
@@ -251,7 +192,7 @@ pub fn summarize(
 
 /// Write `campbell.csv` (one row per wind speed and mode).
 pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
-    write_atomic(path, |w| {
+    write_atomic_with(path, |w| {
         writeln!(
             w,
             "blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,\
@@ -283,7 +224,8 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
             }
         }
         Ok(())
-    })
+    })?;
+    Ok(())
 }
 
 /// Print the table: per mode and wind speed, f and ζ identified and exact,
@@ -433,17 +375,6 @@ impl Reporter {
     }
 }
 
-/// "lag 1", "flap 2", "torsion 1", ... for DOF `i`.
-fn hinge_name(model: &rotorsid_aeroelastic::system::AeroelasticModel, i: usize) -> String {
-    let l = &model.layout;
-    for (g, idx) in [("lag", &l.lag), ("flap", &l.flap), ("torsion", &l.torsion)] {
-        if let Some(k) = idx.iter().position(|&j| j == i) {
-            return format!("{g} {}", k + 1);
-        }
-    }
-    format!("DOF {}", i + 1)
-}
-
 fn decimated(t: &[f64], y: &[f64], every: usize) -> Vec<(f64, f64)> {
     t.iter()
         .zip(y)
@@ -501,9 +432,10 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             x_label: "wind speed [m/s]".into(),
             y_label: y_label.into(),
             log_y: false,
+            legend: Legend::MiddleRight,
             series,
         };
-        written.extend(chart.write(&out.join(stem))?);
+        written.extend(chart.write(&Theme::REPORT, &out.join(stem))?);
     }
     // Fig. 3: singular values of the data matrix
     let series = study
@@ -527,9 +459,10 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         x_label: "index [-]".into(),
         y_label: "singular value [-]".into(),
         log_y: true,
+        legend: Legend::MiddleRight,
         series,
     };
-    written.extend(chart.write(&out.join("fig3_singular_values"))?);
+    written.extend(chart.write(&Theme::REPORT, &out.join("fig3_singular_values"))?);
     for p in &study.points {
         let u = p.wind_speed;
         let rec = &p.record;
@@ -554,12 +487,13 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             let orig: Vec<f64> = rec.channel(name)?.iter().map(|v| v.to_degrees()).collect();
             let idv: Vec<f64> = col(i).iter().map(|v| v.to_degrees()).collect();
             let vaf = p.vaf_percent[i].1;
-            let hinge = hinge_name(&p.model, i);
+            let hinge = p.model.layout.dof_name(i);
             let chart = Chart {
                 title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
                 x_label: "time [s]".into(),
                 y_label: "hinge angle − steady [deg]".into(),
                 log_y: false,
+                legend: Legend::MiddleRight,
                 series: vec![
                     Series {
                         name: "original (simulation)".into(),
@@ -575,7 +509,10 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                     },
                 ],
             };
-            written.extend(chart.write(&out.join(format!("fig4_response_{name}_{u}ms")))?);
+            written.extend(chart.write(
+                &Theme::REPORT,
+                &out.join(format!("fig4_response_{name}_{u}ms")),
+            )?);
         }
         // Fig. 5: the induction factor (when identified)
         if let Some(ia) = p.states.iter().position(|s| s == "a") {
@@ -586,6 +523,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                 x_label: "time [s]".into(),
                 y_label: "a − steady a [-]".into(),
                 log_y: false,
+                legend: Legend::MiddleRight,
                 series: vec![
                     Series {
                         name: "original".into(),
@@ -601,7 +539,8 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                     },
                 ],
             };
-            written.extend(chart.write(&out.join(format!("fig5_induction_{u}ms")))?);
+            written
+                .extend(chart.write(&Theme::REPORT, &out.join(format!("fig5_induction_{u}ms")))?);
         }
     }
     // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
@@ -675,12 +614,33 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                 x_label: "radius [m]".into(),
                 y_label: "deflection [m]".into(),
                 log_y: false,
+                legend: Legend::MiddleRight,
                 series,
             };
-            written.extend(chart.write(&out.join(fig))?);
+            written.extend(chart.write(&Theme::REPORT, &out.join(fig))?);
         }
     }
     Ok(written)
+}
+
+/// `flaplag.json`: the numbers behind Figs. 14–15 (keys in alphabetical order).
+#[derive(Debug, Serialize)]
+struct FlapLagSummary {
+    case: &'static str,
+    /// VAF [%] of each state of the identification records.
+    identification_vaf_percent: BTreeMap<String, f64>,
+    /// VAF [%] of the reconstruction of the combined perturbation (`beta`, `zeta`).
+    reconstruction_vaf_percent: BTreeMap<&'static str, f64>,
+    samples_per_revolution: usize,
+    spectral_radius: SpectralRadius,
+}
+
+/// Spectral radius of the identified and the exact monodromy [-].
+#[derive(Debug, Serialize)]
+struct SpectralRadius {
+    exact: f64,
+    exact_error_estimate: f64,
+    identified: f64,
 }
 
 /// Figs. 14–15: the periodic flap–lag rotor (Eggleston & Stoddard's typical
@@ -731,15 +691,15 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
                 .collect()
         };
         let (a, b) = (col(&sim), col(&rec));
-        let num: f64 = a.iter().zip(&b).map(|(x, y)| (x.1 - y.1).powi(2)).sum();
-        let den: f64 = a.iter().map(|x| x.1 * x.1).sum();
-        let vaf = 100.0 * (1.0 - num / den.max(f64::MIN_POSITIVE));
+        let y = |v: &[(f64, f64)]| -> Vec<f64> { v.iter().map(|p| p.1).collect() };
+        let vaf = rotorsid_ident::vaf_percent(&y(&a), &y(&b));
         reconstruction.insert(if i == 0 { "beta" } else { "zeta" }, vaf);
         let chart = Chart {
             title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
             x_label: "azimuth ψ / 2π [revolutions]".into(),
             y_label: format!("{name} − periodic steady state [× 1e-6 rad]"),
             log_y: false,
+            legend: Legend::MiddleRight,
             series: vec![
                 Series {
                     name: "simulated (RK4)".into(),
@@ -755,7 +715,7 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
                 },
             ],
         };
-        written.extend(chart.write(&out.join(stem))?);
+        written.extend(chart.write(&Theme::REPORT, &out.join(stem))?);
     }
     // the numbers behind the figures: reconstruction VAF and the spectral
     // radius identified against the exact monodromy
@@ -767,27 +727,23 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
         .iter()
         .map(|z| z.norm())
         .fold(0.0, f64::max);
-    let doc = serde_json::json!({
-        "case": "flaplag (typical parameters)",
-        "samples_per_revolution": ex.samples_per_revolution,
-        "reconstruction_vaf_percent": reconstruction,
-        "identification_vaf_percent": rotorsid_aeroelastic::flaplag::STATE_NAMES
+    let doc = FlapLagSummary {
+        case: "flaplag (typical parameters)",
+        identification_vaf_percent: rotorsid_aeroelastic::flaplag::STATE_NAMES
             .iter()
             .zip(&id.vaf_percent)
             .map(|(n, v)| (n.to_string(), *v))
-            .collect::<BTreeMap<_, _>>(),
-        "spectral_radius": {
-            "identified": id.floquet.spectral_radius,
-            "exact": exact_radius,
-            "exact_error_estimate": exact.error_estimate,
+            .collect(),
+        reconstruction_vaf_percent: reconstruction,
+        samples_per_revolution: ex.samples_per_revolution,
+        spectral_radius: SpectralRadius {
+            exact: exact_radius,
+            exact_error_estimate: exact.error_estimate,
+            identified: id.floquet.spectral_radius,
         },
-    });
+    };
     let path = out.join("flaplag.json");
-    let text = serde_json::to_string_pretty(&doc)?;
-    write_atomic(&path, |w| {
-        w.write_all(text.as_bytes())?;
-        w.write_all(b"\n")
-    })?;
+    write_json(&path, &doc)?;
     written.push(path);
     Ok(written)
 }
@@ -829,19 +785,9 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
             sum(|t| t.linearization_s)
         );
     }
-    let summary = summarize(
-        &study,
-        &blade.name,
-        wake_name(args.wake),
-        induction_name(args.induction),
-        &options,
-    );
+    let summary = summarize(&study, &blade.name, args.wake, args.induction, &options);
     std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
-    let text = serde_json::to_string_pretty(&summary)?;
-    write_atomic(&args.out.join("summary.json"), |w| {
-        w.write_all(text.as_bytes())?;
-        w.write_all(b"\n")
-    })?;
+    write_json(&args.out.join("summary.json"), &summary)?;
     write_campbell(&args.out.join("campbell.csv"), &[&summary])?;
     if !args.no_records {
         let dir = args.out.join("records");
@@ -857,7 +803,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         draw_flaplag(&args.out)?;
     }
     if args.json {
-        outln!("{text}");
+        outln!("{}", crate::json::to_text(&summary)?);
     } else {
         print_table(&summary, args.modes);
         if !args.quiet {

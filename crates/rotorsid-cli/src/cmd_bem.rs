@@ -28,7 +28,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use rotorsid_aero::{
-    Data, InductionModel, Interpolation, Model, OperatingPoint, Polar, RotorBuilder, RotorSpec,
+    Data, InductionLayout, Interpolation, Model, OperatingPoint, Polar, RotorBuilder, RotorSpec,
     SectionAirfoil, SectionSpec, SolveParams, bem_solve, builtin,
 };
 use serde::{Deserialize, Serialize};
@@ -48,24 +48,16 @@ pub struct BemArgs {
     /// Collective pitch, positive towards feather [deg].
     #[arg(long, allow_hyphen_values = true)]
     pitch: f64,
-    /// Induction model.
-    #[arg(long, value_enum, default_value_t = Induction::Annular)]
-    induction: Induction,
+    /// Induction layout (annular: a and a′ per annulus, Prandtl losses, Ning's
+    /// guaranteed-convergence solve; uniform: one a from the rotor thrust balance).
+    #[arg(long, value_parser = crate::args::induction_parser(), default_value = "annular")]
+    induction: InductionLayout,
     /// Switch Prandtl tip and hub losses off (they are on by default).
     #[arg(long)]
     no_losses: bool,
     /// Write the results as JSON to this file (written atomically).
     #[arg(long)]
     json: Option<PathBuf>,
-}
-
-/// Induction model choice on the command line.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum Induction {
-    /// One axial induction for the rotor (rotor thrust balance), a′ per section.
-    Uniform,
-    /// a and a′ per annulus, Prandtl losses, Ning's guaranteed-convergence solve.
-    Annular,
 }
 
 #[derive(Debug, Serialize)]
@@ -83,7 +75,7 @@ struct SectionOut {
 #[derive(Debug, Serialize)]
 struct Output {
     blade: String,
-    induction: String,
+    induction: InductionLayout,
     wind_m_s: f64,
     rpm: f64,
     pitch_deg: f64,
@@ -220,10 +212,6 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
             bail!("{what} {v}: must be >= 0 (reversed flow or rotation is not modelled)");
         }
     }
-    let induction = match args.induction {
-        Induction::Uniform => InductionModel::Uniform,
-        Induction::Annular => InductionModel::Annular,
-    };
     let losses = !args.no_losses;
     let op = OperatingPoint::axial(args.wind, args.rpm * PI / 30.0, args.pitch.to_radians());
     let mut data = Data::new(&model);
@@ -231,11 +219,11 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
         &model,
         &mut data,
         &op,
-        &SolveParams::tight(induction, losses, losses),
+        &SolveParams::tight(args.induction, losses, losses),
     )?;
     let out = Output {
         blade: args.blade.clone(),
-        induction: format!("{:?}", args.induction).to_lowercase(),
+        induction: args.induction,
         wind_m_s: args.wind,
         rpm: args.rpm,
         pitch_deg: args.pitch,
@@ -309,8 +297,7 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
         r => r?,
     }
     if let Some(path) = &args.json {
-        let text = serde_json::to_string_pretty(&out)? + "\n";
-        rotorsid_capture::write_atomic(path, text.as_bytes())?;
+        crate::json::write_json(path, &out)?;
         eprintln!("wrote {}", path.display());
     }
     Ok(())
@@ -320,18 +307,25 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
 mod tests {
     use super::*;
 
+    fn bem(blade: &str, wind: f64, rpm: f64, induction: InductionLayout) -> BemArgs {
+        BemArgs {
+            blade: blade.into(),
+            wind,
+            rpm,
+            pitch: 0.0,
+            induction,
+            no_losses: false,
+            json: None,
+        }
+    }
+
     #[test]
     fn bem_writes_json_for_the_built_in_rotor_and_reads_a_rotor_file() {
         let dir = tempfile::tempdir().unwrap();
         let json = dir.path().join("out.json");
         run(BemArgs {
-            blade: "nrel5mw".into(),
-            wind: 8.0,
-            rpm: 9.156,
-            pitch: 0.0,
-            induction: Induction::Annular,
-            no_losses: false,
             json: Some(json.clone()),
+            ..bem("nrel5mw", 8.0, 9.156, InductionLayout::Annular)
         })
         .unwrap();
         let v: serde_json::Value =
@@ -354,41 +348,19 @@ mod tests {
              [[section]]\nr_m = 9.0\nchord_m = 0.5\ntwist_deg = 1.0\nairfoil = 1\n",
         )
         .unwrap();
+        let file = rotor.display().to_string();
         run(BemArgs {
-            blade: rotor.display().to_string(),
-            wind: 8.0,
-            rpm: 60.0,
-            pitch: 0.0,
-            induction: Induction::Uniform,
             no_losses: true,
-            json: None,
+            ..bem(&file, 8.0, 60.0, InductionLayout::Uniform)
         })
         .unwrap();
         // a bad file is an error naming it, not a panic
         std::fs::write(&rotor, "n_blades = 0\n").unwrap();
-        let e = run(BemArgs {
-            blade: rotor.display().to_string(),
-            wind: 8.0,
-            rpm: 60.0,
-            pitch: 0.0,
-            induction: Induction::Annular,
-            no_losses: false,
-            json: None,
-        })
-        .unwrap_err();
+        let e = run(bem(&file, 8.0, 60.0, InductionLayout::Annular)).unwrap_err();
         assert!(format!("{e:#}").contains("r.toml"), "{e:#}");
         // a TOML syntax error is one line naming file, line and column
         std::fs::write(&rotor, "n_blades = 3\nhub_radius_m 1.0\n").unwrap();
-        let e = run(BemArgs {
-            blade: rotor.display().to_string(),
-            wind: 8.0,
-            rpm: 60.0,
-            pitch: 0.0,
-            induction: Induction::Annular,
-            no_losses: false,
-            json: None,
-        })
-        .unwrap_err();
+        let e = run(bem(&file, 8.0, 60.0, InductionLayout::Annular)).unwrap_err();
         let msg = format!("{e:#}");
         assert!(!msg.contains('\n'), "{msg}");
         assert!(msg.contains("r.toml:2:14: "), "{msg}");
@@ -397,16 +369,7 @@ mod tests {
     #[test]
     fn negative_wind_or_rotor_speed_is_an_error_naming_the_flag() {
         for (wind, rpm, flag) in [(-8.0, 9.156, "--wind"), (8.0, -9.156, "--rpm")] {
-            let e = run(BemArgs {
-                blade: "nrel5mw".into(),
-                wind,
-                rpm,
-                pitch: 0.0,
-                induction: Induction::Annular,
-                no_losses: false,
-                json: None,
-            })
-            .unwrap_err();
+            let e = run(bem("nrel5mw", wind, rpm, InductionLayout::Annular)).unwrap_err();
             let msg = format!("{e:#}");
             assert!(msg.starts_with(flag) && msg.contains(">= 0"), "{msg}");
         }

@@ -7,39 +7,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use rotorsid_aero::OperatingPoint;
-use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
+use rotorsid_aero::{InductionLayout, OperatingPoint, Wake};
 use rotorsid_aeroelastic::experiment::{DecayParams, Perturbation, free_decay_with_progress};
-use rotorsid_aeroelastic::file::read_blade_file;
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
-use rotorsid_aeroelastic::system::{
-    AeroelasticModel, CouplingParams, Induction, StructureParams, Wake,
-};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 use serde::Serialize;
 
-use crate::cmd_simulate::write_atomic;
-
-/// Wake model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum WakeArg {
-    /// a and a′ fixed at their steady values.
-    Frozen,
-    /// a a state (Pitt–Peters dynamic inflow).
-    Dynamic,
-    /// a in momentum equilibrium at every instant.
-    QuasiSteady,
-}
-
-/// Induction layout.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum InductionArg {
-    /// One a for the rotor (the reference study).
-    Uniform,
-    /// One a per annulus.
-    Annular,
-}
+use crate::args::{BladeArgs, load_blade};
 
 /// Aerodynamics on/off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -53,18 +28,9 @@ pub enum AeroArg {
 /// `--blade` options of `rotorsid simulate`.
 #[derive(Debug, Clone, Args)]
 pub struct BladeSimArgs {
-    /// A blade: `nm80`, `nrel5mw` or a blade TOML file (docs/blade-file.md).
-    #[arg(long)]
-    pub blade: Option<String>,
-    /// Uniform wind speed [m/s] (rotor speed and pitch from the blade's schedule).
-    #[arg(long)]
-    pub wind: Option<f64>,
-    /// Wake model.
-    #[arg(long, value_enum, default_value = "frozen")]
-    pub wake: WakeArg,
-    /// Induction layout.
-    #[arg(long, value_enum, default_value = "uniform")]
-    pub induction: InductionArg,
+    /// The blade, wind and models.
+    #[command(flatten)]
+    pub common: BladeArgs,
     /// Scale on the reference perturbation (flap 10–20 %, torsion 60 %, lag 80–100 %).
     #[arg(long, default_value_t = 1.0)]
     pub amplitude_scale: f64,
@@ -73,18 +39,9 @@ pub struct BladeSimArgs {
 /// `--blade` options of `rotorsid linearize`.
 #[derive(Debug, Clone, Args)]
 pub struct BladeLinArgs {
-    /// A blade: `nm80`, `nrel5mw` or a blade TOML file.
-    #[arg(long)]
-    pub blade: Option<String>,
-    /// Uniform wind speed [m/s].
-    #[arg(long)]
-    pub wind: Option<f64>,
-    /// Wake model.
-    #[arg(long, value_enum, default_value = "frozen")]
-    pub wake: WakeArg,
-    /// Induction layout.
-    #[arg(long, value_enum, default_value = "uniform")]
-    pub induction: InductionArg,
+    /// The blade, wind and models.
+    #[command(flatten)]
+    pub common: BladeArgs,
     /// Rotor speed [rpm], overriding the schedule.
     #[arg(long)]
     pub rotor_speed: Option<f64>,
@@ -101,10 +58,7 @@ impl BladeSimArgs {
     /// No blade (the `--model` path).
     pub fn none() -> Self {
         Self {
-            blade: None,
-            wind: None,
-            wake: WakeArg::Frozen,
-            induction: InductionArg::Uniform,
+            common: BladeArgs::none(),
             amplitude_scale: 1.0,
         }
     }
@@ -115,10 +69,7 @@ impl BladeLinArgs {
     /// No blade (the `--model` path).
     pub fn none() -> Self {
         Self {
-            blade: None,
-            wind: None,
-            wake: WakeArg::Frozen,
-            induction: InductionArg::Uniform,
+            common: BladeArgs::none(),
             rotor_speed: None,
             pitch: None,
             aero: AeroArg::On,
@@ -126,29 +77,9 @@ impl BladeLinArgs {
     }
 }
 
-fn load_blade(spec: &str) -> Result<Blade> {
-    match builtin_blade(spec) {
-        Some(b) => Ok(b?),
-        None => {
-            let p = Path::new(spec);
-            if !p.exists() {
-                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
-            }
-            Ok(read_blade_file(p)?)
-        }
-    }
-}
-
-fn coupling(wake: WakeArg, induction: InductionArg, aero: bool) -> CouplingParams {
-    let mut c = CouplingParams::reference(match wake {
-        WakeArg::Frozen => Wake::Frozen,
-        WakeArg::Dynamic => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
-        WakeArg::QuasiSteady => Wake::QuasiSteady,
-    });
-    c.induction = match induction {
-        InductionArg::Uniform => Induction::Uniform,
-        InductionArg::Annular => Induction::Annular,
-    };
+fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParams {
+    let mut c = CouplingParams::reference(wake);
+    c.induction = induction;
     c.aerodynamics = aero;
     c
 }
@@ -173,9 +104,9 @@ pub fn simulate(
     sample_rate: f64,
     out: &Path,
 ) -> Result<()> {
-    let spec = args.blade.as_deref().context("--blade")?;
+    let spec = args.common.blade.as_deref().context("--blade")?;
     let blade = load_blade(spec)?;
-    let u = check_wind(args.wind)?;
+    let u = check_wind(args.common.wind)?;
     if !args.amplitude_scale.is_finite() {
         bail!("--amplitude-scale must be finite");
     }
@@ -184,7 +115,7 @@ pub fn simulate(
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.wake, args.induction, true),
+        coupling(args.common.wake, args.common.induction, true),
         StructureParams::REFERENCE,
     )?;
     let steady = steady_state(&model, &SteadyParams::TIGHT)?;
@@ -237,7 +168,7 @@ pub fn simulate(
 }
 
 #[derive(Serialize)]
-struct JsonMode {
+struct JsonExactMode {
     frequency_hz: f64,
     damping_ratio: f64,
     eigenvalue: [f64; 2],
@@ -270,22 +201,22 @@ struct JsonExact<'a> {
     wind_speed_m_s: Option<f64>,
     rotor_speed_rpm: f64,
     pitch_deg: f64,
-    wake: String,
-    induction: String,
+    wake: Wake,
+    induction: InductionLayout,
     aerodynamics: bool,
     states: Vec<String>,
     steady_state: JsonSteady<'a>,
-    modes: Vec<JsonMode>,
+    modes: Vec<JsonExactMode>,
     real_modes: Vec<JsonRealMode>,
 }
 
 /// `rotorsid linearize --blade ...`: steady state and exact modes.
 pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()> {
-    let spec = args.blade.as_deref().context("--blade")?;
+    let spec = args.common.blade.as_deref().context("--blade")?;
     let blade = load_blade(spec)?;
     let aero = args.aero == AeroArg::On;
-    let (u, mut omega, mut pitch) = if aero || args.wind.is_some() {
-        let u = check_wind(args.wind)?;
+    let (u, mut omega, mut pitch) = if aero || args.common.wind.is_some() {
+        let u = check_wind(args.common.wind)?;
         let sp = blade.schedule.at(&blade.aero, u)?;
         (Some(u), sp.point.rotor_speed, sp.point.pitch)
     } else {
@@ -307,7 +238,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.wake, args.induction, aero),
+        coupling(args.common.wake, args.common.induction, aero),
         StructureParams::REFERENCE,
     )?;
     let steady: SteadyState = steady_state(&model, &SteadyParams::TIGHT)?;
@@ -348,8 +279,8 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
             wind_speed_m_s: u,
             rotor_speed_rpm: rpm(omega),
             pitch_deg: pitch.to_degrees(),
-            wake: format!("{:?}", args.wake).to_lowercase(),
-            induction: format!("{:?}", args.induction).to_lowercase(),
+            wake: args.common.wake,
+            induction: args.common.induction,
             aerodynamics: aero,
             states,
             steady_state: JsonSteady {
@@ -365,7 +296,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
                 .modes
                 .iter()
                 .filter(|m| m.eigenvalue.1 != 0.0)
-                .map(|m| JsonMode {
+                .map(|m| JsonExactMode {
                     frequency_hz: m.frequency_hz,
                     damping_ratio: m.damping_ratio,
                     eigenvalue: [m.eigenvalue.0, m.eigenvalue.1],
@@ -384,9 +315,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
                 })
                 .collect(),
         };
-        let mut text = serde_json::to_string_pretty(&doc)?;
-        text.push('\n');
-        write_atomic(path, |w| w.write_all(text.as_bytes()))?;
+        crate::json::write_json(path, &doc)?;
         outln!("modes written to {}", path.display());
     }
     Ok(())

@@ -3,8 +3,6 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::file::read_blade_file;
 use rotorsid_aeroelastic::flaplag::{
     ExperimentParams, FlapLagParams, STATE_NAMES, exact_monodromy, identify_flaplag,
 };
@@ -18,6 +16,8 @@ use rotorsid_floquet::FloquetParams;
 use rotorsid_floquet::multiplier_distance;
 use serde_json::{Value, json};
 use std::f64::consts::TAU;
+
+use crate::args::load_blade;
 
 /// The built-in cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -216,19 +216,6 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
         "error_estimate": exact.error_estimate,
     });
     Ok((doc, text))
-}
-
-fn load_blade(spec: &str) -> anyhow::Result<Blade> {
-    match builtin_blade(spec) {
-        Some(b) => Ok(b?),
-        None => {
-            let p = std::path::Path::new(spec);
-            if !p.exists() {
-                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
-            }
-            Ok(read_blade_file(p)?)
-        }
-    }
 }
 
 fn numbers(flag: &str, text: &str, min: usize, max: usize) -> anyhow::Result<Vec<f64>> {

@@ -81,7 +81,7 @@ fn finite(v: f64) -> Option<f64> {
 }
 
 #[derive(Serialize)]
-struct JsonMode<'a> {
+struct JsonIdentifiedMode<'a> {
     frequency_hz: f64,
     damping_ratio: f64,
     /// Continuous-time eigenvalue [re, im] [1/s].
@@ -116,13 +116,13 @@ struct JsonOutputs<'a> {
 }
 
 #[derive(Serialize)]
-struct JsonModel<'a> {
+struct JsonIdentifiedModel<'a> {
     kind: &'static str,
     dt: f64,
     states: &'a [String],
     singular_values: &'a [f64],
     condition_number: Option<f64>,
-    modes: Vec<JsonMode<'a>>,
+    modes: Vec<JsonIdentifiedMode<'a>>,
     real_modes: Vec<JsonRealMode<'a>>,
     vaf_percent: Ordered<'a>,
     nrmse_fit_percent: Ordered<'a>,
@@ -276,7 +276,7 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
         ),
         None => (Vec::new(), Vec::new()),
     };
-    let json = JsonModel {
+    let json = JsonIdentifiedModel {
         kind: "time-invariant",
         dt: m.dt,
         states: &m.states,
@@ -290,7 +290,7 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
             .map(|(i, mode)| {
                 let s = outcome.spread.as_ref().map(|s| s[i]);
                 let mu = (mode.eigenvalue * m.dt).exp();
-                JsonMode {
+                JsonIdentifiedMode {
                     frequency_hz: mode.frequency_hz,
                     damping_ratio: mode.damping_ratio,
                     eigenvalue: [mode.eigenvalue.re, mode.eigenvalue.im],

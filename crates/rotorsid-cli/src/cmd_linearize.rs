@@ -10,7 +10,7 @@ use rotorsid_multibody::{
 };
 use serde::Serialize;
 
-use crate::cmd_simulate::write_atomic;
+use rotorsid_capture::write_atomic;
 
 /// Arguments of `rotorsid linearize`.
 #[derive(Debug, Args)]
@@ -60,7 +60,7 @@ struct LinearizeJson {
 
 /// Run `rotorsid linearize`.
 pub fn run(args: LinearizeArgs) -> Result<()> {
-    if args.blade.blade.is_some() {
+    if args.blade.common.blade.is_some() {
         return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
     }
     let model_path = args
@@ -124,7 +124,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             .collect(),
     };
     let text = serde_json::to_string_pretty(&out)?;
-    write_atomic(&json_path, |w| w.write_all(text.as_bytes()))?;
+    write_atomic(&json_path, text.as_bytes())?;
     eprintln!(
         "equilibrium residual {:.2e} N m after {} iterations; {} modes written to {}",
         eq.residual,

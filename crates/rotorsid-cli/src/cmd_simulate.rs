@@ -1,8 +1,7 @@
 //! `rotorsid simulate`: integrate a multibody model file with RK4 (the
 //! Hamiltonian form) and write q, q̇ and named points as a capture CSV.
 
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
@@ -85,36 +84,9 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
     Ok(())
 }
 
-/// Write `text` to `path` atomically (temporary file in the same directory, then rename).
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path.file_name().context("output path has no file name")?;
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        write(&mut f)?;
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("cannot write {}", path.display()));
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("cannot rename to {}", path.display()))
-}
-
 /// Run `rotorsid simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
-    if args.blade.blade.is_some() {
+    if args.blade.common.blade.is_some() {
         return crate::cmd_blade::simulate(
             &args.blade,
             args.duration,
@@ -218,7 +190,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         }
     })
     .with_context(|| format!("simulating {}", model_path.display()))?;
-    write_atomic(&args.out, |w| {
+    rotorsid_capture::write_atomic_with(&args.out, |w| {
         writeln!(w, "{}", header.join(","))?;
         for row in rows.chunks(width) {
             let line: Vec<String> = row.iter().map(|v| format!("{v}")).collect();

@@ -10,12 +10,11 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use rotorsid_aeroelastic::study::run_operating_point;
 
-use crate::cmd_analyze::{PointSummary, Summary, load_blade, point_summary, study_options};
-use crate::cmd_blade::{InductionArg, WakeArg};
-use crate::cmd_simulate::write_atomic;
+use crate::args::{load_blade, parse_induction, parse_wake, study_options};
+use crate::cmd_analyze::{PointSummary, Summary, point_summary};
 use crate::sweep::{CaseResult, Shard, merge, parse_cases, run_shard};
 
 /// Arguments of `rotorsid sweep`.
@@ -48,16 +47,15 @@ pub struct MergeArgs {
     pub out: PathBuf,
 }
 
-fn parse_enum<T: ValueEnum>(s: &str, what: &str) -> Result<T> {
-    T::from_str(s, true).map_err(|e| anyhow::anyhow!("{what} `{s}`: {e}"))
-}
-
 /// Run one case.
 fn run_case(case: &crate::sweep::Case) -> Result<PointSummary> {
     let blade = load_blade(&case.blade)?;
-    let wake: WakeArg = parse_enum(&case.wake, "wake")?;
-    let induction: InductionArg = parse_enum(&case.induction, "induction")?;
-    let o = study_options(wake, induction, case.duration_s, case.amplitude_scale)?;
+    let o = study_options(
+        parse_wake(&case.wake)?,
+        parse_induction(&case.induction)?,
+        case.duration_s,
+        case.amplitude_scale,
+    )?;
     let p = run_operating_point(&blade, case.wind_speed_m_s, &o, |_, _, _| {})?;
     let tracks: Vec<(usize, String, usize)> = p
         .exact_labels
@@ -145,6 +143,12 @@ pub fn summaries(results: Vec<CaseResult<PointSummary>>) -> Vec<Summary> {
     out
 }
 
+/// The merged `summary.json`: one summary per study.
+#[derive(serde::Serialize)]
+struct Merged<'a> {
+    studies: &'a [Summary],
+}
+
 /// Run `rotorsid merge`.
 pub fn run_merge(args: &MergeArgs) -> Result<()> {
     let results: Vec<CaseResult<PointSummary>> = merge(&args.dirs)?;
@@ -154,11 +158,7 @@ pub fn run_merge(args: &MergeArgs) -> Result<()> {
     let n = results.len();
     let s = summaries(results);
     std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
-    let text = serde_json::to_string_pretty(&serde_json::json!({ "studies": s }))?;
-    write_atomic(&args.out.join("summary.json"), |w| {
-        w.write_all(text.as_bytes())?;
-        w.write_all(b"\n")
-    })?;
+    crate::json::write_json(&args.out.join("summary.json"), &Merged { studies: &s })?;
     let refs: Vec<&Summary> = s.iter().collect();
     crate::cmd_analyze::write_campbell(&args.out.join("campbell.csv"), &refs)?;
     eprintln!(

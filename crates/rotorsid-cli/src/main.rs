@@ -34,6 +34,7 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
+mod args;
 mod cmd_analyze;
 mod cmd_bem;
 mod cmd_blade;
@@ -44,7 +45,7 @@ mod cmd_info;
 mod cmd_linearize;
 mod cmd_simulate;
 mod cmd_sweep;
-mod plots;
+mod json;
 mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.

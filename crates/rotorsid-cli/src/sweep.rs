@@ -112,25 +112,15 @@ pub fn parse_cases(text: &str, file: &str) -> Result<Vec<Case>> {
                 &format!("wind speed {w} must be finite and >= 0"),
             ));
         }
-        if let Some(w) = s
-            .wake
-            .iter()
-            .find(|w| !["frozen", "dynamic", "quasi-steady"].contains(&w.as_str()))
-        {
-            return Err(ctx(
-                "wake",
-                &format!("`{w}` is not frozen, dynamic or quasi-steady"),
-            ));
+        if let Some(e) = s.wake.iter().find_map(|w| crate::args::parse_wake(w).err()) {
+            return Err(ctx("wake", &e.to_string()));
         }
-        if let Some(w) = s
+        if let Some(e) = s
             .induction
             .iter()
-            .find(|w| !["uniform", "annular"].contains(&w.as_str()))
+            .find_map(|w| crate::args::parse_induction(w).err())
         {
-            return Err(ctx(
-                "induction",
-                &format!("`{w}` is not uniform or annular"),
-            ));
+            return Err(ctx("induction", &e.to_string()));
         }
         if let Some(a) = s
             .amplitude_scale
@@ -244,9 +234,7 @@ pub fn run_shard<T: Serialize>(
             case,
             result,
         })?;
-        let tmp = path.with_extension("json.tmp");
-        fs::write(&tmp, text).with_context(|| tmp.display().to_string())?;
-        fs::rename(&tmp, &path).with_context(|| path.display().to_string())?;
+        rotorsid_capture::write_atomic(&path, text.as_bytes())?;
         written.push(path);
     }
     Ok(written)

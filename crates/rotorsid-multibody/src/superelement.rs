@@ -121,6 +121,40 @@ pub struct BeamLayout {
     pub hinge_points: Vec<String>,
 }
 
+impl BeamLayout {
+    /// A readable name of DOF `dof`: `lag 1`, `flap 2`, `torsion 1` (1-based
+    /// from the root), or `DOF k` for a DOF that is no hinge of the beam.
+    ///
+    /// ```
+    /// use rotorsid_multibody::superelement::BeamLayout;
+    /// let layout = BeamLayout {
+    ///     lag: vec![0, 3],
+    ///     flap: vec![1, 4],
+    ///     torsion: vec![2],
+    ///     bending_hinge_radii: vec![],
+    ///     torsion_hinge_radii: vec![],
+    ///     boundaries: vec![],
+    ///     tip_body: String::new(),
+    ///     hinge_points: vec![],
+    /// };
+    /// assert_eq!(layout.dof_name(4), "flap 2");
+    /// assert_eq!(layout.dof_name(2), "torsion 1");
+    /// assert_eq!(layout.dof_name(7), "DOF 8");
+    /// ```
+    pub fn dof_name(&self, dof: usize) -> String {
+        for (g, idx) in [
+            ("lag", &self.lag),
+            ("flap", &self.flap),
+            ("torsion", &self.torsion),
+        ] {
+            if let Some(k) = idx.iter().position(|&j| j == dof) {
+                return format!("{g} {}", k + 1);
+            }
+        }
+        format!("DOF {}", dof + 1)
+    }
+}
+
 /// Two-point Gauss offset `1/(2√3)`.
 const GAUSS_HALF_OFFSET: f64 = 0.288_675_134_594_812_9;
 

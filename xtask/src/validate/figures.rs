@@ -3,21 +3,16 @@
 //! small SVG files (`docs/validation/*.svg`, written by
 //! [`super::write_outputs`]).
 //!
-//! The charts are drawn here, not with `rotorsid-cli`'s `plots` module:
-//! `docs/architecture.md`'s layer table does not let `xtask` depend on the
-//! CLI crate. This is an SVG-only chart in the same style (plotters, axis
-//! labels with units, legends, the same colour-blind-safe palette), rendered
-//! to a string so that the checks stay free of file I/O and the unit test can
-//! inspect it. Long time series are thinned to at most [`MAX_POINTS`] points
-//! per series to keep the files small (the thinning is for drawing only;
-//! every VAF is computed on the full record).
-
-use std::sync::Once;
+//! The charts are drawn by `rotorsid-plot` (the engine `rotorsid analyze`
+//! uses too) in its [`Theme::DOCS`], rendered to SVG strings so that the
+//! checks stay free of file I/O and the unit test can inspect them. Long time
+//! series are thinned to at most [`MAX_POINTS`] points per series to keep the
+//! files small (the thinning is for drawing only; every VAF is computed on
+//! the full record).
 
 use anyhow::{Result, bail};
-use plotters::coord::Shift;
-use plotters::prelude::*;
 use rotorsid_aeroelastic::study::{OperatingPointResult, Study, mode_deflection};
+use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
 
 /// At most this many points per drawn series.
 pub const MAX_POINTS: usize = 1000;
@@ -29,9 +24,6 @@ pub fn figure_number(f: &Figure) -> u32 {
         .parse()
         .unwrap_or(u32::MAX)
 }
-
-/// Image size [px].
-const SIZE: (u32, u32) = (900, 560);
 
 /// One figure of the validation document.
 #[derive(Debug, Clone)]
@@ -50,264 +42,9 @@ pub struct Figure {
     pub svg: String,
 }
 
-/// How a series is drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Style {
-    /// A solid line.
-    Line,
-    /// Markers only (identified values).
-    Markers,
-    /// A line with markers.
-    LineMarkers,
-    /// A dashed line (the exact reference; for a few points only: every
-    /// dash is an SVG element).
-    Dashed,
-    /// A thin solid line drawn over a [`Style::Line`] (a model's response
-    /// over the simulated one: compact where a dashed line over a long
-    /// oscillating record would be thousands of dashes).
-    Thin,
-}
-
-/// One named series.
-#[derive(Debug, Clone)]
-pub struct Series {
-    /// Legend entry.
-    pub name: String,
-    /// The points.
-    pub points: Vec<(f64, f64)>,
-    /// Drawing style.
-    pub style: Style,
-    /// Palette index.
-    pub color: usize,
-}
-
-/// A chart: title, axis labels with units, series.
-#[derive(Debug, Clone)]
-pub struct Chart {
-    /// Title.
-    pub title: String,
-    /// x-axis label with unit.
-    pub x_label: String,
-    /// y-axis label with unit.
-    pub y_label: String,
-    /// Logarithmic y axis.
-    pub log_y: bool,
-    /// Where the legend goes (where the data leave room).
-    pub legend: Legend,
-    /// The data.
-    pub series: Vec<Series>,
-}
-
-/// Legend corner.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Legend {
-    /// Upper left.
-    UpperLeft,
-    /// Upper right.
-    UpperRight,
-    /// Middle right.
-    MiddleRight,
-}
-
-/// Okabe & Ito (2008), as `rotorsid-cli`'s plots.
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(0, 114, 178),
-    RGBColor(213, 94, 0),
-    RGBColor(0, 158, 115),
-    RGBColor(204, 121, 167),
-    RGBColor(230, 159, 0),
-    RGBColor(86, 180, 233),
-    RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
-];
-
-fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        // plotters lays out text with this font's metrics (ab_glyph)
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            dejavu::sans::regular(),
-        );
-    });
-}
-
-fn range(values: impl Iterator<Item = f64>, log: bool) -> Option<(f64, f64)> {
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for v in values.filter(|v| v.is_finite() && (!log || *v > 0.0)) {
-        lo = lo.min(v);
-        hi = hi.max(v);
-    }
-    if !lo.is_finite() {
-        return None;
-    }
-    if log {
-        return Some((lo / 2.0, hi * 2.0));
-    }
-    if hi - lo <= f64::EPSILON * hi.abs().max(1.0) {
-        let w = lo.abs().max(1.0) * 0.1;
-        return Some((lo - w, hi + w));
-    }
-    let pad = 0.05 * (hi - lo);
-    Some((lo - pad, hi + pad))
-}
-
-fn err(e: impl std::fmt::Debug) -> anyhow::Error {
-    anyhow::anyhow!("{e:?}")
-}
-
-impl Chart {
-    /// The chart as an SVG document.
-    pub fn to_svg(&self) -> Result<String> {
-        register_font();
-        let pts = || self.series.iter().flat_map(|s| s.points.iter());
-        let (Some((x0, x1)), Some((y0, y1))) = (
-            range(pts().map(|p| p.0), false),
-            range(pts().map(|p| p.1), self.log_y),
-        ) else {
-            bail!("chart `{}` has no finite points to draw", self.title);
-        };
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
-            self.draw(&root, (x0, x1), (y0, y1))?;
-        }
-        Ok(svg)
-    }
-
-    fn draw<DB: DrawingBackend>(
-        &self,
-        root: &DrawingArea<DB, Shift>,
-        (x0, x1): (f64, f64),
-        (y0, y1): (f64, f64),
-    ) -> Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        root.fill(&WHITE).map_err(err)?;
-        let mut builder = ChartBuilder::on(root);
-        builder
-            .caption(&self.title, ("sans-serif", 22))
-            .margin(14)
-            .x_label_area_size(48)
-            .y_label_area_size(72);
-        if self.log_y {
-            let mut chart = builder
-                .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
-                .map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(&self.x_label)
-                .y_desc(&self.y_label)
-                .label_style(("sans-serif", 14))
-                .max_light_lines(0)
-                .y_label_formatter(&|v| format!("{v:.0e}"))
-                .draw()
-                .map_err(err)?;
-            self.draw_series(&mut chart)?;
-            legend(&mut chart, self.legend)?;
-        } else {
-            let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
-            chart
-                .configure_mesh()
-                .x_desc(&self.x_label)
-                .y_desc(&self.y_label)
-                .label_style(("sans-serif", 14))
-                .max_light_lines(0)
-                .draw()
-                .map_err(err)?;
-            self.draw_series(&mut chart)?;
-            legend(&mut chart, self.legend)?;
-        }
-        root.present().map_err(err)?;
-        Ok(())
-    }
-
-    fn draw_series<'a, DB, CT>(&self, chart: &mut ChartContext<'a, DB, CT>) -> Result<()>
-    where
-        DB: DrawingBackend + 'a,
-        CT: CoordTranslate<From = (f64, f64)>,
-    {
-        for s in &self.series {
-            let color = PALETTE[s.color % PALETTE.len()];
-            let pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect();
-            // a series without a name gets no legend entry
-            let labelled = !s.name.is_empty();
-            match s.style {
-                Style::Line | Style::LineMarkers | Style::Thin => {
-                    let width = if s.style == Style::Thin { 1 } else { 3 };
-                    let a = chart
-                        .draw_series(LineSeries::new(pts.clone(), color.stroke_width(width)))
-                        .map_err(err)?;
-                    if labelled {
-                        a.label(&s.name).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(width))
-                        });
-                    }
-                    if s.style == Style::LineMarkers {
-                        chart
-                            .draw_series(pts.iter().map(|p| Circle::new(*p, 3, color.filled())))
-                            .map_err(err)?;
-                    }
-                }
-                Style::Markers => {
-                    let a = chart
-                        .draw_series(pts.iter().map(|p| Circle::new(*p, 4, color.filled())))
-                        .map_err(err)?;
-                    if labelled {
-                        a.label(&s.name)
-                            .legend(move |(x, y)| Circle::new((x + 11, y), 4, color.filled()));
-                    }
-                }
-                Style::Dashed => {
-                    let a = chart
-                        .draw_series(DashedLineSeries::new(pts, 8, 5, color.stroke_width(2)))
-                        .map_err(err)?;
-                    if labelled {
-                        a.label(&s.name).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(1))
-                        });
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-}
-
-fn legend<'a, DB, CT>(chart: &mut ChartContext<'a, DB, CT>, at: Legend) -> Result<()>
-where
-    DB: DrawingBackend + 'a,
-    CT: CoordTranslate<From = (f64, f64)>,
-{
-    chart
-        .configure_series_labels()
-        .position(match at {
-            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-            Legend::UpperRight => SeriesLabelPosition::UpperRight,
-            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-        })
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .draw()
-        .map_err(err)
-}
-
 /// At most [`MAX_POINTS`] evenly strided points of `(t, y)`.
 fn thinned(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
-    let every = t.len().div_ceil(MAX_POINTS).max(1);
-    t.iter()
-        .zip(y)
-        .step_by(every)
-        .map(|(&a, &b)| (a, b))
-        .collect()
+    rotorsid_plot::thinned(t, y, MAX_POINTS)
 }
 
 fn figure(
@@ -323,19 +60,8 @@ fn figure(
         title: chart.title.clone(),
         caption,
         checks: checks.iter().map(|c| c.to_string()).collect(),
-        svg: chart.to_svg()?,
+        svg: chart.to_svg(&Theme::DOCS)?,
     })
-}
-
-/// "lag 1", "flap 2", "torsion 1" for DOF `i`.
-fn hinge_name(p: &OperatingPointResult, i: usize) -> String {
-    let l = &p.model.layout;
-    for (g, idx) in [("lag", &l.lag), ("flap", &l.flap), ("torsion", &l.torsion)] {
-        if let Some(k) = idx.iter().position(|&j| j == i) {
-            return format!("{g} {}", k + 1);
-        }
-    }
-    format!("DOF {}", i + 1)
 }
 
 /// The free response of the identified model from the record's initial
@@ -503,7 +229,7 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
             .collect();
         let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + i].to_degrees()).collect();
         let vaf = p.vaf_percent[i].1;
-        let hinge = hinge_name(p, i);
+        let hinge = p.model.layout.dof_name(i);
         let chart = Chart {
             title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
             x_label: "time [s]".into(),
@@ -734,7 +460,7 @@ mod tests {
                 color: 0,
             }],
         };
-        let svg = chart.to_svg().unwrap();
+        let svg = chart.to_svg(&Theme::DOCS).unwrap();
         assert!(svg.starts_with("<svg"), "{}", &svg[..40]);
         for label in [
             "Campbell",
@@ -748,7 +474,7 @@ mod tests {
             series: vec![],
             ..chart
         }
-        .to_svg()
+        .to_svg(&Theme::DOCS)
         .unwrap_err();
         assert!(e.to_string().contains("no finite points"), "{e}");
         assert!(thinned(&[0.0; 5000], &[1.0; 5000]).len() <= MAX_POINTS);

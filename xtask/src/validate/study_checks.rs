@@ -5,13 +5,13 @@
 //! record-length check); `--quick`: 7, 13, 19 m/s with 10 s records (20 s).
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::blade::{Blade, nm80};
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::steady_state;
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Study, StudyOptions, operating_model, run_operating_point, run_study,
 };
-use rotorsid_aeroelastic::system::{Induction, Wake};
 
 use super::figures::{self, Figure};
 use super::{Check, figure_failed};
@@ -287,7 +287,7 @@ fn trend_checks(s: &Study) -> Vec<Check> {
 fn exact_flap_zeta(
     blade: &Blade,
     wind: f64,
-    induction: Induction,
+    induction: InductionLayout,
 ) -> Result<f64, rotorsid_aeroelastic::Error> {
     let mut o = StudyOptions::reference(Wake::Frozen);
     o.induction = induction;
@@ -331,7 +331,7 @@ fn rated_dip_check(setup: &Setup) -> Check {
     let grid: Vec<f64> = (0..=28).map(|k| 9.0 + 0.25 * k as f64).collect();
     let mut z = Vec::with_capacity(grid.len());
     for &w in &grid {
-        match exact_flap_zeta(&setup.blade, w, Induction::Uniform) {
+        match exact_flap_zeta(&setup.blade, w, InductionLayout::Uniform) {
             Ok(v) => z.push(v),
             Err(e) => return failed(id, claim, &e.to_string()),
         }
@@ -780,8 +780,8 @@ fn amplitude_checks(setup: &Setup, base: &Study) -> Vec<Check> {
 fn annular_checks(setup: &Setup) -> Vec<Check> {
     let mut ratios = Vec::new();
     for &w in &setup.winds {
-        let z = |ind: Induction| exact_flap_zeta(&setup.blade, w, ind);
-        match (z(Induction::Annular), z(Induction::Uniform)) {
+        let z = |ind: InductionLayout| exact_flap_zeta(&setup.blade, w, ind);
+        match (z(InductionLayout::Annular), z(InductionLayout::Uniform)) {
             (Ok(a), Ok(u)) => ratios.push(a / u),
             (Err(e), _) | (_, Err(e)) => {
                 return vec![failed(

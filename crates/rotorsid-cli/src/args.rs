@@ -1,0 +1,204 @@
+//! The arguments several commands share, in one place: the wake and
+//! induction flags mapped to the modelling vocabulary of `rotorsid-aero`
+//! ([`Wake`], [`InductionLayout`]), the `--blade` options, blade loading and
+//! the study options of `analyze` and `sweep`.
+//!
+//! A flag's value is parsed straight into the library's type (no enum of the
+//! command line's own), by the same names files and JSON use.
+
+use std::path::Path;
+
+use anyhow::{Result, bail};
+use clap::Args;
+use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aero::{InductionLayout, Wake};
+use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
+use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::study::StudyOptions;
+
+/// The wake models the command line offers, with their help.
+const WAKES: [(Wake, &str); 3] = [
+    (Wake::Frozen, "a and a′ fixed at their steady values"),
+    (
+        Wake::DynamicInflow(DynamicInflowModel::PittPeters),
+        "a a state (Pitt–Peters dynamic inflow)",
+    ),
+    (
+        Wake::QuasiSteady,
+        "a in momentum equilibrium at every instant",
+    ),
+];
+
+/// The induction layouts, with their help.
+const INDUCTIONS: [(InductionLayout, &str); 2] = [
+    (
+        InductionLayout::Uniform,
+        "one a for the rotor (the reference study)",
+    ),
+    (InductionLayout::Annular, "one a per annulus"),
+];
+
+/// A clap parser of one of `choices` by its name.
+fn choice_parser<T>(
+    choices: &'static [(T, &'static str)],
+    name: fn(T) -> &'static str,
+) -> impl TypedValueParser<Value = T>
+where
+    T: Copy + Send + Sync + 'static,
+{
+    PossibleValuesParser::new(
+        choices
+            .iter()
+            .map(|&(v, help)| PossibleValue::new(name(v)).help(help)),
+    )
+    .try_map(move |s: String| {
+        choices
+            .iter()
+            .find(|&&(v, _)| name(v) == s)
+            .map(|&(v, _)| v)
+            .ok_or_else(|| format!("`{s}` is not offered"))
+    })
+}
+
+/// The parser of `--wake` (`frozen`, `dynamic`, `quasi-steady`).
+pub fn wake_parser() -> impl TypedValueParser<Value = Wake> {
+    choice_parser(&WAKES, Wake::name)
+}
+
+/// The parser of `--induction` (`uniform`, `annular`).
+pub fn induction_parser() -> impl TypedValueParser<Value = InductionLayout> {
+    choice_parser(&INDUCTIONS, InductionLayout::name)
+}
+
+/// A name from `choices`, or an error naming the accepted names.
+fn parse_choice<T: Copy>(
+    text: &str,
+    choices: &[(T, &str)],
+    name: fn(T) -> &'static str,
+) -> Result<T> {
+    if let Some(&(v, _)) = choices.iter().find(|&&(v, _)| name(v) == text) {
+        return Ok(v);
+    }
+    let names: Vec<&str> = choices.iter().map(|&(v, _)| name(v)).collect();
+    let (last, rest) = names.split_last().expect("a choice has names");
+    bail!("`{text}` is not {} or {last}", rest.join(", "))
+}
+
+/// A wake model the command line offers, by name (for files such as a sweep's case list).
+pub fn parse_wake(text: &str) -> Result<Wake> {
+    parse_choice(text, &WAKES, Wake::name)
+}
+
+/// An induction layout by name (for files such as a sweep's case list).
+pub fn parse_induction(text: &str) -> Result<InductionLayout> {
+    parse_choice(text, &INDUCTIONS, InductionLayout::name)
+}
+
+/// The blade and its operating choices, shared by `simulate --blade` and
+/// `linearize --blade`.
+#[derive(Debug, Clone, Args)]
+pub struct BladeArgs {
+    /// A blade: `nm80`, `nrel5mw` or a blade TOML file (docs/blade-file.md).
+    #[arg(long)]
+    pub blade: Option<String>,
+    /// Uniform wind speed [m/s] (rotor speed and pitch from the blade's schedule).
+    #[arg(long)]
+    pub wind: Option<f64>,
+    /// Wake model.
+    #[arg(long, value_parser = wake_parser(), default_value = "frozen")]
+    pub wake: Wake,
+    /// Induction layout.
+    #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
+    pub induction: InductionLayout,
+}
+
+#[cfg(test)]
+impl BladeArgs {
+    /// No blade (the `--model` path), the flags' defaults.
+    pub fn none() -> Self {
+        Self {
+            blade: None,
+            wind: None,
+            wake: Wake::Frozen,
+            induction: InductionLayout::Uniform,
+        }
+    }
+}
+
+/// Load a built-in blade (`nm80`, `nrel5mw`) or a blade file.
+pub fn load_blade(spec: &str) -> Result<Blade> {
+    match builtin_blade(spec) {
+        Some(b) => Ok(b?),
+        None => {
+            let p = Path::new(spec);
+            if !p.exists() {
+                bail!("--blade `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
+            }
+            Ok(read_blade_file(p)?)
+        }
+    }
+}
+
+/// The study options of a wake / induction / duration / scale choice
+/// (`analyze` and each case of `sweep`).
+pub fn study_options(
+    wake: Wake,
+    induction: InductionLayout,
+    duration: f64,
+    amplitude_scale: f64,
+) -> Result<StudyOptions> {
+    if !(duration > 0.0 && duration.is_finite()) {
+        bail!("--duration {duration} must be > 0");
+    }
+    if !amplitude_scale.is_finite() {
+        bail!("--amplitude-scale {amplitude_scale} must be finite");
+    }
+    let mut o = StudyOptions::reference(wake);
+    o.induction = induction;
+    o.decay.duration = duration;
+    o.decay.amplitude_scale = amplitude_scale;
+    Ok(o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Cli {
+        #[command(flatten)]
+        blade: BladeArgs,
+    }
+
+    #[test]
+    fn flags_parse_into_the_vocabulary_by_its_names() {
+        let c =
+            Cli::try_parse_from(["x", "--wake", "quasi-steady", "--induction", "annular"]).unwrap();
+        assert_eq!(c.blade.wake, Wake::QuasiSteady);
+        assert_eq!(c.blade.induction, InductionLayout::Annular);
+        let d = Cli::try_parse_from(["x"]).unwrap();
+        assert_eq!(
+            (d.blade.wake, d.blade.induction),
+            (Wake::Frozen, InductionLayout::Uniform)
+        );
+        for (w, _) in WAKES {
+            let c = Cli::try_parse_from(["x", "--wake", w.name()]).unwrap();
+            assert_eq!(c.blade.wake, w);
+            assert_eq!(parse_wake(w.name()).unwrap(), w);
+        }
+        // the debug name is not a name, and only the offered wakes parse
+        for bad in ["QuasiSteady", "oye", "Frozen"] {
+            assert!(Cli::try_parse_from(["x", "--wake", bad]).is_err(), "{bad}");
+        }
+        assert_eq!(
+            parse_wake("oye").unwrap_err().to_string(),
+            "`oye` is not frozen, dynamic or quasi-steady"
+        );
+        assert_eq!(
+            parse_induction("annulus").unwrap_err().to_string(),
+            "`annulus` is not uniform or annular"
+        );
+    }
+}
