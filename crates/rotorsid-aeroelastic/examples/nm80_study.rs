@@ -3,6 +3,7 @@
 //! 16, with the VAF per hinge (`cargo run --release -p rotorsid-aeroelastic
 //! --example nm80_study [frozen|dynamic]`).
 
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, identified_states};
@@ -11,7 +12,6 @@ use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::study::{
     StudyOptions, decay_ident_params, identify_decay, operating_model,
 };
-use rotorsid_aeroelastic::system::Wake;
 use rotorsid_ident::{C64, mac};
 
 fn main() {

@@ -14,12 +14,13 @@
 //! identifies, in its order (`q`, then `a` with a dynamic wake, then `q̇`), so
 //! that identification reads them as a view of the record, without a copy.
 
+use rotorsid_aero::Wake;
 use rotorsid_capture::{Channel, Record, Recorder};
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate_evaluated};
 
 use crate::Error;
 use crate::steady::SteadyState;
-use crate::system::{AeroelasticModel, AeroelasticSystem, Wake};
+use crate::system::{AeroelasticModel, AeroelasticSystem};
 
 /// Perturbation fractions of the steady deflection, cycled along each group.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

@@ -27,6 +27,7 @@
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
 //! ```
+//! use rotorsid_aero::Wake;
 //! use rotorsid_aeroelastic::{catalogue, linear, steady, system::*};
 //!
 //! let b = catalogue::nm80().unwrap();

@@ -16,6 +16,7 @@
 use std::time::Instant;
 
 use rotorsid_aero::OperatingPoint;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_capture::{Experiments, Record};
 use rotorsid_ident::{
     IdentParams, Mode, ModePair, PairParams, TimeInvariantModel, TrackParams, identify, pair_modes,
@@ -29,9 +30,7 @@ use crate::experiment::{
 };
 use crate::linear::{ExactMode, Linearization, isolated, linearize};
 use crate::steady::{SteadyParams, SteadyState, steady_state};
-use crate::system::{
-    AeroelasticModel, AeroelasticSystem, CouplingParams, Induction, StructureParams, Wake,
-};
+use crate::system::{AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams};
 use rotorsid_blade::Blade;
 
 /// Knobs of one operating point's pipeline.
@@ -39,8 +38,8 @@ use rotorsid_blade::Blade;
 pub struct StudyOptions {
     /// Wake model.
     pub wake: Wake,
-    /// Induction layout.
-    pub induction: Induction,
+    /// InductionLayout layout.
+    pub induction: InductionLayout,
     /// The free-decay experiment (duration, step, sampling, amplitude scale).
     pub decay: DecayParams,
     /// Include the induction `a` as an identified state (meaningful with a
@@ -65,7 +64,7 @@ impl StudyOptions {
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
-            induction: Induction::Uniform,
+            induction: InductionLayout::Uniform,
             decay: DecayParams::reference(1.0),
             inflow_state: matches!(wake, Wake::DynamicInflow(_)),
             max_condition: 1e12,

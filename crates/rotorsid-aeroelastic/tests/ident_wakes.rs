@@ -20,6 +20,7 @@
 //! few seconds.
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{
     DecayParams, free_decay, hinge_angle_channel, hinge_rate_channel, identified_states,
@@ -30,7 +31,7 @@ use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
 use rotorsid_aeroelastic::study::{
     StudyOptions, decay_ident_params, exact_as_mode, identify_decay, operating_model,
 };
-use rotorsid_aeroelastic::system::{AeroelasticModel, AeroelasticSystem, Induction, Wake};
+use rotorsid_aeroelastic::system::{AeroelasticModel, AeroelasticSystem};
 use rotorsid_capture::{Channel, Record};
 use rotorsid_ident::{C64, TimeInvariantModel, mac};
 use rotorsid_integrate::{Rk4Work, rk4_integrate};
@@ -40,7 +41,7 @@ const DURATION: f64 = 10.0;
 
 /// The coupled NM80-class model at 7 m/s on its schedule, its steady state
 /// and its exact linearization.
-fn setup(wake: Wake, induction: Induction) -> (AeroelasticModel, SteadyState, Linearization) {
+fn setup(wake: Wake, induction: InductionLayout) -> (AeroelasticModel, SteadyState, Linearization) {
     let b = catalogue::nm80().unwrap();
     let mut options = StudyOptions::reference(wake);
     options.induction = induction;
@@ -124,7 +125,7 @@ fn check(case: &str, exact: &Linearization, id: &TimeInvariantModel, n: usize, q
 }
 
 /// (a) and (b): the study's record of `free_decay`, states `q`, `q̇`.
-fn check_structural_states(case: &str, wake: Wake, induction: Induction) {
+fn check_structural_states(case: &str, wake: Wake, induction: InductionLayout) {
     let (m, st, exact) = setup(wake, induction);
     let mut params = DecayParams::reference(0.01);
     params.duration = DURATION;
@@ -145,7 +146,7 @@ fn identified_matches_exact_quasi_steady_wake_uniform_induction_7_m_s() {
     check_structural_states(
         "quasi-steady, uniform",
         Wake::QuasiSteady,
-        Induction::Uniform,
+        InductionLayout::Uniform,
     );
 }
 
@@ -153,7 +154,7 @@ fn identified_matches_exact_quasi_steady_wake_uniform_induction_7_m_s() {
 /// steady value): the state is [q, q̇].
 #[test]
 fn identified_matches_exact_frozen_wake_annular_induction_7_m_s() {
-    check_structural_states("frozen, annular", Wake::Frozen, Induction::Annular);
+    check_structural_states("frozen, annular", Wake::Frozen, InductionLayout::Annular);
 }
 
 /// (c) Pitt–Peters dynamic inflow with annular induction: the state is
@@ -190,7 +191,7 @@ fn identified_matches_exact_frozen_wake_annular_induction_7_m_s() {
 fn identified_matches_exact_dynamic_inflow_annular_with_a_states_7_m_s() {
     let (m, st, exact) = setup(
         Wake::DynamicInflow(DynamicInflowModel::PittPeters),
-        Induction::Annular,
+        InductionLayout::Annular,
     );
     let n = m.n_dof();
     let ns = m.state_dim();

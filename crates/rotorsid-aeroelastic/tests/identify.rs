@@ -1,6 +1,7 @@
 //! Identification from simulated free decays against the exact
 //! linearization (the reference study's experiment, section 4.2).
 
+use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::{DecayParams, free_decay, identified_states};
@@ -9,7 +10,6 @@ use rotorsid_aeroelastic::steady::{SteadyParams, steady_state};
 use rotorsid_aeroelastic::study::{
     StudyOptions, decay_ident_params, identify_decay, operating_model,
 };
-use rotorsid_aeroelastic::system::Wake;
 
 fn check(wake: Wake, with_a: bool) {
     let b = catalogue::nm80().unwrap();

@@ -5,13 +5,13 @@
 //! record-length check); `--quick`: 7, 13, 19 m/s with 10 s records (20 s).
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
+use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::catalogue::nm80;
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::steady_state;
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Study, StudyOptions, operating_model, run_operating_point, run_study,
 };
-use rotorsid_aeroelastic::system::{Induction, Wake};
 use rotorsid_blade::Blade;
 
 use super::figures::{self, Figure};
@@ -285,7 +285,7 @@ fn trend_checks(s: &Study) -> Vec<Check> {
 }
 
 /// Exact 1st flap damping ratio at `wind` [-] (frozen wake).
-fn exact_flap_zeta(blade: &Blade, wind: f64, induction: Induction) -> anyhow::Result<f64> {
+fn exact_flap_zeta(blade: &Blade, wind: f64, induction: InductionLayout) -> anyhow::Result<f64> {
     let mut o = StudyOptions::reference(Wake::Frozen);
     o.induction = induction;
     let m = operating_model(blade, wind, &o)?;
@@ -326,7 +326,7 @@ fn rated_dip_check(setup: &Setup) -> Check {
     let grid: Vec<f64> = (0..=28).map(|k| 9.0 + 0.25 * k as f64).collect();
     let mut z = Vec::with_capacity(grid.len());
     for &w in &grid {
-        match exact_flap_zeta(&setup.blade, w, Induction::Uniform) {
+        match exact_flap_zeta(&setup.blade, w, InductionLayout::Uniform) {
             Ok(v) => z.push(v),
             Err(e) => return failed(id, claim, &e.to_string()),
         }
@@ -775,8 +775,8 @@ fn amplitude_checks(setup: &Setup, base: &Study) -> Vec<Check> {
 fn annular_checks(setup: &Setup) -> Vec<Check> {
     let mut ratios = Vec::new();
     for &w in &setup.winds {
-        let z = |ind: Induction| exact_flap_zeta(&setup.blade, w, ind);
-        match (z(Induction::Annular), z(Induction::Uniform)) {
+        let z = |ind: InductionLayout| exact_flap_zeta(&setup.blade, w, ind);
+        match (z(InductionLayout::Annular), z(InductionLayout::Uniform)) {
             (Ok(a), Ok(u)) => ratios.push(a / u),
             (Err(e), _) | (_, Err(e)) => {
                 return vec![failed(
