@@ -19,6 +19,7 @@ use serde::Serialize;
 
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
+mod aero_checks;
 pub mod figures;
 mod study_checks;
 
@@ -127,6 +128,7 @@ pub fn run_checks(opts: Options) -> Report {
     let mut checks = vec![rk4_order()];
     checks.extend(beam_checks());
     checks.extend(flaplag_checks(&mut figures));
+    checks.extend(aero_checks::aero_checks());
     checks.extend(study_checks::study_checks(opts.quick, &mut figures));
     Report {
         quick: opts.quick,
