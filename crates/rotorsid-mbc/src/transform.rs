@@ -502,12 +502,25 @@ fn add_t_dot(
     add_block(m, n, w0, w0, &layout.w, &k.c1, 0.0, sign * om);
 }
 
-/// Copy any faer view into a contiguous column-major buffer.
+/// Copy any faer view into a contiguous column-major buffer (slice copies
+/// for column- and row-major views, element access otherwise).
 pub(crate) fn copy_col_major(src: MatRef<'_, f64>, dst: &mut [f64]) {
-    let r = src.nrows();
-    for j in 0..src.ncols() {
+    let (r, c) = (src.nrows(), src.ncols());
+    if let Some(cm) = src.try_as_col_major() {
+        for j in 0..c {
+            dst[j * r..(j + 1) * r].copy_from_slice(cm.col(j).as_slice());
+        }
+    } else if let Some(rm) = src.transpose().try_as_col_major() {
         for i in 0..r {
-            dst[j * r + i] = src[(i, j)];
+            for (j, &v) in rm.col(i).as_slice().iter().enumerate() {
+                dst[j * r + i] = v;
+            }
+        }
+    } else {
+        for j in 0..c {
+            for i in 0..r {
+                dst[j * r + i] = src[(i, j)];
+            }
         }
     }
 }
