@@ -26,6 +26,30 @@
 //! naming file, line and column (the 1-based CSV field); parsing never
 //! panics, whatever the bytes.
 //!
+//! Other tools' files, read into the same [`Record`] by one entry point,
+//! [`read_record`], which chooses by extension and content ([`detect_format`]):
+//!
+//! - OpenFAST text `.out` ([`parse_openfast_out`]): title lines, the channel
+//!   names on the line starting with `Time`, the units line `(s) (m) ...`,
+//!   whitespace or tab separated;
+//! - OpenFAST binary `.outb` ([`parse_openfast_outb`]), every FileID of
+//!   `WrBinFAST` (1 with an int32 time, 2 without, 3 uncompressed float64,
+//!   4 with long names), int16 channels scaled back by `ColScl`/`ColOff`;
+//! - HAWC2 `.sel` with its `.dat` ([`read_hawc2`]), ASCII or binary (int16
+//!   times the `.sel`'s scale factors);
+//! - generic delimited text ([`parse_delimited`]): comma, tab, semicolon
+//!   or whitespace, title lines skipped up to a `Time`/`time [s]` header,
+//!   units in brackets, parentheses or a units row, quoted fields.
+//!
+//! Other tools print or quantize their times coarsely, so their time
+//! column must lie on the uniform grid within the tolerance plus that
+//! precision; a skipped sample is an error naming its line. Nothing is
+//! resampled.
+//!
+//! OMA preprocessing ([`Record::detrend`], [`Record::decimate`] with a
+//! zero-phase Kaiser FIR anti-alias filter, [`Record::select_matching`] by
+//! glob) prepares measured records for output-only identification.
+//!
 //! External crates: `ndarray` holds the samples (a plain 2-D array other
 //! crates can view without copying), `serde`/`serde_json` the metadata and
 //! sidecar, `thiserror` the error type, `csv` (BurntSushi's, the standard
@@ -50,6 +74,16 @@
 //! let bad = "time,q1\n0,1\n0.5,x\n";
 //! let err = parse_csv(bad.as_bytes(), None, &CsvParams::default()).unwrap_err();
 //! assert_eq!(err.to_string(), "<input>:3:2: not a number: `x`");
+//!
+//! // Another tool's table: title line, `Time`, a units row, tabs.
+//! use rotorsid_capture::{Detrend, parse_delimited};
+//! let text = "Run 7\nTime\tTipDxc1\tTipDyc1\n(s)\t(m)\t(m)\n0.0\t1.0\t0.5\n0.1\t2.0\t0.5\n0.2\t3.0\t0.5\n";
+//! let mut r = parse_delimited(text.as_bytes(), None, &CsvParams::default()).unwrap();
+//! assert_eq!(r.channels()[0].unit.as_deref(), Some("m"));
+//! let fit = r.detrend(Detrend::Linear);
+//! assert!((fit[0].1 - 10.0).abs() < 1e-12); // slope 10 m/s removed
+//! let tip = r.select_matching(&["Tip?xc*"]).unwrap();
+//! assert_eq!(tip.channel_names(), ["TipDxc1"]);
 //! ```
 
 mod csv;
