@@ -61,7 +61,7 @@ pub fn layer_rules(architecture_md: &str) -> LayerRules {
     rules
 }
 
-/// Every package manifest of the workspace: crates/*, xtask, tests.
+/// Every package manifest of the workspace: crates/*, xtask.
 pub fn manifests(root: &Path) -> Result<Vec<PathBuf>> {
     let mut out = Vec::new();
     for entry in fs::read_dir(root.join("crates"))? {
@@ -71,7 +71,6 @@ pub fn manifests(root: &Path) -> Result<Vec<PathBuf>> {
         }
     }
     out.push(root.join("xtask/Cargo.toml"));
-    out.push(root.join("tests/Cargo.toml"));
     out.sort();
     Ok(out)
 }
@@ -177,7 +176,7 @@ fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) -> Result<()> {
 /// Files whose first line is not a `//!` module doc.
 pub fn doc_header_problems(root: &Path) -> Result<Vec<String>> {
     let mut files = Vec::new();
-    for dir in ["crates", "xtask", "tests"] {
+    for dir in ["crates", "xtask"] {
         rust_files(&root.join(dir), &mut files)?;
     }
     files.sort();
@@ -194,10 +193,75 @@ pub fn doc_header_problems(root: &Path) -> Result<Vec<String>> {
     Ok(problems)
 }
 
+/// The longest a source file under `crates/*/src` or `xtask/src` may be
+/// [lines]: past it a file holds more than one concept (issue 12).
+pub const MAX_SOURCE_LINES: usize = 1000;
+
+/// Source files (`crates/*/src`, `xtask/src`) longer than [`MAX_SOURCE_LINES`].
+pub fn source_size_problems(root: &Path) -> Result<Vec<String>> {
+    let mut files = Vec::new();
+    for entry in fs::read_dir(root.join("crates"))? {
+        let src = entry?.path().join("src");
+        if src.is_dir() {
+            rust_files(&src, &mut files)?;
+        }
+    }
+    rust_files(&root.join("xtask/src"), &mut files)?;
+    files.sort();
+    let mut problems = Vec::new();
+    for f in files {
+        let lines = fs::read_to_string(&f)?.lines().count();
+        if lines > MAX_SOURCE_LINES {
+            let rel = f.strip_prefix(root).unwrap_or(&f).display();
+            problems.push(format!(
+                "{rel}: {lines} lines, more than {MAX_SOURCE_LINES}: split it by concept"
+            ));
+        }
+    }
+    Ok(problems)
+}
+
+/// Entries of the root `[workspace.dependencies]` that no member's manifest
+/// names (a declared external dependency is used or removed).
+pub fn unused_workspace_dependencies(root: &Path) -> Result<Vec<String>> {
+    let text = fs::read_to_string(root.join("Cargo.toml"))?;
+    let doc: toml::Value = toml::from_str(&text)?;
+    let declared: BTreeSet<String> = doc
+        .get("workspace")
+        .and_then(|w| w.get("dependencies"))
+        .and_then(|d| d.as_table())
+        .map(|t| {
+            t.iter()
+                // internal crates are members in their own right
+                .filter(|(_, v)| v.get("path").is_none())
+                .map(|(k, _)| k.clone())
+                .collect()
+        })
+        .unwrap_or_default();
+    let mut used = BTreeSet::new();
+    for manifest in manifests(root)? {
+        let m: toml::Value = toml::from_str(&fs::read_to_string(&manifest)?)?;
+        for key in ["dependencies", "dev-dependencies", "build-dependencies"] {
+            if let Some(t) = m.get(key).and_then(|d| d.as_table()) {
+                used.extend(t.keys().cloned());
+            }
+        }
+    }
+    Ok(declared
+        .difference(&used)
+        .map(|d| {
+            format!(
+                "Cargo.toml: workspace dependency `{d}` is used by no crate: use it or remove it"
+            )
+        })
+        .collect())
+}
+
 /// All tidy problems.
 pub fn all_problems(root: &Path) -> Result<Vec<String>> {
     let mut p = manifest_problems(root)?;
     p.extend(doc_header_problems(root)?);
+    p.extend(unused_workspace_dependencies(root)?);
     Ok(p)
 }
 
@@ -240,6 +304,12 @@ mod tests {
                 "crates/{name} is missing from docs/architecture.md"
             );
         }
+    }
+
+    #[test]
+    fn every_workspace_dependency_is_used() {
+        let problems = unused_workspace_dependencies(&workspace_root()).unwrap();
+        assert!(problems.is_empty(), "{}", problems.join("\n"));
     }
 
     #[test]
