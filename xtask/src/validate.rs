@@ -287,33 +287,23 @@ pub fn figure_failed(what: &str, e: &anyhow::Error) -> Check {
 /// Figs. 14–15 (a fifth, combined perturbation, simulated against the
 /// identified model's reconstruction) into `figures`.
 fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
-    use rotorsid_aeroelastic::flaplag::{
-        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag, perturbation_record,
+    use rotorsid_periodic::flaplag::FlapLagParams;
+    use rotorsid_periodic::{
+        ExperimentParams, FLOQUET_PARAMS, exact_monodromy, identify_rotor, perturbation_record,
+        unit_perturbations,
     };
-    use rotorsid_floquet::FloquetParams;
 
     let p = FlapLagParams::typical();
     let exact = exact_monodromy(&p, 400, 1e-12, 6).expect("exact monodromy converges");
-    let mut mu_exact = exact.monodromy.eigenvalues().expect("eigenvalues");
-    mu_exact.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
+    let mu_exact = exact.multipliers().expect("eigenvalues");
     let ex = ExperimentParams {
         samples_per_revolution: 200,
         steps_per_sample: 2,
         revolutions: 4,
         settle_revolutions: 5,
     };
-    let deltas = [
-        [1e-6, 0.0, 0.0, 0.0],
-        [0.0, 1e-6, 0.0, 0.0],
-        [0.0, 0.0, 1e-6, 0.0],
-        [0.0, 0.0, 0.0, 1e-6],
-    ];
-    let fp = FloquetParams {
-        n_harmonics: 2,
-        marginal_tolerance: 1e-6,
-        keep_periodic_shapes: false,
-    };
-    let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp).expect("identification");
+    let deltas = unit_perturbations(&p, 1e-6);
+    let id = identify_rotor(&p, &deltas, &ex, &FLOQUET_PARAMS).expect("identification");
     let distance = rotorsid_floquet::multiplier_distance(&id.floquet.multipliers, &mu_exact);
     let min_vaf = id
         .vaf_percent
@@ -325,7 +315,7 @@ fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
     // Figs. 14–15: a combined perturbation the identification has not seen
     let d = 1e-6;
     let delta = [d, -0.5 * d, 0.3 * d, 0.0];
-    let drawn = perturbation_record(&p, &steady, delta, &ex)
+    let drawn = perturbation_record(&p, &id.steady, delta, &ex)
         .map_err(anyhow::Error::from)
         .and_then(|sim| {
             let n = sim.len() / 4;

@@ -22,8 +22,9 @@
 //! * [`file`]: the blade TOML file (docs/blade-file.md) with located errors;
 //! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
 //! * [`steady`], [`linear`], [`experiment`];
-//! * [`flaplag`]: the periodic rigid flap–lag rotor of the reference study's section 5;
-//! * [`rigid_rotor`]: the same physics through the general crates (multibody + aero).
+//!
+//! The periodic rigid rotors (the reference study's flap–lag equations and
+//! the rigid blade built from multibody + aero) live in `rotorsid-periodic`.
 //!
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
@@ -52,10 +53,8 @@
 pub mod blade;
 pub mod experiment;
 pub mod file;
-pub mod flaplag;
 pub mod linear;
 pub mod nm80;
-pub mod rigid_rotor;
 pub mod steady;
 pub mod structure;
 pub mod study;

@@ -688,8 +688,10 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
 /// records, its reconstruction of a fifth (combined) perturbation against
 /// the simulation, flap β and lag ζ over four revolutions.
 pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
-    use rotorsid_aeroelastic::flaplag::{
-        ExperimentParams, FlapLagParams, exact_monodromy, identify_flaplag, perturbation_record,
+    use rotorsid_periodic::flaplag::FlapLagParams;
+    use rotorsid_periodic::{
+        ExperimentParams, FLOQUET_PARAMS, STATE_NAMES, exact_monodromy, identify_rotor,
+        perturbation_record, unit_perturbations,
     };
     let p = FlapLagParams::typical();
     let ex = ExperimentParams {
@@ -699,20 +701,9 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
         settle_revolutions: 5,
     };
     let d = 1e-6;
-    let deltas = [
-        [d, 0.0, 0.0, 0.0],
-        [0.0, d, 0.0, 0.0],
-        [0.0, 0.0, d, 0.0],
-        [0.0, 0.0, 0.0, d],
-    ];
-    let fp = rotorsid_floquet::FloquetParams {
-        n_harmonics: 2,
-        marginal_tolerance: 1e-6,
-        keep_periodic_shapes: false,
-    };
-    let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp)?;
+    let id = identify_rotor(&p, &unit_perturbations(&p, d), &ex, &FLOQUET_PARAMS)?;
     let delta = [d, -0.5 * d, 0.3 * d, 0.0];
-    let sim = perturbation_record(&p, &steady, delta, &ex)?;
+    let sim = perturbation_record(&p, &id.steady, delta, &ex)?;
     let n_samples = sim.len() / 4;
     let rec = rotorsid_ident::simulate_periodic(&id.model, &delta, 0, n_samples);
     let psi: Vec<f64> = (0..n_samples)
@@ -760,18 +751,12 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
     // the numbers behind the figures: reconstruction VAF and the spectral
     // radius identified against the exact monodromy
     let exact = exact_monodromy(&p, 2 * ex.samples_per_revolution, 1e-10, 6)?;
-    let exact_radius = exact
-        .monodromy
-        .eigenvalues()
-        .map_err(|e| anyhow::anyhow!("eigenvalues of the flap–lag exact monodromy: {e:?}"))?
-        .iter()
-        .map(|z| z.norm())
-        .fold(0.0, f64::max);
+    let exact_radius = exact.multipliers()?[0].norm();
     let doc = serde_json::json!({
         "case": "flaplag (typical parameters)",
         "samples_per_revolution": ex.samples_per_revolution,
         "reconstruction_vaf_percent": reconstruction,
-        "identification_vaf_percent": rotorsid_aeroelastic::flaplag::STATE_NAMES
+        "identification_vaf_percent": STATE_NAMES
             .iter()
             .zip(&id.vaf_percent)
             .map(|(n, v)| (n.to_string(), *v))

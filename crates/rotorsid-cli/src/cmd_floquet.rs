@@ -5,19 +5,15 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
 use rotorsid_aeroelastic::file::read_blade_file;
-use rotorsid_aeroelastic::flaplag::{
-    ExperimentParams, FlapLagParams, STATE_NAMES, exact_monodromy, identify_flaplag,
-};
-use rotorsid_aeroelastic::rigid_rotor::{
-    ExperimentParams as RigidExperiment, InductionChoice, RigidOperation, RigidRotorModel,
-    STATE_NAMES as RIGID_STATES, Springs, exact_monodromy as rigid_exact, identify_rigid_rotor,
+use rotorsid_capture::write_atomic;
+use rotorsid_floquet::multiplier_distance;
+use rotorsid_periodic::flaplag::FlapLagParams;
+use rotorsid_periodic::rigid_rotor::{InductionChoice, RigidOperation, RigidRotorModel, Springs};
+use rotorsid_periodic::{
+    ExperimentParams, FLOQUET_PARAMS, PeriodicRotor, STATE_NAMES, exact_monodromy, identify_rotor,
     unit_perturbations,
 };
-use rotorsid_capture::write_atomic;
-use rotorsid_floquet::FloquetParams;
-use rotorsid_floquet::multiplier_distance;
 use serde_json::{Value, json};
-use std::f64::consts::TAU;
 
 /// The built-in cases.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -108,7 +104,6 @@ pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
 }
 
 fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
-    use std::fmt::Write;
     if let Some(b) = &args.blade {
         return analyse_blade(args, b);
     }
@@ -128,87 +123,126 @@ fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     }
     p.validate()?;
     check_sizes(args)?;
-    let d = args.perturbation;
-    let deltas = [
-        [d, 0.0, 0.0, 0.0],
-        [0.0, d, 0.0, 0.0],
-        [0.0, 0.0, d, 0.0],
-        [0.0, 0.0, 0.0, d],
-    ];
+    let exact = ExactSettings {
+        steps_per_revolution: 400,
+        tolerance: 1e-12,
+        max_halvings: 8,
+    };
+    let (mut doc, text) = analyse_rotor(&p, args, &exact, "flap-lag rotor: ".into())?;
+    doc["time"] = json!("azimuth psi [rad]: dt in rad, frequency_hz in cycles per radian");
+    doc["case"] = json!("flaplag");
+    doc["params"] = serde_json::to_value(&p)?;
+    Ok((doc, text))
+}
+
+/// How the exact monodromy of a case is converged.
+struct ExactSettings {
+    steps_per_revolution: usize,
+    tolerance: f64,
+    max_halvings: usize,
+}
+
+/// The one analysis of both cases: periodic identification from the four
+/// unit perturbations against the exact monodromy, printed after `header`
+/// (frequencies also in Hz when the rotor's time is in seconds), and the
+/// periodic `identify` document with the steady state and the exact block.
+fn analyse_rotor<R: PeriodicRotor>(
+    rotor: &R,
+    args: &FloquetArgs,
+    settings: &ExactSettings,
+    header: String,
+) -> anyhow::Result<(Value, String)> {
+    use std::fmt::Write;
+    let deltas = unit_perturbations(rotor, args.perturbation);
     let ex = ExperimentParams {
         samples_per_revolution: args.samples_per_rev,
         steps_per_sample: args.steps_per_sample,
         revolutions: args.revolutions,
         settle_revolutions: 5,
     };
-    let fp = FloquetParams {
-        n_harmonics: 2,
-        marginal_tolerance: 1e-6,
-        keep_periodic_shapes: false,
-    };
-    let (steady, id) = identify_flaplag(&p, &deltas, &ex, &fp)?;
-    let exact = exact_monodromy(&p, 400, 1e-12, 8)?;
-    let mut exact_mu = exact
-        .monodromy
-        .eigenvalues()
-        .map_err(|e| anyhow::anyhow!("eigenvalues of the exact monodromy: {e:?}"))?;
-    exact_mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
+    let id = identify_rotor(rotor, &deltas, &ex, &FLOQUET_PARAMS)?;
+    let exact = exact_monodromy(
+        rotor,
+        settings.steps_per_revolution,
+        settings.tolerance,
+        settings.max_halvings,
+    )?;
+    let exact_mu = exact.multipliers()?;
     let exact_rho = exact_mu.first().map_or(0.0, |m| m.norm());
+    let period = rotor.period();
+    let in_seconds = R::TIME.unit == "s";
 
-    let mut text = String::new();
+    let mut text = header;
     let _ = writeln!(
         text,
-        "flap-lag rotor: periodic steady state by shooting, residual {:.2e} ({} Newton \
-         iterations); beta0 = {:.6} rad, zeta0 = {:.6} rad at psi = 0",
-        steady.residual, steady.iterations, steady.x0[0], steady.x0[1]
+        "periodic steady state by shooting: residual {:.2e} ({} Newton iterations); beta0 = \
+         {:.6} rad, zeta0 = {:.6} rad at psi = 0",
+        id.steady.residual, id.steady.iterations, id.steady.x0[0], id.steady.x0[1]
     );
     let _ = writeln!(
         text,
         "identified from 4 perturbation records of {} revolutions, N = {} per revolution",
         args.revolutions, args.samples_per_rev
     );
-    let _ = writeln!(
-        text,
-        "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8}",
-        "mode", "|mu|", "f [/rev]", "zeta [%]", "h*", "share"
-    );
-    for (i, m) in id.floquet.modes.iter().enumerate() {
+    if in_seconds {
         let _ = writeln!(
             text,
-            "{:>4} {:>10.6} {:>12.6} {:>9.4} {:>4} {:>8.4}",
+            "{:>4} {:>10} {:>10} {:>10} {:>9} {:>4} {:>8}",
+            "mode", "|mu|", "f [Hz]", "f [/rev]", "zeta [%]", "h*", "share"
+        );
+    } else {
+        let _ = writeln!(
+            text,
+            "{:>4} {:>10} {:>12} {:>9} {:>4} {:>8}",
+            "mode", "|mu|", "f [/rev]", "zeta [%]", "h*", "share"
+        );
+    }
+    for (i, m) in id.floquet.modes.iter().enumerate() {
+        let frequency = if in_seconds {
+            format!("{:>10.5} {:>10.5}", m.frequency_hz, m.frequency_hz * period)
+        } else {
+            format!("{:>12.6}", m.frequency_hz * period)
+        };
+        let _ = writeln!(
+            text,
+            "{:>4} {:>10.6} {frequency} {:>9.4} {:>4} {:>8.4}",
             i + 1,
             m.multiplier.norm(),
-            m.frequency_hz * TAU,
             100.0 * m.damping_ratio,
             m.dominant_harmonic,
             m.dominant_participation
         );
     }
     let max_dist = multiplier_distance(&id.floquet.multipliers, &exact_mu);
-    comparison_lines(
-        &mut text,
-        &id.floquet,
+    let _ = writeln!(
+        text,
+        "spectral radius: identified {:.8}, exact {:.8} ({} RK4 steps/rev, error estimate \
+         {:.1e}); max |mu_id - mu_exact| = {max_dist:.2e}; {:?}",
+        id.floquet.spectral_radius,
         exact_rho,
-        (exact.steps_per_revolution, exact.error_estimate),
-        max_dist,
-        &STATE_NAMES,
-        &id.vaf_percent,
+        exact.steps_per_revolution,
+        exact.error_estimate,
+        id.floquet.verdict
     );
-    let mut doc = periodic_document(
+    let vaf: Vec<String> = STATE_NAMES
+        .iter()
+        .zip(&id.vaf_percent)
+        .map(|(s, v)| format!("{s} {v:.4}"))
+        .collect();
+    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
+
+    let mut doc = crate::cmd_identify_periodic::document(
         &id.floquet,
         &id.model,
         &id.vaf_percent,
-        TAU / args.samples_per_rev as f64,
-        TAU,
+        period / args.samples_per_rev as f64,
     );
-    doc["time"] = json!("azimuth psi [rad]: dt in rad, frequency_hz in cycles per radian");
-    doc["case"] = json!("flaplag");
-    doc["params"] = serde_json::to_value(&p)?;
-    doc["steady_state"] = json!({
-        "x0": steady.x0,
-        "residual": steady.residual,
-        "newton_iterations": steady.iterations,
-    });
+    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
+        for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {
+            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
+        }
+    }
+    doc["steady_state"] = serde_json::to_value(&id.steady)?;
     doc["exact"] = json!({
         "multipliers": exact_mu.iter().map(|c| json!([c.re, c.im])).collect::<Vec<_>>(),
         "spectral_radius": exact_rho,
@@ -248,7 +282,6 @@ fn numbers(flag: &str, text: &str, min: usize, max: usize) -> anyhow::Result<Vec
 
 /// `--blade`: the blade made rigid, identified and exact.
 fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, String)> {
-    use std::fmt::Write;
     if !args.params.is_empty() {
         bail!("--param belongs to --case flaplag, not to --blade");
     }
@@ -289,32 +322,11 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
         InductionChoice::SteadyBem,
         args.hub_height,
     )?;
-    let deltas = unit_perturbations(&model, args.perturbation);
-    let ex = RigidExperiment {
-        samples_per_revolution: args.samples_per_rev,
-        steps_per_sample: args.steps_per_sample,
-        revolutions: args.revolutions,
-        settle_revolutions: 5,
-    };
-    let fp = FloquetParams {
-        n_harmonics: 2,
-        marginal_tolerance: 1e-6,
-        keep_periodic_shapes: false,
-    };
-    let id = identify_rigid_rotor(&model, &deltas, &ex, &fp)?;
-    let n_steps = args.samples_per_rev * args.steps_per_sample;
-    let exact = rigid_exact(&model, n_steps, 1e-5, 3)?;
-    let exact_mu = exact.multipliers()?;
-    let exact_rho = exact_mu.first().map_or(0.0, |m| m.norm());
-    let period = model.period();
     let (k, k2) = model.blade.rotating_frequencies_squared(op.rotor_speed);
-
-    let mut text = String::new();
-    let _ = writeln!(
-        text,
+    let header = format!(
         "rigid {} rotor at {wind} m/s: Omega = {:.4} rad/s, pitch {:.3} deg, vacuum K = {k:.4}, \
          K2 = {k2:.4} per rev^2; yaw {} deg, yaw rate {} deg/s, shear {}, crossflow {:?} m/s, \
-         gravity {:?}",
+         gravity {:?}\n",
         model.name,
         op.rotor_speed,
         op.pitch.to_degrees(),
@@ -324,52 +336,12 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
         op.crossflow,
         args.gravity
     );
-    let _ = writeln!(
-        text,
-        "periodic steady state by shooting: residual {:.2e} ({} Newton iterations); zeta0 = {:.6} \
-         rad, beta0 = {:.6} rad at psi = 0",
-        id.steady.residual, id.steady.iterations, id.steady.x0[0], id.steady.x0[1]
-    );
-    let _ = writeln!(
-        text,
-        "identified from 4 perturbation records of {} revolutions, N = {} per revolution",
-        args.revolutions, args.samples_per_rev
-    );
-    let _ = writeln!(
-        text,
-        "{:>4} {:>10} {:>10} {:>10} {:>9} {:>4} {:>8}",
-        "mode", "|mu|", "f [Hz]", "f [/rev]", "zeta [%]", "h*", "share"
-    );
-    for (i, m) in id.floquet.modes.iter().enumerate() {
-        let _ = writeln!(
-            text,
-            "{:>4} {:>10.6} {:>10.5} {:>10.5} {:>9.4} {:>4} {:>8.4}",
-            i + 1,
-            m.multiplier.norm(),
-            m.frequency_hz,
-            m.frequency_hz * period,
-            100.0 * m.damping_ratio,
-            m.dominant_harmonic,
-            m.dominant_participation
-        );
-    }
-    let max_dist = multiplier_distance(&id.floquet.multipliers, &exact_mu);
-    comparison_lines(
-        &mut text,
-        &id.floquet,
-        exact_rho,
-        (exact.steps_per_revolution, exact.error_estimate),
-        max_dist,
-        &RIGID_STATES,
-        &id.vaf_percent,
-    );
-    let mut doc = periodic_document(
-        &id.floquet,
-        &id.model,
-        &id.vaf_percent,
-        period / args.samples_per_rev as f64,
-        period,
-    );
+    let exact = ExactSettings {
+        steps_per_revolution: args.samples_per_rev * args.steps_per_sample,
+        tolerance: 1e-5,
+        max_halvings: 3,
+    };
+    let (mut doc, text) = analyse_rotor(&model, args, &exact, header)?;
     doc["time"] = json!("t [s]: dt in s, frequency_hz in Hz");
     doc["case"] = json!("rigid_blade");
     doc["blade"] = json!(model.name);
@@ -377,13 +349,6 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
     doc["rigid_blade"] = serde_json::to_value(&model.blade)?;
     doc["vacuum_per_rev_squared"] = json!({"K": k, "K2": k2});
     doc["reference_parameters"] = serde_json::to_value(model.to_flaplag())?;
-    doc["steady_state"] = serde_json::to_value(&id.steady)?;
-    doc["exact"] = json!({
-        "multipliers": exact_mu.iter().map(|c| json!([c.re, c.im])).collect::<Vec<_>>(),
-        "spectral_radius": exact_rho,
-        "steps_per_revolution": exact.steps_per_revolution,
-        "error_estimate": exact.error_estimate,
-    });
     Ok((doc, text))
 }
 
@@ -415,52 +380,6 @@ fn check_sizes(args: &FloquetArgs) -> anyhow::Result<()> {
 
 /// The largest number of RK4 steps of one perturbation record.
 const MAX_STEPS_PER_RECORD: usize = 100_000_000;
-
-/// The identified-against-exact lines of both cases: spectral radii, the
-/// exact monodromy's `(steps per revolution, error estimate)`, the largest
-/// multiplier distance, the verdict and the VAF per state.
-fn comparison_lines(
-    text: &mut String,
-    floquet: &rotorsid_floquet::FloquetAnalysis,
-    exact_rho: f64,
-    (steps, error_estimate): (usize, f64),
-    max_dist: f64,
-    names: &[&str],
-    vaf_percent: &[f64],
-) {
-    use std::fmt::Write as _;
-    let _ = writeln!(
-        text,
-        "spectral radius: identified {:.8}, exact {:.8} ({steps} RK4 steps/rev, error estimate \
-         {error_estimate:.1e}); max |mu_id - mu_exact| = {max_dist:.2e}; {:?}",
-        floquet.spectral_radius, exact_rho, floquet.verdict
-    );
-    let vaf: Vec<String> = names
-        .iter()
-        .zip(vaf_percent)
-        .map(|(s, v)| format!("{s} {v:.4}"))
-        .collect();
-    let _ = writeln!(text, "VAF [%]: {}", vaf.join(", "));
-}
-
-/// The periodic `identify` JSON of an identified model sampled every `dt`,
-/// each Floquet mode with its frequency per revolution (`period` = one
-/// revolution in the time unit of `dt`).
-fn periodic_document(
-    floquet: &rotorsid_floquet::FloquetAnalysis,
-    model: &rotorsid_ident::PeriodicModel,
-    vaf_percent: &[f64],
-    dt: f64,
-    period: f64,
-) -> serde_json::Value {
-    let mut doc = crate::cmd_identify_periodic::document(floquet, model, vaf_percent, dt);
-    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
-        for (m, fm) in modes.iter_mut().zip(&floquet.modes) {
-            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
-        }
-    }
-    doc
-}
 
 #[cfg(test)]
 mod tests {

@@ -23,26 +23,18 @@
 //! C_ζ = 2 ζ_s √K2 + (γ/4)(c_d0/a) − (γ/6) θp λ,       U = Ū0 + q̄′
 //! ```
 //!
-//! State layout (flat, as everywhere in rotorsid): `x = [β, ζ, β′, ζ′]`
-//! ([rad, rad, rad/rad, rad/rad]); the independent variable is the azimuth
-//! ψ [rad], the period 2π.
+//! State: the kernel's `x = [β, ζ, β′, ζ′]` ([rad, rad, rad/rad, rad/rad]);
+//! the independent variable is the azimuth ψ [rad], the period 2π.
 //!
 //! What is here: the parameter set ([`FlapLagParams::typical`]), the
-//! non-linear system ([`FlapLag`], a `rotorsid_integrate::System` in ψ), the
-//! reference study's second-order finite-difference scheme ([`fd_integrate`]),
-//! the periodic steady state by integration ([`settle_periodic`]) and by
-//! shooting ([`shooting`]), the exact monodromy of the variational equations
-//! ([`exact_monodromy`]), the perturbation experiment ([`perturbation_record`])
-//! and the periodic identification + Floquet analysis of its records
-//! ([`identify_flaplag`]).
+//! coefficients ([`coefficients`]), the equations and their analytic Jacobian
+//! (`FlapLagParams` is a [`PeriodicRotor`] in ψ), and the reference study's
+//! second-order finite-difference scheme ([`fd_integrate`]). The periodic
+//! steady state, the exact monodromy, the perturbation records and their
+//! identification are the kernel's (`crate::kernel`), as for the rigid rotor.
 
-use rotorsid_floquet::faer::Mat;
-use rotorsid_floquet::faer::linalg::solvers::Solve;
-use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
-use rotorsid_ident::{
-    LsqParams, PeriodicModel, PeriodicParams, PeriodicSeries, identify_periodic, reconstruction_vaf,
-};
-use rotorsid_integrate::{Rk4Work, System, rk4_step};
+use crate::Error;
+use crate::kernel::{PeriodicRotor, TimeAxis};
 use std::f64::consts::TAU;
 
 /// Non-dimensional parameters of the reference flap–lag rotor (no defaults:
@@ -148,9 +140,10 @@ impl FlapLagParams {
         for (name, v) in fields {
             if !v.is_finite() {
                 return Err(Error::InvalidParameter {
+                    model: "flap-lag",
                     name,
                     value: v,
-                    reason: "must be finite",
+                    reason: "must be finite".into(),
                 });
             }
         }
@@ -161,9 +154,10 @@ impl FlapLagParams {
         ] {
             if !(v > 0.0) {
                 return Err(Error::InvalidParameter {
+                    model: "flap-lag",
                     name,
                     value: v,
-                    reason: "must be > 0",
+                    reason: "must be > 0".into(),
                 });
             }
         }
@@ -195,72 +189,6 @@ impl FlapLagParams {
 }
 
 /// Errors of the flap–lag rotor.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// A parameter out of range.
-    #[error("flap-lag parameter {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// Field name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// Why it is rejected.
-        reason: &'static str,
-    },
-    /// A `--param` name that does not exist.
-    #[error(
-        "unknown flap-lag parameter '{0}' (known: gamma, K, K2, B, K1, V0, U0, q, q_prime, \
-         theta_p, lambda, A4, cd_over_a, zeta_s)"
-    )]
-    UnknownParameter(String),
-    /// Integration until periodic did not reach the tolerance.
-    #[error(
-        "no periodic steady state after {revolutions} revolutions: one-revolution change \
-         {change:e} > tolerance {tolerance:e}"
-    )]
-    NotPeriodic {
-        /// Revolutions integrated.
-        revolutions: usize,
-        /// Last max |x(ψ + 2π) − x(ψ)|.
-        change: f64,
-        /// The tolerance.
-        tolerance: f64,
-    },
-    /// Newton on the period map did not converge.
-    #[error("shooting did not converge in {iterations} iterations: residual {residual:e}")]
-    ShootingFailed {
-        /// Iterations made.
-        iterations: usize,
-        /// Last residual max |P(x0) − x0|.
-        residual: f64,
-    },
-    /// The state left any bound (the rotor is unstable at these parameters).
-    #[error("the state became non-finite at ψ = {psi} rad")]
-    BlowUp {
-        /// Azimuth reached [rad].
-        psi: f64,
-    },
-    /// The exact monodromy did not converge by step halving.
-    #[error(
-        "exact monodromy not converged: error estimate {error_estimate:e} > {tolerance:e} with \
-         {steps_per_revolution} steps per revolution"
-    )]
-    MonodromyNotConverged {
-        /// Steps per revolution of the last integration.
-        steps_per_revolution: usize,
-        /// Its error estimate.
-        error_estimate: f64,
-        /// The tolerance.
-        tolerance: f64,
-    },
-    /// Identification failed.
-    #[error(transparent)]
-    Identification(#[from] rotorsid_ident::PeriodicError),
-    /// Floquet analysis failed.
-    #[error(transparent)]
-    Floquet(#[from] rotorsid_floquet::Error),
-}
-
 /// The coefficients of the equations at one azimuth.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coefficients {
@@ -325,19 +253,28 @@ pub fn coefficients(p: &FlapLagParams, psi: f64) -> Coefficients {
     }
 }
 
-/// The non-linear flap–lag system in ψ, state `[β, ζ, β′, ζ′]`.
-#[derive(Debug, Clone)]
-pub struct FlapLag {
-    /// Its parameters.
-    pub params: FlapLagParams,
-}
-
-impl System for FlapLag {
-    fn dim(&self) -> usize {
-        4
+/// The reference equations as a [`PeriodicRotor`]: time ψ [rad] (Ω = 1,
+/// period 2π), state `[β, ζ, β′, ζ′]`, no scratch, an analytic Jacobian.
+impl PeriodicRotor for FlapLagParams {
+    type Data = ();
+    const TIME: TimeAxis = TimeAxis {
+        symbol: "ψ",
+        unit: "rad",
+    };
+    /// Polynomial coefficients of order one in ψ units: a revolution's round-off is ~1e-15.
+    const SHOOTING_TOLERANCE: f64 = 1e-13;
+    fn data(&self) {}
+    fn period(&self) -> f64 {
+        TAU
     }
-    fn derivative(&mut self, psi: f64, x: &[f64], dxdt: &mut [f64]) {
-        let k = coefficients(&self.params, psi);
+    fn rate_scale(&self) -> f64 {
+        1.0
+    }
+    fn validate(&self) -> Result<(), Error> {
+        FlapLagParams::validate(self)
+    }
+    fn derivative(&self, _: &mut (), psi: f64, x: &[f64], dxdt: &mut [f64]) {
+        let k = coefficients(self, psi);
         let (beta, zeta, db, dz) = (x[0], x[1], x[2], x[3]);
         dxdt[0] = db;
         dxdt[1] = dz;
@@ -346,252 +283,18 @@ impl System for FlapLag {
             + (k.x_beta_rate0 + k.x_beta_rate_slope * beta) * db
             - k.x_beta * beta;
     }
-}
-
-/// The Jacobian `∂f/∂x` (row-major 4 × 4) of [`FlapLag`] at `(ψ, x)`.
-pub fn jacobian(p: &FlapLagParams, psi: f64, x: &[f64]) -> [f64; 16] {
-    let k = coefficients(p, psi);
-    let (beta, db) = (x[0], x[2]);
-    #[rustfmt::skip]
-    let j = [
-        0.0, 0.0, 1.0, 0.0,
-        0.0, 0.0, 0.0, 1.0,
-        -k.c2, 0.0, -k.c1, 0.0,
-        k.x_beta_rate_slope * db - k.x_beta, -k.c0, k.x_beta_rate0 + k.x_beta_rate_slope * beta, -k.c_zeta,
-    ];
-    j
-}
-
-/// The state together with its variational equations `Ψ′ = J(ψ, x) Ψ`:
-/// 4 + 16 states (`Ψ` column-major). RK4 on this system gives the exact
-/// Jacobian of the RK4 map, which is what Newton's method on the period map needs.
-struct Variational {
-    params: FlapLagParams,
-    nonlinear: FlapLag,
-}
-
-impl System for Variational {
-    fn dim(&self) -> usize {
-        20
+    fn jacobian(&self, _: &mut (), psi: f64, x: &[f64], j: &mut [f64; 16]) {
+        let k = coefficients(self, psi);
+        let (beta, db) = (x[0], x[2]);
+        #[rustfmt::skip]
+        let jac = [
+            0.0, 0.0, 1.0, 0.0,
+            0.0, 0.0, 0.0, 1.0,
+            -k.c2, 0.0, -k.c1, 0.0,
+            k.x_beta_rate_slope * db - k.x_beta, -k.c0, k.x_beta_rate0 + k.x_beta_rate_slope * beta, -k.c_zeta,
+        ];
+        *j = jac;
     }
-    fn derivative(&mut self, psi: f64, x: &[f64], dxdt: &mut [f64]) {
-        self.nonlinear.derivative(psi, &x[..4], &mut dxdt[..4]);
-        let j = jacobian(&self.params, psi, &x[..4]);
-        for col in 0..4 {
-            for row in 0..4 {
-                let mut acc = 0.0;
-                for m in 0..4 {
-                    acc += j[row * 4 + m] * x[4 + col * 4 + m];
-                }
-                dxdt[4 + col * 4 + row] = acc;
-            }
-        }
-    }
-}
-
-/// Integrate one revolution `[ψ0, ψ0 + 2π]` with `n_steps` RK4 steps, in place.
-pub fn rk4_revolution(
-    p: &FlapLagParams,
-    x: &mut [f64],
-    psi0: f64,
-    n_steps: usize,
-) -> Result<(), Error> {
-    let mut sys = FlapLag { params: p.clone() };
-    let mut work = Rk4Work::new(4);
-    let h = TAU / n_steps as f64;
-    for i in 0..n_steps {
-        rk4_step(&mut sys, &mut work, psi0 + i as f64 * h, h, x);
-    }
-    if x.iter().any(|v| !v.is_finite()) {
-        return Err(Error::BlowUp { psi: psi0 + TAU });
-    }
-    Ok(())
-}
-
-/// The period map and its Jacobian (the monodromy of the RK4 map) from `x0` at ψ = 0.
-pub fn period_map_with_jacobian(
-    p: &FlapLagParams,
-    x0: &[f64],
-    n_steps: usize,
-) -> Result<([f64; 4], Mat<f64>), Error> {
-    let mut sys = Variational {
-        params: p.clone(),
-        nonlinear: FlapLag { params: p.clone() },
-    };
-    let mut work = Rk4Work::new(20);
-    let mut z = [0.0; 20];
-    z[..4].copy_from_slice(x0);
-    for i in 0..4 {
-        z[4 + i * 4 + i] = 1.0;
-    }
-    let h = TAU / n_steps as f64;
-    for i in 0..n_steps {
-        rk4_step(&mut sys, &mut work, i as f64 * h, h, &mut z);
-    }
-    if z.iter().any(|v| !v.is_finite()) {
-        return Err(Error::BlowUp { psi: TAU });
-    }
-    let phi = Mat::from_fn(4, 4, |i, j| z[4 + j * 4 + i]);
-    Ok(([z[0], z[1], z[2], z[3]], phi))
-}
-
-/// A periodic steady state and how it was found.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PeriodicState {
-    /// The state at ψ = 0 (mod 2π) `[β, ζ, β′, ζ′]`.
-    pub x0: [f64; 4],
-    /// max |P(x0) − x0| of the one-revolution map.
-    pub residual: f64,
-    /// Revolutions integrated ([`settle_periodic`]) or Newton iterations ([`shooting`]).
-    pub iterations: usize,
-}
-
-/// From zero initial conditions, integrate revolution by revolution until
-/// the one-revolution change max |x(2π(i+1)) − x(2πi)| is at most `tolerance`.
-pub fn settle_periodic(
-    p: &FlapLagParams,
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_revolutions: usize,
-) -> Result<PeriodicState, Error> {
-    p.validate()?;
-    let mut x = [0.0; 4];
-    let mut change = f64::INFINITY;
-    for rev in 1..=max_revolutions {
-        let prev = x;
-        rk4_revolution(p, &mut x, 0.0, steps_per_revolution)?;
-        change = x
-            .iter()
-            .zip(&prev)
-            .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
-        if change <= tolerance {
-            return Ok(PeriodicState {
-                x0: x,
-                residual: change,
-                iterations: rev,
-            });
-        }
-    }
-    Err(Error::NotPeriodic {
-        revolutions: max_revolutions,
-        change,
-        tolerance,
-    })
-}
-
-/// The periodic steady state by shooting: Newton's method on `P(x0) − x0 = 0`
-/// with the Jacobian `Φ − I` from the variational equations, starting at `start`.
-pub fn shooting(
-    p: &FlapLagParams,
-    start: [f64; 4],
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_iterations: usize,
-) -> Result<PeriodicState, Error> {
-    p.validate()?;
-    let (x0, residual, iterations, _) = newton_on_period_map(
-        |x| period_map_with_jacobian(p, x, steps_per_revolution),
-        |r| r.iter().fold(0.0f64, |m, v| m.max(v.abs())),
-        start,
-        (tolerance, max_iterations),
-        |iterations, residual| Error::ShootingFailed {
-            iterations,
-            residual,
-        },
-    )?;
-    Ok(PeriodicState {
-        x0,
-        residual,
-        iterations,
-    })
-}
-
-/// Newton's method on `P(x0) − x0 = 0` for a 4-state one-revolution map
-/// `map(x) = (P(x), Φ(x))` (Φ its Jacobian, the monodromy), with the
-/// residual measured by `norm`: `(x0, residual, iterations, Φ(x0))`, or
-/// `failed(max_iterations, residual)` after `max_iterations` Newton steps.
-/// Shared by this module and the rigid rotor of `crate::rigid_rotor`.
-pub(crate) fn newton_on_period_map<E>(
-    mut map: impl FnMut(&[f64; 4]) -> Result<([f64; 4], Mat<f64>), E>,
-    norm: impl Fn(&[f64]) -> f64,
-    start: [f64; 4],
-    (tolerance, max_iterations): (f64, usize),
-    failed: impl FnOnce(usize, f64) -> E,
-) -> Result<([f64; 4], f64, usize, Mat<f64>), E> {
-    let mut x = start;
-    let mut residual = f64::INFINITY;
-    for it in 0..=max_iterations {
-        let (px, phi) = map(&x)?;
-        let r: Vec<f64> = (0..4).map(|i| px[i] - x[i]).collect();
-        residual = norm(&r);
-        if residual <= tolerance {
-            return Ok((x, residual, it, phi));
-        }
-        if it == max_iterations {
-            break;
-        }
-        let jm = Mat::from_fn(4, 4, |i, j| phi[(i, j)] - if i == j { 1.0 } else { 0.0 });
-        let rhs = Mat::from_fn(4, 1, |i, _| -r[i]);
-        let dx = jm.partial_piv_lu().solve(&rhs);
-        for i in 0..4 {
-            x[i] += dx[(i, 0)];
-        }
-    }
-    Err(failed(max_iterations, residual))
-}
-
-/// The exact monodromy of the variational equations about the periodic
-/// steady state, converged by step halving.
-#[derive(Debug, Clone)]
-pub struct ExactMonodromy {
-    /// The periodic state at ψ = 0 (shooting at the final step).
-    pub periodic: PeriodicState,
-    /// The monodromy (4 × 4).
-    pub monodromy: Mat<f64>,
-    /// RK4 steps per revolution of the accepted result.
-    pub steps_per_revolution: usize,
-    /// max |Φ_h − Φ_2h| / 15 (Richardson estimate for RK4).
-    pub error_estimate: f64,
-}
-
-/// Exact monodromy: shooting + variational equations with RK4, halving the
-/// step from `steps_per_revolution` until the error estimate is at most `tolerance`.
-pub fn exact_monodromy(
-    p: &FlapLagParams,
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_halvings: usize,
-) -> Result<ExactMonodromy, Error> {
-    let mut n = steps_per_revolution;
-    let mut periodic = shooting(p, [0.0; 4], n, 1e-13, 20)?;
-    let (_, mut phi) = period_map_with_jacobian(p, &periodic.x0, n)?;
-    let mut error_estimate = f64::INFINITY;
-    for _ in 0..max_halvings {
-        n *= 2;
-        periodic = shooting(p, periodic.x0, n, 1e-13, 20)?;
-        let (_, fine) = period_map_with_jacobian(p, &periodic.x0, n)?;
-        let mut change = 0.0f64;
-        for i in 0..4 {
-            for j in 0..4 {
-                change = change.max((fine[(i, j)] - phi[(i, j)]).abs());
-            }
-        }
-        error_estimate = change / 15.0;
-        phi = fine;
-        if error_estimate <= tolerance {
-            return Ok(ExactMonodromy {
-                periodic,
-                monodromy: phi,
-                steps_per_revolution: n,
-                error_estimate,
-            });
-        }
-    }
-    Err(Error::MonodromyNotConverged {
-        steps_per_revolution: n,
-        error_estimate,
-        tolerance,
-    })
 }
 
 /// Integrate with the reference study's second-order finite-difference scheme:
@@ -612,9 +315,8 @@ pub fn fd_integrate(
     if n_steps == 0 {
         return out;
     }
-    let mut sys = FlapLag { params: p.clone() };
     let mut d = [0.0; 4];
-    sys.derivative(psi0, &x0, &mut d);
+    p.derivative(&mut (), psi0, &x0, &mut d);
     let (mut b_prev, mut z_prev) = (x0[0], x0[1]);
     let (mut b, mut z) = (
         x0[0] + h * x0[2] + 0.5 * h * h * d[2],
@@ -640,143 +342,16 @@ pub fn fd_integrate(
     out
 }
 
-/// Knobs of the perturbation experiment.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExperimentParams {
-    /// Samples per revolution N.
-    pub samples_per_revolution: usize,
-    /// RK4 steps between samples.
-    pub steps_per_sample: usize,
-    /// Revolutions recorded after the perturbation.
-    pub revolutions: usize,
-    /// Revolutions of steady operation before the perturbation (the reference study: 5).
-    pub settle_revolutions: usize,
-}
-
-/// One perturbation experiment: the periodic steady state, perturbed by
-/// `delta` (added to `[β, ζ, β′, ζ′]`) at ψ = 2π·settle_revolutions,
-/// integrated for `revolutions`, minus the steady periodic response sampled
-/// at the same azimuths. Sample-major `[β, ζ, β′, ζ′]`, N·revolutions + 1
-/// samples, the first at azimuth step 0.
-pub fn perturbation_record(
-    p: &FlapLagParams,
-    steady: &PeriodicState,
-    delta: [f64; 4],
-    ex: &ExperimentParams,
-) -> Result<Vec<f64>, Error> {
-    let n_per = ex.samples_per_revolution;
-    let h = TAU / (n_per * ex.steps_per_sample) as f64;
-    let mut sys = FlapLag { params: p.clone() };
-    let mut work = Rk4Work::new(4);
-    // The steady response over one revolution at the sample azimuths.
-    let mut steady_samples = Vec::with_capacity(4 * n_per);
-    let mut x = steady.x0;
-    for k in 0..n_per {
-        steady_samples.extend_from_slice(&x);
-        for s in 0..ex.steps_per_sample {
-            let psi = (k * ex.steps_per_sample + s) as f64 * h;
-            rk4_step(&mut sys, &mut work, psi, h, &mut x);
-        }
-    }
-    let psi_start = TAU * ex.settle_revolutions as f64;
-    let mut x = [0.0; 4];
-    for i in 0..4 {
-        x[i] = steady.x0[i] + delta[i];
-    }
-    let n_samples = n_per * ex.revolutions + 1;
-    let mut out = Vec::with_capacity(4 * n_samples);
-    for sample in 0..n_samples {
-        let k = sample % n_per;
-        for i in 0..4 {
-            out.push(x[i] - steady_samples[4 * k + i]);
-        }
-        if sample + 1 == n_samples {
-            break;
-        }
-        for s in 0..ex.steps_per_sample {
-            let step = (sample * ex.steps_per_sample + s) as f64;
-            rk4_step(&mut sys, &mut work, psi_start + step * h, h, &mut x);
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(Error::BlowUp {
-                psi: psi_start + (sample + 1) as f64 * TAU / n_per as f64,
-            });
-        }
-    }
-    Ok(out)
-}
-
-/// Identified periodic model, its Floquet analysis and the reconstruction VAF.
-#[derive(Debug, Clone)]
-pub struct FlapLagIdentification {
-    /// The identified `A_k`.
-    pub model: PeriodicModel,
-    /// Floquet analysis of the identified model (time in ψ: Δψ = 2π/N, Ω = 1).
-    pub floquet: FloquetAnalysis,
-    /// VAF [%] of `[β, ζ, β′, ζ′]` reconstructed from each record's initial state.
-    pub vaf_percent: Vec<f64>,
-}
-
-/// The state names of the records.
-pub const STATE_NAMES: [&str; 4] = ["beta", "zeta", "beta_rate", "zeta_rate"];
-
-/// Run the perturbation experiments `deltas` about the periodic steady state
-/// (found by shooting), identify the periodic model and analyse it.
-pub fn identify_flaplag(
-    p: &FlapLagParams,
-    deltas: &[[f64; 4]],
-    ex: &ExperimentParams,
-    floquet_params: &FloquetParams,
-) -> Result<(PeriodicState, FlapLagIdentification), Error> {
-    let n_steps = ex.samples_per_revolution * ex.steps_per_sample;
-    let steady = shooting(p, [0.0; 4], n_steps, 1e-13, 20)?;
-    let records: Vec<Vec<f64>> = deltas
-        .iter()
-        .map(|d| perturbation_record(p, &steady, *d, ex))
-        .collect::<Result<_, _>>()?;
-    let series: Vec<PeriodicSeries> = records
-        .iter()
-        .map(|r| PeriodicSeries {
-            samples: r,
-            first_azimuth_step: 0,
-        })
-        .collect();
-    let names: Vec<String> = STATE_NAMES.iter().map(|s| s.to_string()).collect();
-    let model = identify_periodic(
-        &series,
-        &names,
-        &PeriodicParams {
-            period_samples: ex.samples_per_revolution,
-            lsq: LsqParams::qr(1e12),
-        },
-    )?;
-    let vaf_percent = reconstruction_vaf(&model, &series);
-    let floquet = floquet_analysis(
-        &model.a,
-        TAU / ex.samples_per_revolution as f64,
-        floquet_params,
-    )?;
-    Ok((
-        steady,
-        FlapLagIdentification {
-            model,
-            floquet,
-            vaf_percent,
-        },
-    ))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::*;
+    use rotorsid_floquet::FloquetParams;
+    use rotorsid_floquet::faer::Mat;
     use rotorsid_integrate::jacobian_central;
 
     fn fl_params() -> FloquetParams {
-        FloquetParams {
-            n_harmonics: 2,
-            marginal_tolerance: 1e-6,
-            keep_periodic_shapes: false,
-        }
+        FLOQUET_PARAMS
     }
 
     fn experiment() -> ExperimentParams {
@@ -797,16 +372,10 @@ mod tests {
         [0.0, 0.0, 0.0, 1e-6],
     ];
 
-    fn sorted_multipliers(phi: &Mat<f64>) -> Vec<rotorsid_floquet::faer::c64> {
-        let mut mu = phi.eigenvalues().unwrap();
-        mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
-        mu
-    }
-
     #[test]
     fn the_analytic_jacobian_matches_central_differences() {
         let p = FlapLagParams::typical();
-        let mut sys = FlapLag { params: p.clone() };
+        let mut sys = PeriodicSystem::new(&p);
         let x = [0.08, -0.02, 0.01, 0.003];
         for psi in [0.0, 1.0, 2.5, 4.0] {
             let fd = jacobian_central(&mut sys, psi, &x, 6e-6);
@@ -822,7 +391,7 @@ mod tests {
     fn the_steady_state_by_integration_and_by_shooting_agree() {
         let p = FlapLagParams::typical();
         let n = 400;
-        let shot = shooting(&p, [0.0; 4], n, 1e-13, 20).unwrap();
+        let shot = shooting(&p, [0.0; 4], n, FlapLagParams::SHOOTING_TOLERANCE, 20).unwrap();
         assert!(shot.residual <= 1e-13 && shot.iterations <= 4, "{shot:?}");
         // The lag mode decays as e^{−π C_ζ} ≈ 0.955 per revolution: hundreds of revolutions.
         let settled = settle_periodic(&p, n, 1e-10, 2000).unwrap();
@@ -875,9 +444,9 @@ mod tests {
         let p = FlapLagParams::typical();
         let exact = exact_monodromy(&p, 400, 1e-12, 6).unwrap();
         assert!(exact.error_estimate <= 1e-12);
-        let (steady, id) = identify_flaplag(&p, &DELTAS, &experiment(), &fl_params()).unwrap();
-        assert!(steady.residual <= 1e-13);
-        let mu_exact = sorted_multipliers(&exact.monodromy);
+        let id = identify_rotor(&p, &DELTAS, &experiment(), &fl_params()).unwrap();
+        assert!(id.steady.residual <= 1e-13);
+        let mu_exact = exact.multipliers().unwrap();
         let d = rotorsid_floquet::multiplier_distance(&id.floquet.multipliers, &mu_exact);
         eprintln!(
             "flap-lag: multipliers exact {mu_exact:?}, identified - exact {d:e}, VAF {:?}",
@@ -912,7 +481,7 @@ mod tests {
         let j = jacobian(&p, 0.0, &exact.periodic.x0);
         let jm = Mat::from_fn(4, 4, |r, c| j[r * 4 + c]);
         let lam = jm.eigenvalues().unwrap();
-        let (_, id) = identify_flaplag(&p, &DELTAS, &experiment(), &fl_params()).unwrap();
+        let id = identify_rotor(&p, &DELTAS, &experiment(), &fl_params()).unwrap();
         for mode in &id.floquet.modes {
             let nearest = lam
                 .iter()
@@ -959,10 +528,10 @@ mod tests {
         };
         let exact_rho = |th: f64| {
             let m = exact_monodromy(&with_pitch(th), 400, 1e-11, 4).unwrap();
-            sorted_multipliers(&m.monodromy)[0].norm() - 1.0
+            m.multipliers().unwrap()[0].norm() - 1.0
         };
         let identified_rho = |th: f64| {
-            let (_, id) = identify_flaplag(&with_pitch(th), &DELTAS, &ex, &fl_params()).unwrap();
+            let id = identify_rotor(&with_pitch(th), &DELTAS, &ex, &fl_params()).unwrap();
             id.floquet.spectral_radius - 1.0
         };
         let bisect = |f: &dyn Fn(f64) -> f64| {
@@ -1005,10 +574,10 @@ mod tests {
         };
         let exact_rho = |b: f64| {
             let m = exact_monodromy(&with_gravity(b), 400, 1e-11, 4).unwrap();
-            sorted_multipliers(&m.monodromy)[0].norm() - 1.0
+            m.multipliers().unwrap()[0].norm() - 1.0
         };
         let identified_rho = |b: f64| {
-            let (_, id) = identify_flaplag(&with_gravity(b), &DELTAS, &ex, &fl_params()).unwrap();
+            let id = identify_rotor(&with_gravity(b), &DELTAS, &ex, &fl_params()).unwrap();
             id.floquet.spectral_radius - 1.0
         };
         let bisect = |f: &dyn Fn(f64) -> f64| {
@@ -1027,7 +596,7 @@ mod tests {
         eprintln!("gravity boundary: first-order {first_order}, exact {be}, identified {bi}");
         // The multipliers at the crossing are real, −1: period doubling.
         let m = exact_monodromy(&with_gravity(be), 400, 1e-11, 4).unwrap();
-        let mu = sorted_multipliers(&m.monodromy)[0];
+        let mu = m.multipliers().unwrap()[0];
         assert!(mu.re < -0.99 && mu.im.abs() < 1e-6, "{mu}");
         // The issue asks for 1 %; noise-free identification carries only the
         // ~1e-9 RK4 error of its records (observed 1e-7 relative).

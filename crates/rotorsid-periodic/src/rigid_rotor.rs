@@ -35,15 +35,15 @@
 //!   assumption), and gravity is along the yaw axis, so the equations are
 //!   periodic in t with period T = 2π/Ω.
 //!
-//! State (flat, [`RigidRotorSystem`]): `x = [ζ, β, ζ̇, β̇]` [rad, rad, rad/s,
-//! rad/s], time t [s], azimuth ψ = Ω t (ψ = 0: blade up).
+//! State: the kernel's `x = [β, ζ, β̇, ζ̇]` [rad, rad, rad/s, rad/s] (the
+//! multibody model's own order, lag hinge first, is swapped inside the
+//! derivative), time t [s], azimuth ψ = Ω t (ψ = 0: blade up).
 //!
-//! Around it, as in [`crate::flaplag`]: the periodic steady state by
-//! integration ([`settle_periodic`]) and by shooting ([`shooting`]), the
-//! exact monodromy of the variational equations ([`exact_monodromy`]),
-//! perturbation records ([`perturbation_record`]), their periodic
-//! identification and Floquet analysis ([`identify_rigid_rotor`]), and the
-//! map to the reference equations' parameters ([`RigidRotorModel::to_flaplag`]).
+//! `RigidRotorModel` is a [`PeriodicRotor`]: the periodic steady state, the
+//! exact monodromy, the perturbation records and their identification are the
+//! kernel's (`crate::kernel`), as for the reference equations of
+//! [`crate::flaplag`]. Here also: the map to the reference equations'
+//! parameters ([`RigidRotorModel::to_flaplag`]).
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rotorsid_aero::{
@@ -51,97 +51,25 @@ use rotorsid_aero::{
     Model as AeroModel, OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams,
     bem_solve, blade_frame, free_stream_in_blade_frame,
 };
-use rotorsid_floquet::faer::Mat;
-use rotorsid_floquet::{FloquetAnalysis, FloquetParams, floquet_analysis};
-use rotorsid_ident::{
-    LsqParams, PeriodicModel, PeriodicParams, PeriodicSeries, identify_periodic, reconstruction_vaf,
-};
-use rotorsid_integrate::{Rk4Work, System, rk4_step};
 use rotorsid_multibody::{
     BodySpec, Data, Hub, Joint, LoadFrame, Model, ModelBuilder, add_point_load,
     kinematics_second_order, second_order_rates,
 };
 use std::f64::consts::TAU;
 
-use crate::blade::{Blade, standstill_frequencies, strip_centre_model};
-use crate::flaplag::{FlapLagParams, newton_on_period_map, strip_theory_a4};
-use crate::structure::StructuralTable;
+use rotorsid_aeroelastic::blade::{Blade, standstill_frequencies, strip_centre_model};
+use rotorsid_aeroelastic::structure::StructuralTable;
 
-/// Errors of the rigid rotor.
-#[derive(Debug, thiserror::Error)]
-pub enum Error {
-    /// A parameter out of range.
-    #[error("rigid rotor parameter {name} = {value}: {reason}")]
-    InvalidParameter {
-        /// Field name.
-        name: &'static str,
-        /// Its value.
-        value: f64,
-        /// Why it is rejected.
-        reason: String,
-    },
-    /// The blade description failed.
-    #[error(transparent)]
-    Blade(#[from] crate::Error),
-    /// The multibody model rejected the structure.
-    #[error("structure: {0}")]
-    Multibody(rotorsid_multibody::Error),
-    /// The aerodynamic model or the steady BEM failed.
-    #[error("aerodynamics: {0}")]
-    Aero(rotorsid_aero::Error),
-    /// Integration until periodic did not reach the tolerance.
-    #[error(
-        "no periodic steady state after {revolutions} revolutions: one-revolution change \
-         {change:e} > tolerance {tolerance:e}"
-    )]
-    NotPeriodic {
-        /// Revolutions integrated.
-        revolutions: usize,
-        /// Last scaled one-revolution change.
-        change: f64,
-        /// The tolerance.
-        tolerance: f64,
-    },
-    /// Newton on the period map did not converge.
-    #[error("shooting did not converge in {iterations} iterations: residual {residual:e}")]
-    ShootingFailed {
-        /// Iterations made.
-        iterations: usize,
-        /// Last scaled residual.
-        residual: f64,
-    },
-    /// The state became non-finite (unstable rotor or bad parameters).
-    #[error("the state became non-finite at t = {time} s")]
-    BlowUp {
-        /// Time reached [s].
-        time: f64,
-    },
-    /// The exact monodromy did not converge by step halving.
-    #[error(
-        "exact monodromy not converged: error estimate {error_estimate:e} > {tolerance:e} with \
-         {steps_per_revolution} steps per revolution"
-    )]
-    MonodromyNotConverged {
-        /// Steps per revolution of the last integration.
-        steps_per_revolution: usize,
-        /// Its error estimate.
-        error_estimate: f64,
-        /// The tolerance.
-        tolerance: f64,
-    },
-    /// Identification failed.
-    #[error(transparent)]
-    Identification(#[from] rotorsid_ident::PeriodicError),
-    /// Floquet analysis failed.
-    #[error(transparent)]
-    Floquet(#[from] rotorsid_floquet::Error),
-}
+use crate::Error;
+use crate::flaplag::{FlapLagParams, strip_theory_a4};
+use crate::kernel::{PeriodicRotor, TimeAxis};
 
 fn check(name: &'static str, value: f64, ok: bool, reason: &str) -> Result<(), Error> {
     if value.is_finite() && ok {
         Ok(())
     } else {
         Err(Error::InvalidParameter {
+            model: "rigid rotor",
             name,
             value,
             reason: reason.into(),
@@ -499,6 +427,7 @@ impl RigidRotorModel {
         )?;
         if op.shear_exponent != 0.0 && spec.hub_height.is_none() {
             return Err(Error::InvalidParameter {
+                model: "rigid rotor",
                 name: "shear_exponent",
                 value: op.shear_exponent,
                 reason: "wind shear needs a hub height (the blade has none: give one)".into(),
@@ -507,6 +436,7 @@ impl RigidRotorModel {
         let e = blade.hinge_radius;
         if let Some(s) = aero.sections().iter().find(|s| s.radius <= e) {
             return Err(Error::InvalidParameter {
+                model: "rigid rotor",
                 name: "hinge_radius",
                 value: e,
                 reason: format!(
@@ -631,11 +561,6 @@ impl RigidRotorModel {
         Self::new(blade.name.clone(), rigid, &aero, op, induction, hub_height)
     }
 
-    /// The period T = 2π/Ω [s].
-    pub fn period(&self) -> f64 {
-        TAU / self.op.rotor_speed
-    }
-
     /// Whether every periodic term is absent (gravity, yaw, yaw rate, shear,
     /// cross-flow): then the equations have constant coefficients.
     pub fn is_axisymmetric(&self) -> bool {
@@ -721,11 +646,10 @@ impl RigidRotorModel {
     }
 }
 
-/// The rigid rotor as a [`System`] in t [s], state `[ζ, β, ζ̇, β̇]`; every
-/// buffer preallocated.
+/// Scratch of one evaluation of the rigid rotor's equations (Model/Data
+/// style: allocated once by [`PeriodicRotor::data`]).
 #[derive(Debug, Clone)]
-pub struct RigidRotorSystem<'m> {
-    model: &'m RigidRotorModel,
+pub struct RigidRotorData {
     /// Multibody scratch (kinematics of the last evaluation).
     pub mb: Data,
     /// Aerodynamic scratch (section states of the last evaluation).
@@ -736,524 +660,148 @@ pub struct RigidRotorSystem<'m> {
     free_stream: OperatingPoint,
 }
 
-impl<'m> RigidRotorSystem<'m> {
-    /// The system of `model`.
-    pub fn new(model: &'m RigidRotorModel) -> Self {
-        let n = model.aero.n_sections();
-        Self {
-            model,
-            mb: Data::new(&model.structure),
-            aero: rotorsid_aero::Data::new(&model.aero),
-            input: BladeInput::new(&model.aero, 0.0),
+/// The kernel's state `[β, ζ, β̇, ζ̇]` from the multibody's `[ζ, β, ζ̇, β̇]`
+/// (DOF 0 is the lag hinge of the dummy body, DOF 1 the flap hinge of the
+/// blade) and back: the same swap both ways.
+fn swap_flap_lag(x: &[f64]) -> [f64; 4] {
+    [x[1], x[0], x[3], x[2]]
+}
+
+/// The rigid rotor as a [`PeriodicRotor`] in t [s] (period 2π/Ω), state
+/// `[β, ζ, β̇, ζ̇]` [rad, rad, rad/s, rad/s]; the Jacobian by central
+/// differences of the derivative with steps 1e-6 rad for the angles and
+/// 1e-6 Ω rad/s for the rates (truncation O(h²) ≈ 1e-12, round-off ≈ 1e-10
+/// relative).
+impl PeriodicRotor for RigidRotorModel {
+    type Data = RigidRotorData;
+    const TIME: TimeAxis = TimeAxis {
+        symbol: "t",
+        unit: "s",
+    };
+    /// Round-off of a revolution of a few hundred RK4 steps of the multibody
+    /// and aerodynamic evaluation is ~1e-14 (scaled).
+    const SHOOTING_TOLERANCE: f64 = 1e-11;
+
+    fn data(&self) -> RigidRotorData {
+        let n = self.aero.n_sections();
+        RigidRotorData {
+            mb: Data::new(&self.structure),
+            aero: rotorsid_aero::Data::new(&self.aero),
+            input: BladeInput::new(&self.aero, 0.0),
             zeros: vec![0.0; n],
-            still_air: OperatingPoint::axial(0.0, 0.0, model.op.pitch),
-            free_stream: model.op.aero_point(),
+            still_air: OperatingPoint::axial(0.0, 0.0, self.op.pitch),
+            free_stream: self.op.aero_point(),
         }
     }
 
-    /// The model.
-    pub fn model(&self) -> &'m RigidRotorModel {
-        self.model
-    }
-}
-
-impl System for RigidRotorSystem<'_> {
-    fn dim(&self) -> usize {
-        4
+    fn period(&self) -> f64 {
+        TAU / self.op.rotor_speed
     }
 
-    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        let m = self.model;
-        let omega = m.op.rotor_speed;
-        kinematics_second_order(&m.structure, &mut self.mb, t, x);
-        // Rotating hub components -> nacelle (yawing, non-rotating) components.
-        let psi = m.structure.hub().azimuth0 + omega * t;
-        let rx = *Rotation3::from_axis_angle(&Vector3::x_axis(), psi).matrix();
-        let rb = rx * self.mb.body_rotation_hub(BLADE_BODY);
-        let s_y = -(rb * Vector3::y());
-        let s_z = rb * Vector3::x();
-        if !m.op.aerodynamics {
-            second_order_rates(&m.structure, &mut self.mb, dxdt);
-            return;
-        }
-        let v_ax = m.op.wind_speed * m.op.yaw.cos();
-        for (i, &k) in m.section_points.iter().enumerate() {
-            let p = rx * self.mb.point_position_hub(k);
-            let v = rx * self.mb.point_velocity_hub(k);
-            let r = p.norm();
-            let xh = p / r;
-            let cone = xh.x.clamp(-1.0, 1.0).asin();
-            let az = (-xh.y).atan2(xh.z);
-            let f = blade_frame(az, cone);
-            let vb = free_stream_in_blade_frame(&m.aero, &self.free_stream, &f, r);
-            let to = |u: [f64; 3]| Vector3::new(u[0], u[1], u[2]);
-            let wind = to(f.x) * vb[0] + to(f.y) * vb[1] + to(f.z) * vb[2];
-            // e_t of the undeflected frame at this azimuth, in-plane radius.
-            let e_t = Vector3::new(0.0, -az.cos(), -az.sin());
-            let r_plane = p.y.hypot(p.z);
-            let induced =
-                -Vector3::x() * (m.induction[i] * v_ax) - e_t * (m.a_prime[i] * omega * r_plane);
-            let w = wind + induced - v;
-            let u_n = w.dot(&s_z);
-            let u_t = -w.dot(&s_y);
-            self.input.velocity[i] = [0.0, u_t, -u_n];
-            self.input.radius[i] = r;
-        }
-        rotorsid_aero::blade_loads(
-            &m.aero,
-            &mut self.aero,
-            &self.still_air,
-            &self.input,
-            AxialInduction::Uniform(0.0),
-            &self.zeros,
-            &LoadParams {
-                tip_loss: false,
-                hub_loss: false,
-                frame: AeroFrame::Blade,
-            },
-        );
-        for (i, sec) in m.aero.sections().iter().enumerate() {
-            let s = &self.aero.sections[i];
-            let w = sec.span_weight;
-            // Blade frame B (x span, y rotation, z downwind) = body (z, −y, x).
-            let force = Vector3::new(s.force[2], -s.force[1], 0.0) * w;
-            let moment = Vector3::new(0.0, 0.0, s.moment[0] * w);
-            add_point_load(
-                &m.structure,
-                &mut self.mb,
-                m.section_points[i],
-                &force,
-                &moment,
-                LoadFrame::Body,
-            );
-        }
-        second_order_rates(&m.structure, &mut self.mb, dxdt);
-    }
-}
-
-/// The state names of the records.
-pub const STATE_NAMES: [&str; 4] = ["zeta", "beta", "zeta_rate", "beta_rate"];
-
-/// Scaled max-norm of a state difference: angles [rad], rates / Ω [rad/rad].
-fn scaled_norm(d: &[f64], omega: f64) -> f64 {
-    d[0].abs()
-        .max(d[1].abs())
-        .max(d[2].abs() / omega)
-        .max(d[3].abs() / omega)
-}
-
-/// Integrate one revolution from t0 with `n_steps` RK4 steps, in place.
-pub fn rk4_revolution(
-    model: &RigidRotorModel,
-    x: &mut [f64; 4],
-    t0: f64,
-    n_steps: usize,
-) -> Result<(), Error> {
-    let mut sys = RigidRotorSystem::new(model);
-    let mut work = Rk4Work::new(4);
-    let h = model.period() / n_steps as f64;
-    for i in 0..n_steps {
-        rk4_step(&mut sys, &mut work, t0 + i as f64 * h, h, x);
-    }
-    if x.iter().any(|v| !v.is_finite()) {
-        return Err(Error::BlowUp {
-            time: t0 + model.period(),
-        });
-    }
-    Ok(())
-}
-
-/// The state with its variational equations `Ψ̇ = J(t, x) Ψ` (4 + 16 states,
-/// Ψ column-major), J by central differences of the derivative with steps
-/// 1e-6 rad for the angles and 1e-6 Ω rad/s for the rates (truncation
-/// O(h²) ≈ 1e-12, round-off ≈ 1e-10 relative).
-struct Variational<'m> {
-    sys: RigidRotorSystem<'m>,
-    steps: [f64; 4],
-    xp: [f64; 4],
-    fp: [f64; 4],
-    fm: [f64; 4],
-    j: [f64; 16],
-}
-
-impl<'m> Variational<'m> {
-    fn new(model: &'m RigidRotorModel) -> Self {
-        let w = model.op.rotor_speed;
-        Self {
-            sys: RigidRotorSystem::new(model),
-            steps: [1e-6, 1e-6, 1e-6 * w, 1e-6 * w],
-            xp: [0.0; 4],
-            fp: [0.0; 4],
-            fm: [0.0; 4],
-            j: [0.0; 16],
-        }
+    fn rate_scale(&self) -> f64 {
+        self.op.rotor_speed
     }
 
-    fn jacobian(&mut self, t: f64, x: &[f64]) {
+    /// Validated when built ([`RigidRotorModel::new`]).
+    fn validate(&self) -> Result<(), Error> {
+        Ok(())
+    }
+
+    fn derivative(&self, data: &mut RigidRotorData, t: f64, x: &[f64], dxdt: &mut [f64]) {
+        let mut rates = [0.0; 4];
+        multibody_derivative(self, data, t, &swap_flap_lag(x), &mut rates);
+        dxdt[..4].copy_from_slice(&swap_flap_lag(&rates));
+    }
+
+    fn jacobian(&self, data: &mut RigidRotorData, t: f64, x: &[f64], j: &mut [f64; 16]) {
+        let w = self.op.rotor_speed;
+        let steps = [1e-6, 1e-6, 1e-6 * w, 1e-6 * w];
+        let (mut fp, mut fm) = ([0.0; 4], [0.0; 4]);
         for c in 0..4 {
-            self.xp.copy_from_slice(&x[..4]);
-            self.xp[c] += self.steps[c];
-            let xp = self.xp;
-            self.sys.derivative(t, &xp, &mut self.fp);
-            self.xp[c] = x[c] - self.steps[c];
-            let xm = self.xp;
-            self.sys.derivative(t, &xm, &mut self.fm);
+            let mut xp = [x[0], x[1], x[2], x[3]];
+            xp[c] += steps[c];
+            self.derivative(data, t, &xp, &mut fp);
+            xp[c] = x[c] - steps[c];
+            self.derivative(data, t, &xp, &mut fm);
             for r in 0..4 {
-                self.j[r * 4 + c] = (self.fp[r] - self.fm[r]) / (2.0 * self.steps[c]);
+                j[r * 4 + c] = (fp[r] - fm[r]) / (2.0 * steps[c]);
             }
         }
     }
 }
 
-impl System for Variational<'_> {
-    fn dim(&self) -> usize {
-        20
+/// The equations in the multibody's own state `[ζ, β, ζ̇, β̇]`.
+fn multibody_derivative(
+    m: &RigidRotorModel,
+    d: &mut RigidRotorData,
+    t: f64,
+    x: &[f64],
+    dxdt: &mut [f64],
+) {
+    let omega = m.op.rotor_speed;
+    kinematics_second_order(&m.structure, &mut d.mb, t, x);
+    // Rotating hub components -> nacelle (yawing, non-rotating) components.
+    let psi = m.structure.hub().azimuth0 + omega * t;
+    let rx = *Rotation3::from_axis_angle(&Vector3::x_axis(), psi).matrix();
+    let rb = rx * d.mb.body_rotation_hub(BLADE_BODY);
+    let s_y = -(rb * Vector3::y());
+    let s_z = rb * Vector3::x();
+    if !m.op.aerodynamics {
+        second_order_rates(&m.structure, &mut d.mb, dxdt);
+        return;
     }
-    fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
-        self.jacobian(t, x);
-        self.sys.derivative(t, &x[..4], &mut dxdt[..4]);
-        for col in 0..4 {
-            for row in 0..4 {
-                let mut acc = 0.0;
-                for k in 0..4 {
-                    acc += self.j[row * 4 + k] * x[4 + col * 4 + k];
-                }
-                dxdt[4 + col * 4 + row] = acc;
-            }
-        }
+    let v_ax = m.op.wind_speed * m.op.yaw.cos();
+    for (i, &k) in m.section_points.iter().enumerate() {
+        let p = rx * d.mb.point_position_hub(k);
+        let v = rx * d.mb.point_velocity_hub(k);
+        let r = p.norm();
+        let xh = p / r;
+        let cone = xh.x.clamp(-1.0, 1.0).asin();
+        let az = (-xh.y).atan2(xh.z);
+        let f = blade_frame(az, cone);
+        let vb = free_stream_in_blade_frame(&m.aero, &d.free_stream, &f, r);
+        let to = |u: [f64; 3]| Vector3::new(u[0], u[1], u[2]);
+        let wind = to(f.x) * vb[0] + to(f.y) * vb[1] + to(f.z) * vb[2];
+        // e_t of the undeflected frame at this azimuth, in-plane radius.
+        let e_t = Vector3::new(0.0, -az.cos(), -az.sin());
+        let r_plane = p.y.hypot(p.z);
+        let induced =
+            -Vector3::x() * (m.induction[i] * v_ax) - e_t * (m.a_prime[i] * omega * r_plane);
+        let w = wind + induced - v;
+        let u_n = w.dot(&s_z);
+        let u_t = -w.dot(&s_y);
+        d.input.velocity[i] = [0.0, u_t, -u_n];
+        d.input.radius[i] = r;
     }
-}
-
-/// The Jacobian `∂f/∂x` (row-major 4 × 4) of [`RigidRotorSystem`] at `(t, x)`
-/// by the central differences of the variational equations.
-pub fn jacobian(model: &RigidRotorModel, t: f64, x: &[f64; 4]) -> [f64; 16] {
-    let mut v = Variational::new(model);
-    v.jacobian(t, x);
-    v.j
-}
-
-/// The period map from `x0` at t = 0 and its Jacobian (the monodromy of the
-/// RK4 map of the variational equations), `n_steps` RK4 steps per revolution.
-pub fn period_map_with_jacobian(
-    model: &RigidRotorModel,
-    x0: &[f64; 4],
-    n_steps: usize,
-) -> Result<([f64; 4], Mat<f64>), Error> {
-    let mut sys = Variational::new(model);
-    let mut work = Rk4Work::new(20);
-    let mut z = [0.0; 20];
-    z[..4].copy_from_slice(x0);
-    for i in 0..4 {
-        z[4 + i * 4 + i] = 1.0;
-    }
-    let h = model.period() / n_steps as f64;
-    for i in 0..n_steps {
-        rk4_step(&mut sys, &mut work, i as f64 * h, h, &mut z);
-    }
-    if z.iter().any(|v| !v.is_finite()) {
-        return Err(Error::BlowUp {
-            time: model.period(),
-        });
-    }
-    let phi = Mat::from_fn(4, 4, |i, j| z[4 + j * 4 + i]);
-    Ok(([z[0], z[1], z[2], z[3]], phi))
-}
-
-/// A periodic steady state and how it was found.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct PeriodicState {
-    /// The state at t = 0 (mod T), `[ζ, β, ζ̇, β̇]`.
-    pub x0: [f64; 4],
-    /// Scaled max |P(x0) − x0| (angles [rad], rates / Ω) of the one-revolution map.
-    pub residual: f64,
-    /// Revolutions integrated ([`settle_periodic`]) or Newton iterations ([`shooting`]).
-    pub iterations: usize,
-}
-
-/// From zero initial conditions, integrate revolution by revolution until the
-/// scaled one-revolution change is at most `tolerance`.
-pub fn settle_periodic(
-    model: &RigidRotorModel,
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_revolutions: usize,
-) -> Result<PeriodicState, Error> {
-    let mut x = [0.0; 4];
-    let mut change = f64::INFINITY;
-    let w = model.op.rotor_speed;
-    for rev in 1..=max_revolutions {
-        let prev = x;
-        rk4_revolution(model, &mut x, 0.0, steps_per_revolution)?;
-        let d: Vec<f64> = (0..4).map(|i| x[i] - prev[i]).collect();
-        change = scaled_norm(&d, w);
-        if change <= tolerance {
-            return Ok(PeriodicState {
-                x0: x,
-                residual: change,
-                iterations: rev,
-            });
-        }
-    }
-    Err(Error::NotPeriodic {
-        revolutions: max_revolutions,
-        change,
-        tolerance,
-    })
-}
-
-/// The periodic steady state by shooting: Newton on `P(x0) − x0 = 0` with the
-/// Jacobian `Φ − I` from the variational equations, from `start`.
-pub fn shooting(
-    model: &RigidRotorModel,
-    start: [f64; 4],
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_iterations: usize,
-) -> Result<PeriodicState, Error> {
-    shooting_with_monodromy(
-        model,
-        start,
-        steps_per_revolution,
-        tolerance,
-        max_iterations,
-    )
-    .map(|(s, _)| s)
-}
-
-/// [`shooting`], also returning the monodromy of the RK4 map at the solution.
-fn shooting_with_monodromy(
-    model: &RigidRotorModel,
-    start: [f64; 4],
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_iterations: usize,
-) -> Result<(PeriodicState, Mat<f64>), Error> {
-    let w = model.op.rotor_speed;
-    let (x0, residual, iterations, phi) = newton_on_period_map(
-        |x| period_map_with_jacobian(model, x, steps_per_revolution),
-        |r| scaled_norm(r, w),
-        start,
-        (tolerance, max_iterations),
-        |iterations, residual| Error::ShootingFailed {
-            iterations,
-            residual,
+    rotorsid_aero::blade_loads(
+        &m.aero,
+        &mut d.aero,
+        &d.still_air,
+        &d.input,
+        AxialInduction::Uniform(0.0),
+        &d.zeros,
+        &LoadParams {
+            tip_loss: false,
+            hub_loss: false,
+            frame: AeroFrame::Blade,
         },
-    )?;
-    Ok((
-        PeriodicState {
-            x0,
-            residual,
-            iterations,
-        },
-        phi,
-    ))
-}
-
-/// The exact monodromy of the variational equations about the periodic
-/// steady state, converged by step halving.
-#[derive(Debug, Clone)]
-pub struct ExactMonodromy {
-    /// The periodic state at t = 0 (shooting at the final step).
-    pub periodic: PeriodicState,
-    /// The monodromy (4 × 4, state `[ζ, β, ζ̇, β̇]`).
-    pub monodromy: Mat<f64>,
-    /// RK4 steps per revolution of the accepted result.
-    pub steps_per_revolution: usize,
-    /// max |Φ_h − Φ_2h| / 15 / max(1, max|Φ|) (Richardson estimate for RK4).
-    pub error_estimate: f64,
-}
-
-impl ExactMonodromy {
-    /// Its eigenvalues (Floquet multipliers), largest magnitude first.
-    pub fn multipliers(&self) -> Result<Vec<rotorsid_floquet::faer::c64>, Error> {
-        let mut mu = self.monodromy.eigenvalues().map_err(|e| {
-            Error::Floquet(rotorsid_floquet::Error::InvalidParams(format!(
-                "eigenvalues of the exact monodromy: {e:?}"
-            )))
-        })?;
-        mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()).then(a.im.total_cmp(&b.im)));
-        Ok(mu)
+    );
+    for (i, sec) in m.aero.sections().iter().enumerate() {
+        let s = &d.aero.sections[i];
+        let w = sec.span_weight;
+        // Blade frame B (x span, y rotation, z downwind) = body (z, −y, x).
+        let force = Vector3::new(s.force[2], -s.force[1], 0.0) * w;
+        let moment = Vector3::new(0.0, 0.0, s.moment[0] * w);
+        add_point_load(
+            &m.structure,
+            &mut d.mb,
+            m.section_points[i],
+            &force,
+            &moment,
+            LoadFrame::Body,
+        );
     }
-}
-
-/// Shooting tolerance (scaled residual) of the analyses here: round-off of a
-/// revolution of a few hundred RK4 steps is ~1e-14.
-pub const SHOOTING_TOLERANCE: f64 = 1e-11;
-
-/// Exact monodromy: shooting + variational equations with RK4, halving the
-/// step from `steps_per_revolution` until the error estimate is at most `tolerance`.
-pub fn exact_monodromy(
-    model: &RigidRotorModel,
-    steps_per_revolution: usize,
-    tolerance: f64,
-    max_halvings: usize,
-) -> Result<ExactMonodromy, Error> {
-    let mut n = steps_per_revolution;
-    let (mut periodic, mut phi) =
-        shooting_with_monodromy(model, [0.0; 4], n, SHOOTING_TOLERANCE, 20)?;
-    let mut error_estimate = f64::INFINITY;
-    for _ in 0..max_halvings {
-        n *= 2;
-        let (p, fine) = shooting_with_monodromy(model, periodic.x0, n, SHOOTING_TOLERANCE, 20)?;
-        periodic = p;
-        let mut change = 0.0f64;
-        let mut scale = 1.0f64;
-        for i in 0..4 {
-            for j in 0..4 {
-                change = change.max((fine[(i, j)] - phi[(i, j)]).abs());
-                scale = scale.max(fine[(i, j)].abs());
-            }
-        }
-        error_estimate = change / 15.0 / scale;
-        phi = fine;
-        if error_estimate <= tolerance {
-            return Ok(ExactMonodromy {
-                periodic,
-                monodromy: phi,
-                steps_per_revolution: n,
-                error_estimate,
-            });
-        }
-    }
-    Err(Error::MonodromyNotConverged {
-        steps_per_revolution: n,
-        error_estimate,
-        tolerance,
-    })
-}
-
-/// Knobs of the perturbation experiment.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ExperimentParams {
-    /// Samples per revolution N.
-    pub samples_per_revolution: usize,
-    /// RK4 steps between samples.
-    pub steps_per_sample: usize,
-    /// Revolutions recorded after the perturbation.
-    pub revolutions: usize,
-    /// Revolutions of steady operation before the perturbation (the reference study: 5).
-    pub settle_revolutions: usize,
-}
-
-/// One perturbation experiment: the periodic steady state, perturbed by
-/// `delta` (added to `[ζ, β, ζ̇, β̇]`) at t = T·settle_revolutions,
-/// integrated for `revolutions`, minus the steady periodic response at the
-/// same azimuths. Sample-major, N·revolutions + 1 samples, the first at
-/// azimuth step 0.
-pub fn perturbation_record(
-    model: &RigidRotorModel,
-    steady: &PeriodicState,
-    delta: [f64; 4],
-    ex: &ExperimentParams,
-) -> Result<Vec<f64>, Error> {
-    let n_per = ex.samples_per_revolution;
-    let h = model.period() / (n_per * ex.steps_per_sample) as f64;
-    let mut sys = RigidRotorSystem::new(model);
-    let mut work = Rk4Work::new(4);
-    let mut steady_samples = Vec::with_capacity(4 * n_per);
-    let mut x = steady.x0;
-    for k in 0..n_per {
-        steady_samples.extend_from_slice(&x);
-        for s in 0..ex.steps_per_sample {
-            let t = (k * ex.steps_per_sample + s) as f64 * h;
-            rk4_step(&mut sys, &mut work, t, h, &mut x);
-        }
-    }
-    let t_start = model.period() * ex.settle_revolutions as f64;
-    let mut x = [0.0; 4];
-    for i in 0..4 {
-        x[i] = steady.x0[i] + delta[i];
-    }
-    let n_samples = n_per * ex.revolutions + 1;
-    let mut out = Vec::with_capacity(4 * n_samples);
-    for sample in 0..n_samples {
-        let k = sample % n_per;
-        for i in 0..4 {
-            out.push(x[i] - steady_samples[4 * k + i]);
-        }
-        if sample + 1 == n_samples {
-            break;
-        }
-        for s in 0..ex.steps_per_sample {
-            let step = (sample * ex.steps_per_sample + s) as f64;
-            rk4_step(&mut sys, &mut work, t_start + step * h, h, &mut x);
-        }
-        if x.iter().any(|v| !v.is_finite()) {
-            return Err(Error::BlowUp {
-                time: t_start + (sample + 1) as f64 * h * ex.steps_per_sample as f64,
-            });
-        }
-    }
-    Ok(out)
-}
-
-/// The four perturbations of the experiment: `size` rad on each angle and
-/// `size`·Ω rad/s on each rate.
-pub fn unit_perturbations(model: &RigidRotorModel, size: f64) -> [[f64; 4]; 4] {
-    let w = model.op.rotor_speed;
-    [
-        [size, 0.0, 0.0, 0.0],
-        [0.0, size, 0.0, 0.0],
-        [0.0, 0.0, size * w, 0.0],
-        [0.0, 0.0, 0.0, size * w],
-    ]
-}
-
-/// Identified periodic model, its Floquet analysis and the reconstruction VAF.
-#[derive(Debug, Clone)]
-pub struct RigidIdentification {
-    /// The periodic steady state (shooting) the records are taken about.
-    pub steady: PeriodicState,
-    /// The identified `A_k`.
-    pub model: PeriodicModel,
-    /// Floquet analysis of the identified model (dt = T/N [s]).
-    pub floquet: FloquetAnalysis,
-    /// VAF [%] of `[ζ, β, ζ̇, β̇]` reconstructed from each record's initial state.
-    pub vaf_percent: Vec<f64>,
-}
-
-/// Run the perturbation experiments `deltas` about the periodic steady state
-/// (shooting with the record's step), identify the periodic model and analyse it.
-pub fn identify_rigid_rotor(
-    model: &RigidRotorModel,
-    deltas: &[[f64; 4]],
-    ex: &ExperimentParams,
-    floquet_params: &FloquetParams,
-) -> Result<RigidIdentification, Error> {
-    let n_steps = ex.samples_per_revolution * ex.steps_per_sample;
-    let steady = shooting(model, [0.0; 4], n_steps, SHOOTING_TOLERANCE, 20)?;
-    let records: Vec<Vec<f64>> = deltas
-        .iter()
-        .map(|d| perturbation_record(model, &steady, *d, ex))
-        .collect::<Result<_, _>>()?;
-    let series: Vec<PeriodicSeries> = records
-        .iter()
-        .map(|r| PeriodicSeries {
-            samples: r,
-            first_azimuth_step: 0,
-        })
-        .collect();
-    let names: Vec<String> = STATE_NAMES.iter().map(|s| s.to_string()).collect();
-    let pm = identify_periodic(
-        &series,
-        &names,
-        &PeriodicParams {
-            period_samples: ex.samples_per_revolution,
-            lsq: LsqParams::qr(1e12),
-        },
-    )?;
-    let vaf_percent = reconstruction_vaf(&pm, &series);
-    let floquet = floquet_analysis(
-        &pm.a,
-        model.period() / ex.samples_per_revolution as f64,
-        floquet_params,
-    )?;
-    Ok(RigidIdentification {
-        steady,
-        model: pm,
-        floquet,
-        vaf_percent,
-    })
+    second_order_rates(&m.structure, &mut d.mb, dxdt);
 }
 
 /// A simple aerodynamic rotor for tests and examples: 3 blades, untwisted,

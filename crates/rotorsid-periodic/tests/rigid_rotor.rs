@@ -4,18 +4,14 @@
 //! reference equations of `flaplag`.
 
 use rotorsid_aeroelastic::blade;
-use rotorsid_aeroelastic::flaplag;
-use rotorsid_aeroelastic::rigid_rotor::*;
 use rotorsid_floquet::faer::{Mat, c64};
-use rotorsid_floquet::{FloquetParams, multiplier_distance};
+use rotorsid_floquet::multiplier_distance;
+use rotorsid_periodic::rigid_rotor::*;
+use rotorsid_periodic::*;
 use std::f64::consts::TAU;
 
-fn fp() -> FloquetParams {
-    FloquetParams {
-        n_harmonics: 2,
-        marginal_tolerance: 1e-6,
-        keep_periodic_shapes: false,
-    }
+fn fp() -> rotorsid_floquet::FloquetParams {
+    FLOQUET_PARAMS
 }
 
 /// 64 samples per revolution, 8 RK4 steps each: 512 steps per revolution,
@@ -90,8 +86,12 @@ fn nm80_in_yaw_shear_and_gravity_identified_multipliers_match_the_exact_monodrom
     // estimate still lands one decade under the 1e-4 comparison.
     assert!(exact.error_estimate <= 1e-5, "{exact:?}");
     let mu = exact.multipliers().unwrap();
-    let id = identify_rigid_rotor(&m, &unit_perturbations(&m, 1e-6), &experiment(), &fp()).unwrap();
-    assert!(id.steady.residual <= SHOOTING_TOLERANCE, "{:?}", id.steady);
+    let id = identify_rotor(&m, &unit_perturbations(&m, 1e-6), &experiment(), &fp()).unwrap();
+    assert!(
+        id.steady.residual <= RigidRotorModel::SHOOTING_TOLERANCE,
+        "{:?}",
+        id.steady
+    );
     let d = multiplier_distance(&id.floquet.multipliers, &mu);
     eprintln!(
         "nm80 periodic: exact {mu:?} ({} steps/rev), |id - exact| = {d:e}, VAF {:?}",
@@ -126,9 +126,9 @@ fn settling_and_shooting_give_the_same_periodic_state() {
     };
     let m = simple(op, 2.0);
     let n = 128;
-    let shot = shooting(&m, [0.0; 4], n, SHOOTING_TOLERANCE, 20).unwrap();
+    let shot = shooting(&m, [0.0; 4], n, RigidRotorModel::SHOOTING_TOLERANCE, 20).unwrap();
     assert!(
-        shot.residual <= SHOOTING_TOLERANCE && shot.iterations <= 5,
+        shot.residual <= RigidRotorModel::SHOOTING_TOLERANCE && shot.iterations <= 5,
         "{shot:?}"
     );
     let settled = settle_periodic(&m, n, 1e-8, 2000).unwrap();
@@ -143,7 +143,7 @@ fn settling_and_shooting_give_the_same_periodic_state() {
     // of 1e-8 leaves ≲ 1e-8/(1 − 0.957) ≈ 2.3e-7.
     assert!(diff < 5e-7, "{diff:e}");
     // Mean coning from the thrust: β ≈ F2/K ≈ 0.08 rad.
-    assert!(shot.x0[1] > 0.05 && shot.x0[1] < 0.12, "{shot:?}");
+    assert!(shot.x0[0] > 0.05 && shot.x0[0] < 0.12, "{shot:?}");
 }
 
 #[test]
@@ -174,7 +174,7 @@ fn axisymmetric_rotor_has_constant_coefficients_and_floquet_equals_exp_lambda_t(
     // The monodromy's error estimate is 1e-5 relative.
     assert!(d < 2e-5, "{d:e}");
     // Algorithm 3: identified principal exponents.
-    let id = identify_rigid_rotor(&m, &unit_perturbations(&m, 1e-6), &experiment(), &fp()).unwrap();
+    let id = identify_rotor(&m, &unit_perturbations(&m, 1e-6), &experiment(), &fp()).unwrap();
     for mode in &id.floquet.modes {
         let nearest = lambda
             .iter()
@@ -228,10 +228,10 @@ fn log_per_rev(mu: &[c64]) -> Vec<f64> {
 
 fn reference_multipliers(p: &flaplag::FlapLagParams) -> Vec<c64> {
     // 1e-9: far below the 1e-3 scale of the compared decay rates and ρ − 1.
-    let e = flaplag::exact_monodromy(p, 400, 1e-9, 4).unwrap();
-    let mut mu = e.monodromy.eigenvalues().unwrap();
-    mu.sort_by(|a, b| b.norm().total_cmp(&a.norm()));
-    mu
+    exact_monodromy(p, 400, 1e-9, 4)
+        .unwrap()
+        .multipliers()
+        .unwrap()
 }
 
 #[test]
@@ -272,7 +272,7 @@ fn the_rigid_rotor_follows_the_reference_equations_axisymmetric_and_through_the_
     let omega = simple_op().rotor_speed;
     let k2_eff = {
         let m = simple(simple_op(), 0.26);
-        let x0 = shooting(&m, [0.0; 4], 200, SHOOTING_TOLERANCE, 20)
+        let x0 = shooting(&m, [0.0; 4], 200, RigidRotorModel::SHOOTING_TOLERANCE, 20)
             .unwrap()
             .x0;
         let lam = eigenvalues(&jacobian(&m, 0.0, &x0));
