@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_aeroelastic::blade::{Blade, builtin_blade};
-use rotorsid_aeroelastic::file::read_blade_file;
+use rotorsid_aeroelastic::catalogue::builtin_blade;
+use rotorsid_blade::Blade;
+use rotorsid_blade::read_blade_file;
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::multiplier_distance;
 use rotorsid_periodic::flaplag::FlapLagParams;

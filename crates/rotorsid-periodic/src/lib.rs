@@ -80,9 +80,12 @@ pub enum Error {
          theta_p, lambda, A4, cd_over_a, zeta_s)"
     )]
     UnknownParameter(String),
-    /// The blade description failed.
+    /// The blade's catalogue or frequency oracle failed.
     #[error(transparent)]
     Blade(#[from] rotorsid_aeroelastic::Error),
+    /// The blade data (structure table, sections) were rejected.
+    #[error(transparent)]
+    BladeData(#[from] rotorsid_blade::Error),
     /// The multibody model rejected the structure.
     #[error("structure: {0}")]
     Multibody(rotorsid_multibody::Error),

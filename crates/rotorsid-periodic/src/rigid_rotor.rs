@@ -57,8 +57,8 @@ use rotorsid_multibody::{
 };
 use std::f64::consts::TAU;
 
-use rotorsid_aeroelastic::blade::{Blade, standstill_frequencies, strip_centre_model};
-use rotorsid_aeroelastic::structure::StructuralTable;
+use rotorsid_aeroelastic::catalogue::standstill_frequencies;
+use rotorsid_blade::{Blade, StructuralTable, strip_centre_model};
 
 use crate::Error;
 use crate::flaplag::{FlapLagParams, strip_theory_a4};
