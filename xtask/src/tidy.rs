@@ -261,6 +261,7 @@ pub fn unused_workspace_dependencies(root: &Path) -> Result<Vec<String>> {
 pub fn all_problems(root: &Path) -> Result<Vec<String>> {
     let mut p = manifest_problems(root)?;
     p.extend(doc_header_problems(root)?);
+    p.extend(source_size_problems(root)?);
     p.extend(unused_workspace_dependencies(root)?);
     Ok(p)
 }
@@ -304,6 +305,12 @@ mod tests {
                 "crates/{name} is missing from docs/architecture.md"
             );
         }
+    }
+
+    #[test]
+    fn no_source_file_is_over_a_thousand_lines() {
+        let problems = source_size_problems(&workspace_root()).unwrap();
+        assert!(problems.is_empty(), "{}", problems.join("\n"));
     }
 
     #[test]

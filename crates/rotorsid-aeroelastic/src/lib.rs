@@ -20,9 +20,10 @@
 //! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
 //! * [`steady`], [`linear`], [`experiment`], [`study`];
 //! * [`catalogue`]: the built-in `nm80` and `nrel5mw` blades and the
-//!   NM80-class derivation with its frequency oracle (docs/nm80-blade.md);
-//! * [`flaplag`]: the periodic rigid flap–lag rotor of the reference study's section 5;
-//! * [`rigid_rotor`]: the same physics through the general crates (multibody + aero).
+//!   NM80-class derivation with its frequency oracle (docs/nm80-blade.md).
+//!
+//! The periodic rigid rotors (the reference study's flap–lag equations and
+//! the rigid blade built from multibody + aero) live in `rotorsid-periodic`.
 //!
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
@@ -52,9 +53,7 @@
 
 pub mod catalogue;
 pub mod experiment;
-pub mod flaplag;
 pub mod linear;
-pub mod rigid_rotor;
 pub mod steady;
 pub mod study;
 pub mod system;
