@@ -1,7 +1,9 @@
 //! Benchmarks of the reference study end to end (`rotorsid analyze`'s
-//! library pipeline): `analyze/nm80/5_winds` (7, 10, 13, 16, 19 m/s, 40 s
-//! dynamic-wake decays, two threads) and its parts at 13 m/s: steady state,
-//! the 40 s free decay, the identification and the exact linearization.
+//! library pipeline): `analyze/nm80/5_winds` (7, 10, 13, 16, 19 m/s,
+//! dynamic wake, the default excitation: five mode-shape records with the
+//! quality verdict, two threads) and its parts at 13 m/s: steady state,
+//! the reference's 40 s free decay, its identification and the exact
+//! linearization.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
@@ -41,8 +43,9 @@ fn benches(c: &mut Criterion) {
     g.bench_function("nm80/linearization", |bch| {
         bch.iter(|| linearize(&m, &st).unwrap())
     });
+    let standard = StudyOptions::standard(Wake::DynamicInflow(DynamicInflowModel::PittPeters));
     g.bench_function("nm80/5_winds", |bch| {
-        bch.iter(|| run_study(&b, &[7.0, 10.0, 13.0, 16.0, 19.0], &o, 2, &|_| {}).unwrap())
+        bch.iter(|| run_study(&b, &[7.0, 10.0, 13.0, 16.0, 19.0], &standard, 2, &|_| {}).unwrap())
     });
     g.finish();
 }

@@ -208,8 +208,27 @@ pub fn free_decay_with_progress(
     model: &AeroelasticModel,
     steady: &SteadyState,
     params: &DecayParams,
+    progress: impl FnMut(usize, usize),
+) -> Result<DecayRun, Error> {
+    let x = perturbed_state(model, steady, &params.perturbation, params.amplitude_scale);
+    free_decay_from(model, steady, x, params, progress)
+}
+
+/// A free decay from the initial state `x_initial` (the model's state
+/// layout; `params.perturbation` and `amplitude_scale` are not used), with
+/// `progress` as in [`free_decay_with_progress`].
+pub fn free_decay_from(
+    model: &AeroelasticModel,
+    steady: &SteadyState,
+    x_initial: Vec<f64>,
+    params: &DecayParams,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<DecayRun, Error> {
+    assert_eq!(
+        x_initial.len(),
+        model.state_dim(),
+        "free_decay_from: initial state of the wrong length"
+    );
     let steps_per_sample = 1.0 / (params.sample_rate * params.dt);
     let every = steps_per_sample.round() as usize;
     if !(params.dt > 0.0
@@ -232,8 +251,7 @@ pub fn free_decay_with_progress(
     let mut dxdt = vec![0.0; model.state_dim()];
     let mut steady_values = vec![0.0; nc];
     sample(&mut sys, 0.0, &steady.x, &mut dxdt, i75, &mut steady_values);
-    let mut x = perturbed_state(model, steady, &params.perturbation, params.amplitude_scale);
-    let x_initial = x.clone();
+    let mut x = x_initial.clone();
     let n_samples = n_steps / every + 1;
     let mut values = vec![0.0; n_samples * nc];
     let mut work = Rk4Work::new(model.state_dim());

@@ -50,6 +50,7 @@
 //! * `thiserror`: the typed [`Error`].
 
 pub mod blade;
+pub mod excitation;
 pub mod experiment;
 pub mod file;
 pub mod flaplag;

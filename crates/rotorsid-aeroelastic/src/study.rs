@@ -18,14 +18,15 @@ use std::time::Instant;
 use rotorsid_aero::OperatingPoint;
 use rotorsid_capture::{Experiments, Record};
 use rotorsid_ident::{
-    IdentParams, Mode, ModePair, PairParams, TimeInvariantModel, TrackParams, identify, pair_modes,
-    track_modes,
+    IdentParams, Mode, ModePair, ModeQuality, PairParams, QualityParams, TimeInvariantModel,
+    TrackParams, assess_modes, identify, pair_modes, track_modes,
 };
 use rotorsid_integrate::System;
 
 use crate::Error;
 use crate::blade::Blade;
-use crate::experiment::{DecayParams, DecayRun, free_decay_with_progress};
+use crate::excitation::{Excitation, plan_records, run_records};
+use crate::experiment::DecayParams;
 use crate::linear::{ExactMode, Linearization, isolated, linearize};
 use crate::steady::{SteadyParams, SteadyState, steady_state};
 use crate::system::{
@@ -41,6 +42,10 @@ pub struct StudyOptions {
     pub induction: Induction,
     /// The free-decay experiment (duration, step, sampling, amplitude scale).
     pub decay: DecayParams,
+    /// Which free decays are recorded and fitted together.
+    pub excitation: Excitation,
+    /// Knobs of the quality verdict on every identified mode.
+    pub quality: QualityParams,
     /// Include the induction `a` as an identified state (meaningful with a
     /// dynamic wake; the reference study's section 4.2.2).
     pub inflow_state: bool,
@@ -59,12 +64,16 @@ pub struct StudyOptions {
 impl StudyOptions {
     /// The reference study's experiment: 40 s free decay at 2 kHz with RK4 at
     /// 0.5 ms, amplitude scale 1, uniform induction, `a` identified when the
-    /// wake is dynamic, frequency weight 1, tracking MAC ≥ 0.5, 3 elements.
+    /// wake is dynamic, frequency weight 1, tracking MAC ≥ 0.5, 3 elements;
+    /// the reference's single record ([`Excitation::Reference`]) and the
+    /// standard verdict ([`QualityParams::standard`]).
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
             induction: Induction::Uniform,
             decay: DecayParams::reference(1.0),
+            excitation: Excitation::Reference,
+            quality: QualityParams::standard(),
             inflow_state: matches!(wake, Wake::DynamicInflow(_)),
             max_condition: 1e12,
             pair: PairParams {
@@ -73,6 +82,19 @@ impl StudyOptions {
             min_track_mac: 0.5,
             structure: StructureParams::REFERENCE,
             steady: SteadyParams::TIGHT,
+        }
+    }
+}
+
+impl StudyOptions {
+    /// [`StudyOptions::reference`] with the default excitation design, one
+    /// record along each of the first five exact modes
+    /// ([`Excitation::standard`], docs/theory.md "Excitation design"):
+    /// what `rotorsid analyze` runs.
+    pub fn standard(wake: Wake) -> Self {
+        Self {
+            excitation: Excitation::standard(),
+            ..Self::reference(wake)
         }
     }
 }
@@ -115,8 +137,10 @@ pub struct OperatingPointResult {
     pub model: AeroelasticModel,
     /// Steady state.
     pub steady: SteadyState,
-    /// The free-decay record (steady values subtracted).
-    pub record: Record,
+    /// The free-decay records (steady values subtracted), in the order of
+    /// the excitation design; each names its design in the metadata
+    /// `excitation_record` (`reference`, `1st flap`, ...).
+    pub records: Vec<Record>,
     /// The steady value of each record channel.
     pub steady_values: Vec<f64>,
     /// The identified states, in order (`q…`, [`a`], `qd…`).
@@ -132,6 +156,9 @@ pub struct OperatingPointResult {
     pub exact_labels: Vec<String>,
     /// Identified ↔ exact pairs, sorted by exact index.
     pub pairs: Vec<PairedMode>,
+    /// The verdict on every identified mode (one per
+    /// `identified.modal.modes`), with the exact comparison where paired.
+    pub quality: Vec<ModeQuality>,
     /// VAF per identified state [%] (the free response from the record's
     /// initial state).
     pub vaf_percent: Vec<(String, f64)>,
@@ -150,6 +177,14 @@ impl OperatingPointResult {
             .iter()
             .find(|p| p.exact == e)
             .map(|p| (&self.identified.modal.modes[p.identified], p.mac))
+    }
+
+    /// The verdict on the identified partner of exact mode `e`, if any.
+    pub fn quality_for_exact(&self, e: usize) -> Option<&ModeQuality> {
+        self.pairs
+            .iter()
+            .find(|p| p.exact == e)
+            .map(|p| &self.quality[p.identified])
     }
 }
 
@@ -258,11 +293,36 @@ pub fn run_operating_point(
     let steady = steady_state(&model, &options.steady)?;
     timing.steady_s = t.elapsed().as_secs_f64();
 
+    // the exact linearization first: the mode-shape excitation needs its modes
+    progress(Stage::Linearization, 0, 1);
     let t = Instant::now();
-    let run: DecayRun = free_decay_with_progress(&model, &steady, &options.decay, |d, n| {
+    let exact = linearize(&model, &steady)?;
+    timing.linearization_s = t.elapsed().as_secs_f64();
+    let osc: Vec<&ExactMode> = exact
+        .modes
+        .iter()
+        .filter(|m| m.eigenvalue.1 != 0.0)
+        .collect();
+    let exact_modes: Vec<Mode> = osc.iter().map(|e| exact_as_mode(e)).collect();
+    let exact_labels = osc.iter().map(|e| e.label.clone()).collect();
+
+    let t = Instant::now();
+    let plan = plan_records(&model, &steady, &exact, &options.excitation, &options.decay)?;
+    let runs = run_records(&model, &steady, &plan, &options.decay, |d, n| {
         progress(Stage::Simulation, d, n)
     })?;
-    let record = run.to_record(&model, &options.decay)?;
+    let steady_values = runs[0].steady_values.clone();
+    let records = runs
+        .iter()
+        .zip(&plan)
+        .map(|(run, planned)| {
+            let mut r = run.to_record(&model, &options.decay)?;
+            r.metadata
+                .insert("excitation_record".into(), planned.name.clone().into());
+            Ok(r)
+        })
+        .collect::<Result<Vec<Record>, Error>>()?;
+    drop(runs);
     timing.simulation_s = t.elapsed().as_secs_f64();
 
     progress(Stage::Identification, 0, 1);
@@ -279,24 +339,16 @@ pub fn run_operating_point(
         ("flap".into(), group(&l.flap)),
         ("torsion".into(), group(&l.torsion)),
     ];
-    let experiments =
-        Experiments::new(vec![record.clone()]).map_err(|e| Error::Simulation(e.to_string()))?;
+    let experiments = Experiments::new(records).map_err(|e| Error::Simulation(e.to_string()))?;
     // faer's kernels leave the thread slow for SSE code (see linear::isolated)
-    let identified = isolated(|| identify(&experiments, &names, &ip))
-        .map_err(|e| Error::Eigen(format!("identification at {wind} m/s: {e}")))?;
+    let (identified, mut quality) = isolated(|| {
+        let id = identify(&experiments, &names, &ip)?;
+        let q = assess_modes(&experiments, &id, &ip, &options.quality)?;
+        Ok::<_, rotorsid_ident::Error>((id, q))
+    })
+    .map_err(|e| Error::Eigen(format!("identification at {wind} m/s: {e}")))?;
+    let records = experiments.into_records();
     timing.identification_s = t.elapsed().as_secs_f64();
-
-    progress(Stage::Linearization, 0, 1);
-    let t = Instant::now();
-    let exact = linearize(&model, &steady)?;
-    timing.linearization_s = t.elapsed().as_secs_f64();
-    let osc: Vec<&ExactMode> = exact
-        .modes
-        .iter()
-        .filter(|m| m.eigenvalue.1 != 0.0)
-        .collect();
-    let exact_modes: Vec<Mode> = osc.iter().map(|e| exact_as_mode(e)).collect();
-    let exact_labels = osc.iter().map(|e| e.label.clone()).collect();
 
     let id_q: Vec<Mode> = identified
         .modal
@@ -313,6 +365,13 @@ pub fn run_operating_point(
         })
         .collect();
     pairs.sort_by_key(|p| p.exact);
+    for p in &pairs {
+        quality[p.identified] = quality[p.identified].clone().with_reference(
+            &exact_modes[p.exact],
+            p.mac,
+            &options.quality,
+        );
+    }
     let vaf_percent = states
         .iter()
         .cloned()
@@ -326,14 +385,15 @@ pub fn run_operating_point(
         rotor_speed: model.op.rotor_speed,
         pitch: model.op.pitch,
         steady,
-        record,
-        steady_values: run.steady_values,
+        records,
+        steady_values,
         states,
         identified,
         exact,
         exact_modes,
         exact_labels,
         pairs,
+        quality,
         vaf_percent,
         condition_number,
         singular_values,

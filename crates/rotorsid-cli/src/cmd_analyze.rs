@@ -65,6 +65,24 @@ pub struct AnalyzeArgs {
     /// Do not draw the figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// Excitation design: `modes` (one record along each of the first five
+    /// exact modes, fitted together) or `reference` (the reference study's
+    /// single record).
+    #[arg(long, value_enum, default_value = "modes")]
+    pub excitation: ExcitationArg,
+    /// Exit non-zero when a mode of interest (the first `--modes` tracks at
+    /// any wind speed) is not `good`.
+    #[arg(long)]
+    pub strict: bool,
+}
+
+/// `--excitation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExcitationArg {
+    /// One record along each of the first five exact modes.
+    Modes,
+    /// The reference study's single record.
+    Reference,
 }
 
 /// Frequency and damping of one mode.
@@ -89,6 +107,18 @@ pub struct ModeSummary {
     pub exact: FreqDamp,
     /// MAC of identified and exact shapes over the hinge angles.
     pub mac: Option<f64>,
+    /// The verdict on the identified mode with the numbers behind it (None:
+    /// no identified partner, which is poor).
+    pub quality: Option<rotorsid_ident::ModeQuality>,
+}
+
+impl ModeSummary {
+    /// `good`, `uncertain` or `poor` (no identified partner: `poor`).
+    pub fn verdict(&self) -> rotorsid_ident::Verdict {
+        self.quality
+            .as_ref()
+            .map_or(rotorsid_ident::Verdict::Poor, |q| q.verdict)
+    }
 }
 
 /// One operating point of a summary.
@@ -123,6 +153,9 @@ pub struct Summary {
     pub amplitude_scale: f64,
     /// Decay duration [s].
     pub duration_s: f64,
+    /// Excitation design (`modes`, `reference`).
+    #[serde(default)]
+    pub excitation: String,
     /// One entry per wind speed, in the order given.
     pub operating_points: Vec<PointSummary>,
 }
@@ -147,6 +180,7 @@ pub fn study_options(
     induction: InductionArg,
     duration: f64,
     amplitude_scale: f64,
+    excitation: ExcitationArg,
 ) -> Result<StudyOptions> {
     if !(duration > 0.0 && duration.is_finite()) {
         bail!("--duration {duration} must be > 0");
@@ -159,7 +193,10 @@ pub fn study_options(
         WakeArg::Dynamic => Wake::DynamicInflow(DynamicInflowModel::PittPeters),
         WakeArg::QuasiSteady => Wake::QuasiSteady,
     };
-    let mut o = StudyOptions::reference(wake);
+    let mut o = match excitation {
+        ExcitationArg::Modes => StudyOptions::standard(wake),
+        ExcitationArg::Reference => StudyOptions::reference(wake),
+    };
     o.induction = match induction {
         InductionArg::Uniform => Induction::Uniform,
         InductionArg::Annular => Induction::Annular,
@@ -204,6 +241,7 @@ pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]
                     damping_ratio: ex.damping_ratio,
                 },
                 mac: id.map(|(_, mac)| mac),
+                quality: p.quality_for_exact(*e).cloned(),
             }
         })
         .collect();
@@ -245,6 +283,7 @@ pub fn summarize(
         induction: induction.into(),
         amplitude_scale: options.decay.amplitude_scale,
         duration_s: options.decay.duration,
+        excitation: options.excitation.name().into(),
         operating_points,
     }
 }
@@ -255,7 +294,7 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
         writeln!(
             w,
             "blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,\
-             f_identified_hz,zeta_identified,f_exact_hz,zeta_exact,mac"
+             f_identified_hz,zeta_identified,f_exact_hz,zeta_exact,mac,verdict"
         )?;
         for s in summaries {
             for p in &s.operating_points {
@@ -265,7 +304,7 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
                     });
                     writeln!(
                         w,
-                        "{},{},{},{},{},{},{},{},{},{},{},{}",
+                        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         s.blade,
                         s.wake,
                         s.induction,
@@ -277,7 +316,8 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
                         zi,
                         m.exact.frequency_hz,
                         m.exact.damping_ratio,
-                        m.mac.map_or(String::new(), |v| v.to_string())
+                        m.mac.map_or(String::new(), |v| v.to_string()),
+                        m.verdict().name()
                     )?;
                 }
             }
@@ -290,15 +330,16 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
 /// the MAC; then per wind speed the VAF range and condition number.
 pub fn print_table(summary: &Summary, n_modes: usize) {
     outln!(
-        "blade {}, {} wake, {} induction, amplitude scale {}, {} s records",
+        "blade {}, {} wake, {} induction, amplitude scale {}, {} s records, {} excitation",
         summary.blade,
         summary.wake,
         summary.induction,
         summary.amplitude_scale,
-        summary.duration_s
+        summary.duration_s,
+        summary.excitation
     );
     outln!(
-        "{:>4}  {:<12} {:>6}  {:>9} {:>9}  {:>8} {:>8}  {:>6}",
+        "{:>4}  {:<12} {:>6}  {:>9} {:>9}  {:>8} {:>8}  {:>6}  {:<9} {}",
         "mode",
         "label",
         "U[m/s]",
@@ -306,7 +347,9 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
         "f_ex[Hz]",
         "ζ_id[%]",
         "ζ_ex[%]",
-        "MAC"
+        "MAC",
+        "verdict",
+        "reasons"
     );
     let n_tracks = summary
         .operating_points
@@ -323,8 +366,12 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
                         format!("{:.3}", 100.0 * i.damping_ratio),
                     )
                 });
+                let reasons = m.quality.as_ref().map_or_else(
+                    || "no identified partner".to_string(),
+                    |q| q.reasons.join("; "),
+                );
                 outln!(
-                    "{:>4}  {:<12} {:>6.1}  {:>9} {:>9.4}  {:>8} {:>8.3}  {:>6}",
+                    "{:>4}  {:<12} {:>6.1}  {:>9} {:>9.4}  {:>8} {:>8.3}  {:>6}  {:<9} {}",
                     t,
                     m.label,
                     p.wind_speed_m_s,
@@ -332,7 +379,9 @@ pub fn print_table(summary: &Summary, n_modes: usize) {
                     m.exact.frequency_hz,
                     zi,
                     100.0 * m.exact.damping_ratio,
-                    m.mac.map_or("-".into(), |v| format!("{v:.4}"))
+                    m.mac.map_or("-".into(), |v| format!("{v:.4}")),
+                    m.verdict().name(),
+                    reasons
                 );
             }
         }
@@ -474,12 +523,16 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         let mut series = Vec::new();
         for (c, t) in tracks.iter().enumerate() {
             let mut id = Vec::new();
+            let mut flagged = Vec::new();
             let mut ex = Vec::new();
             for (s, p) in study.points.iter().enumerate() {
                 if let Some(e) = t.exact[s] {
                     ex.push((p.wind_speed, value(&p.exact_modes[e])));
                     if let Some((m, _)) = p.identified_for_exact(e) {
-                        id.push((p.wind_speed, value(m)));
+                        let good = p
+                            .quality_for_exact(e)
+                            .is_some_and(|q| q.verdict == rotorsid_ident::Verdict::Good);
+                        if good { &mut id } else { &mut flagged }.push((p.wind_speed, value(m)));
                     }
                 }
             }
@@ -489,6 +542,14 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                 style: Style::Markers,
                 color: c,
             });
+            if !flagged.is_empty() {
+                series.push(Series {
+                    name: format!("{} {} identified, not good", t.number, t.label),
+                    points: flagged,
+                    style: Style::HollowMarkers,
+                    color: c,
+                });
+            }
             series.push(Series {
                 name: format!("{} {} exact", t.number, t.label),
                 points: ex,
@@ -532,7 +593,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
     written.extend(chart.write(&out.join("fig3_singular_values"))?);
     for p in &study.points {
         let u = p.wind_speed;
-        let rec = &p.record;
+        let rec = &p.records[0];
         let ns = p.states.len();
         let nk = rec.n_samples();
         let x0: Vec<f64> = p
@@ -803,6 +864,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         args.induction,
         args.duration,
         args.amplitude_scale,
+        args.excitation,
     )?;
     let threads = match args.threads {
         Some(0) => bail!("--threads 0: need at least one"),
@@ -847,9 +909,16 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         let dir = args.out.join("records");
         std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
         for p in &study.points {
-            let path = dir.join(format!("decay_{}ms.csv", p.wind_speed));
-            rotorsid_capture::write_csv(&p.record, &path)
-                .with_context(|| path.display().to_string())?;
+            for (k, rec) in p.records.iter().enumerate() {
+                // one record: decay_<U>ms.csv; several: decay_<U>ms_<k>.csv
+                let path = if p.records.len() == 1 {
+                    dir.join(format!("decay_{}ms.csv", p.wind_speed))
+                } else {
+                    dir.join(format!("decay_{}ms_{}.csv", p.wind_speed, k + 1))
+                };
+                rotorsid_capture::write_csv(rec, &path)
+                    .with_context(|| path.display().to_string())?;
+            }
         }
     }
     if !args.no_plots {
@@ -864,7 +933,41 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
             eprintln!("results in {}", args.out.display());
         }
     }
+    if args.strict {
+        let bad = not_good(&summary, args.modes);
+        if !bad.is_empty() {
+            bail!(
+                "--strict: {} mode(s) of interest not good: {}",
+                bad.len(),
+                bad.join("; ")
+            );
+        }
+    }
     Ok(())
+}
+
+/// The modes of interest (the first `n_modes` tracks) that are not `good`,
+/// as `<label> at <U> m/s: <verdict> (<reasons>)`.
+pub fn not_good(summary: &Summary, n_modes: usize) -> Vec<String> {
+    let mut out = Vec::new();
+    for p in &summary.operating_points {
+        for m in p.modes.iter().filter(|m| m.track <= n_modes) {
+            let v = m.verdict();
+            if v != rotorsid_ident::Verdict::Good {
+                let why = m
+                    .quality
+                    .as_ref()
+                    .map_or_else(|| "no identified partner".into(), |q| q.reasons.join(", "));
+                out.push(format!(
+                    "{} at {} m/s: {} ({why})",
+                    m.label,
+                    p.wind_speed_m_s,
+                    v.name()
+                ));
+            }
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -914,7 +1017,7 @@ mod tests {
         ] {
             assert!(d1.join(f).exists(), "{f}");
         }
-        assert!(d2.join("records/decay_7ms.csv").exists());
+        assert!(d2.join("records/decay_7ms_1.csv").exists());
     }
 
     #[test]

@@ -96,6 +96,9 @@ struct JsonMode<'a> {
     shape: Vec<[f64; 2]>,
     std_frequency_hz: Option<f64>,
     std_damping_ratio: Option<f64>,
+    /// The verdict from the data alone (participation, bootstrap σ,
+    /// early/late shift) with its numbers.
+    quality: Option<&'a rotorsid_ident::ModeQuality>,
 }
 
 #[derive(Serialize)]
@@ -153,6 +156,9 @@ pub struct Outcome {
     pub spread: Option<Vec<ModeSpread>>,
     /// The output model (when asked).
     pub outputs: Option<OutputModel>,
+    /// The verdict on every mode from the data alone (None: a
+    /// rank-truncated model, which the assessment does not take).
+    pub quality: Option<Vec<rotorsid_ident::ModeQuality>>,
     /// Number of records.
     pub n_records: usize,
 }
@@ -203,6 +209,16 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
         .map(|g| parse_group(g))
         .collect::<anyhow::Result<_>>()?;
     let model = identify(&experiments, &state_refs, &params)?;
+    let quality = rotorsid_ident::assess_modes(
+        &experiments,
+        &model,
+        &params,
+        &rotorsid_ident::QualityParams {
+            seed: args.seed,
+            ..rotorsid_ident::QualityParams::standard()
+        },
+    )
+    .ok();
     let spread = if args.bootstrap > 0 {
         let unit = if n_records >= 4 {
             BootstrapUnit::Records
@@ -240,6 +256,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
     Ok(Outcome {
         model,
         spread,
+        quality,
         outputs,
         n_records,
     })
@@ -301,6 +318,7 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
                     shape: mode.shape.iter().map(|c| [c.re, c.im]).collect(),
                     std_frequency_hz: s.and_then(|s| s.std_frequency_hz),
                     std_damping_ratio: s.and_then(|s| s.std_damping_ratio),
+                    quality: outcome.quality.as_ref().map(|q| &q[i]),
                 }
             })
             .collect(),
@@ -366,6 +384,9 @@ pub fn to_table(outcome: &Outcome) -> String {
     if boot {
         let _ = write!(s, "  {:>10}  {:>9}", "σ f [Hz]", "σ ζ [%]");
     }
+    if outcome.quality.is_some() {
+        let _ = write!(s, "  {:<9}  reasons", "verdict");
+    }
     let _ = writeln!(s);
     for (i, mode) in m.modal.modes.iter().enumerate() {
         let _ = write!(
@@ -386,6 +407,14 @@ pub fn to_table(outcome: &Outcome) -> String {
                 .map(|v| format!("{:.3}", 100.0 * v))
                 .unwrap_or("-".into());
             let _ = write!(s, "  {f:>10}  {z:>9}");
+        }
+        if let Some(q) = &outcome.quality {
+            let _ = write!(
+                s,
+                "  {:<9}  {}",
+                q[i].verdict.name(),
+                q[i].reasons.join("; ")
+            );
         }
         let _ = writeln!(s);
     }

@@ -13,7 +13,9 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use rotorsid_aeroelastic::study::run_operating_point;
 
-use crate::cmd_analyze::{PointSummary, Summary, load_blade, point_summary, study_options};
+use crate::cmd_analyze::{
+    ExcitationArg, PointSummary, Summary, load_blade, point_summary, study_options,
+};
 use crate::cmd_blade::{InductionArg, WakeArg};
 use crate::cmd_simulate::write_atomic;
 use crate::sweep::{CaseResult, Shard, merge, parse_cases, run_shard};
@@ -57,7 +59,13 @@ fn run_case(case: &crate::sweep::Case) -> Result<PointSummary> {
     let blade = load_blade(&case.blade)?;
     let wake: WakeArg = parse_enum(&case.wake, "wake")?;
     let induction: InductionArg = parse_enum(&case.induction, "induction")?;
-    let o = study_options(wake, induction, case.duration_s, case.amplitude_scale)?;
+    let o = study_options(
+        wake,
+        induction,
+        case.duration_s,
+        case.amplitude_scale,
+        ExcitationArg::Modes,
+    )?;
     let p = run_operating_point(&blade, case.wind_speed_m_s, &o, |_, _, _| {})?;
     let tracks: Vec<(usize, String, usize)> = p
         .exact_labels
@@ -135,6 +143,7 @@ pub fn summaries(results: Vec<CaseResult<PointSummary>>) -> Vec<Summary> {
                     induction: c.induction.clone(),
                     amplitude_scale: c.amplitude_scale,
                     duration_s: c.duration_s,
+                    excitation: "modes".into(),
                     operating_points: Vec::new(),
                 });
                 out.len() - 1

@@ -25,6 +25,8 @@ pub enum Style {
     LineMarkers,
     /// A dashed line (e.g. the exact reference).
     Dashed,
+    /// Hollow markers (e.g. identified values whose verdict is not good).
+    HollowMarkers,
 }
 
 /// One named series of (x, y) points.
@@ -204,6 +206,16 @@ impl Chart {
                         .map_err(err)?
                         .label(&s.name)
                         .legend(move |(x, y)| Circle::new((x + 11, y), 5, color.filled()));
+                }
+                Style::HollowMarkers => {
+                    chart
+                        .draw_series(
+                            pts.iter()
+                                .map(|p| Circle::new(*p, 6, color.stroke_width(2))),
+                        )
+                        .map_err(err)?
+                        .label(&s.name)
+                        .legend(move |(x, y)| Circle::new((x + 11, y), 6, color.stroke_width(2)));
                 }
                 Style::Dashed => {
                     chart

@@ -77,13 +77,13 @@ pub struct OutputModel {
 
 /// A record's selected channels as a column-sample matrix (a view when the
 /// selection is all channels in order).
-enum StateData<'a> {
+pub(crate) enum StateData<'a> {
     View(MatRef<'a, f64>),
     Owned(Mat<f64>),
 }
 
 impl StateData<'_> {
-    fn mat(&self) -> MatRef<'_, f64> {
+    pub(crate) fn mat(&self) -> MatRef<'_, f64> {
         match self {
             StateData::View(m) => *m,
             StateData::Owned(m) => m.as_ref(),
@@ -91,7 +91,7 @@ impl StateData<'_> {
     }
 }
 
-fn state_data<'a>(record: &'a Record, names: &[&str]) -> Result<StateData<'a>, Error> {
+pub(crate) fn state_data<'a>(record: &'a Record, names: &[&str]) -> Result<StateData<'a>, Error> {
     let cols = names
         .iter()
         .map(|n| record.channel_index(n))
@@ -134,7 +134,7 @@ fn index_of(states: &[String], name: &str, what: &str) -> Result<usize, Error> {
     })
 }
 
-fn modal_params(states: &[String], params: &IdentParams) -> Result<ModalParams, Error> {
+pub(crate) fn modal_params(states: &[String], params: &IdentParams) -> Result<ModalParams, Error> {
     let displacements = match &params.displacements {
         Some(d) => Some(
             d.iter()

@@ -29,6 +29,11 @@
 //! * [`identify`] (the time-invariant pipeline over
 //!   [`rotorsid_capture::Experiments`]), [`identify_outputs`] (`y = C x`),
 //!   [`bootstrap`] (standard deviations of f and ζ).
+//! * [`assess_modes`]: a [`Verdict`] (`good` / `uncertain` / `poor`) on every
+//!   identified mode with the numbers behind it ([`ModeQuality`]: modal
+//!   participation in the records, block wild bootstrap σ, the shift between
+//!   the first and second half of the records, and against an exact mode
+//!   where one exists).
 //! * [`identify_periodic`] (periodic data, reference study eqs. 3–5): one
 //!   `A_k` per azimuth step `k = 0..N−1` from the columns
 //!   `X̄_k = [x(k), x(k+N), …]`, `Ȳ_k = [x(k+1), x(k+1+N), …]` of every
@@ -90,6 +95,7 @@ mod fit;
 mod identify;
 mod lsq;
 mod modal;
+mod quality;
 mod tracking;
 mod zoh;
 
@@ -107,6 +113,7 @@ pub use modal::{
     Group, ModalAnalysis, ModalParams, Mode, ModePair, PairParams, RealMode, hungarian, mac,
     mac_matrix, modal_analysis, modes_from_eigen, pair_modes,
 };
+pub use quality::{ModeQuality, QualityParams, ReferenceComparison, Verdict, assess_modes, judge};
 pub use tracking::{TrackParams, track_modes};
 pub use zoh::{
     C64, Continuous, ZohDiagnostics, ZohParams, continuous_to_discrete, discrete_to_continuous,

@@ -341,7 +341,7 @@ fn hinge_name(p: &OperatingPointResult, i: usize) -> String {
 /// The free response of the identified model from the record's initial
 /// state: (time [s], states sample-major).
 fn identified_response(p: &OperatingPointResult) -> Result<(Vec<f64>, Vec<f64>)> {
-    let rec = &p.record;
+    let rec = &p.records[0];
     let nk = rec.n_samples();
     let x0: Vec<f64> = p
         .states
@@ -491,12 +491,11 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
     // 200 points per second still resolve the 3rd flap mode), one panel each
     let (t, sim) = identified_response(p)?;
     let ns = p.states.len();
-    let k_end = t.len().min((5.0 / p.record.dt()).round() as usize + 1);
+    let k_end = t.len().min((5.0 / p.records[0].dt()).round() as usize + 1);
     let u = p.wind_speed;
     for i in 0..3.min(p.model.n_dof()) {
         let name = &p.states[i];
-        let orig: Vec<f64> = p
-            .record
+        let orig: Vec<f64> = p.records[0]
             .channel(name)?
             .iter()
             .map(|v| v.to_degrees())
@@ -618,7 +617,7 @@ pub fn induction_figure(p: &OperatingPointResult) -> Result<Figure> {
     };
     let (t, sim) = identified_response(p)?;
     let ns = p.states.len();
-    let orig = p.record.channel("a")?.to_vec();
+    let orig = p.records[0].channel("a")?.to_vec();
     let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + ia]).collect();
     let vaf = p.vaf_percent[ia].1;
     let u = p.wind_speed;

@@ -437,7 +437,7 @@ fn conditioning_checks(s: &Study) -> Vec<Check> {
         .iter()
         .flat_map(|p| p.identified.modal.modes.iter().map(|m| m.frequency_hz))
         .fold(0.0, f64::max);
-    let nyquist = 0.5 / s.points[0].record.dt();
+    let nyquist = 0.5 / s.points[0].records[0].dt();
     vec![
         Check::holds(
             "study/condition_number",
