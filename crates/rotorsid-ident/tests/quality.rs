@@ -149,8 +149,8 @@ fn bootstrap_sigma_matches_the_spread_over_noise_seeds() {
     let n_seeds = 16;
     let mut f = vec![Vec::new(); 2];
     let mut z = vec![Vec::new(); 2];
-    let mut sf = vec![0.0; 2];
-    let mut sz = vec![0.0; 2];
+    let mut sf = [0.0; 2];
+    let mut sz = [0.0; 2];
     for seed in 0..n_seeds {
         let rec = driven_decay(&sys, &[1.0, -0.5, 0.3, 0.8], 20_000, 2000 + seed);
         let ex = experiments(vec![rec]);
