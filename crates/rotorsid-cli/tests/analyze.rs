@@ -37,6 +37,9 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
             "frozen",
             "--duration",
             "2",
+            // the reference's single record: the pinned record checks below
+            "--excitation",
+            "reference",
         ])
         .args([
             "--amplitude-scale",
