@@ -52,6 +52,7 @@
 //!   as its sources (an identification error stays an identification error).
 
 pub mod catalogue;
+pub mod excitation;
 pub mod experiment;
 pub mod linear;
 pub mod steady;
@@ -87,6 +88,16 @@ pub enum Error {
         /// Wind speed [m/s].
         wind_speed: f64,
         /// The identification error.
+        #[source]
+        source: rotorsid_ident::Error,
+    },
+    /// The modal analysis of the exact linearization over the whole state
+    /// failed (the mode-shape excitation needs its eigenvectors).
+    #[error("modes of the exact linearization at {wind_speed} m/s")]
+    ExactModes {
+        /// Wind speed [m/s].
+        wind_speed: f64,
+        /// The modal-analysis error.
         #[source]
         source: rotorsid_ident::Error,
     },

@@ -13,7 +13,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use rotorsid_aeroelastic::study::run_operating_point;
 
-use crate::args::{load_blade, parse_induction, parse_wake, study_options};
+use crate::args::{ExcitationArg, load_blade, parse_induction, parse_wake, study_options};
 use crate::cmd_analyze::{PointSummary, Summary, point_summary};
 use crate::sweep::{CaseResult, Shard, merge, parse_cases, run_shard};
 
@@ -55,6 +55,7 @@ fn run_case(case: &crate::sweep::Case) -> Result<PointSummary> {
         parse_induction(&case.induction)?,
         case.duration_s,
         case.amplitude_scale,
+        ExcitationArg::Modes,
     )?;
     let p = run_operating_point(&blade, case.wind_speed_m_s, &o, |_, _, _| {})?;
     let tracks: Vec<(usize, String, usize)> = p
@@ -133,6 +134,7 @@ pub fn summaries(results: Vec<CaseResult<PointSummary>>) -> Vec<Summary> {
                     induction: c.induction.clone(),
                     amplitude_scale: c.amplitude_scale,
                     duration_s: c.duration_s,
+                    excitation: "modes".into(),
                     operating_points: Vec::new(),
                 });
                 out.len() - 1
