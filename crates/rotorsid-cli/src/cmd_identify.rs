@@ -44,11 +44,12 @@ pub struct IdentifyArgs {
     /// on near-singular data.
     #[arg(long, value_name = "R")]
     pub rank: Option<usize>,
-    /// Bootstrap resamples for the standard deviations of f and ζ (0: none);
-    /// over records with 4 or more files, else over moving blocks of 50
-    /// one-step residuals.
-    #[arg(long, default_value_t = 0, value_name = "N")]
-    pub bootstrap: usize,
+    /// Bootstrap resamples for the standard deviations of f and ζ (0: none).
+    /// `state`: over records with 4 or more files, else over moving blocks
+    /// of 50 one-step residuals (default 0). `era` / `ssi-cov`: over moving
+    /// blocks of fit residuals / of samples (default 100).
+    #[arg(long, value_name = "N")]
+    pub bootstrap: Option<usize>,
     /// Seed of the bootstrap.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -61,7 +62,14 @@ pub struct IdentifyArgs {
     /// Periodic identification (one A_k per azimuth step) and Floquet analysis.
     #[command(flatten)]
     pub periodic: crate::cmd_identify_periodic::PeriodicOptions,
+    /// The method, and the options of the output-only methods.
+    #[command(flatten)]
+    pub oma: crate::cmd_identify_oma::OmaOptions,
 }
+
+/// Below this VAF [%] of a state's free response the channels are not the
+/// state of a linear system (e.g. positions without velocities).
+const MIN_STATE_VAF_PERCENT: f64 = 50.0;
 
 /// A map serialized in the given order.
 struct Ordered<'a>(&'a [(String, f64)]);
@@ -203,7 +211,19 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
         .map(|g| parse_group(g))
         .collect::<anyhow::Result<_>>()?;
     let model = identify(&experiments, &state_refs, &params)?;
-    let spread = if args.bootstrap > 0 {
+    let worst = worst_vaf(&model);
+    if let Some((name, vaf)) = worst
+        && vaf < MIN_STATE_VAF_PERCENT
+    {
+        bail!(
+            "the channels are not the full state: the identified model's free response explains \
+             VAF {vaf:.1} % of `{name}` (below {MIN_STATE_VAF_PERCENT} %); `--method state` needs every \
+             q and q̇ as a channel. With only some outputs (displacements, strains, accelerations) use \
+             an output-only method: `--method era` for free decays, `--method ssi-cov` for ambient response"
+        );
+    }
+    let n_boot = args.bootstrap.unwrap_or(0);
+    let spread = if n_boot > 0 {
         let unit = if n_records >= 4 {
             BootstrapUnit::Records
         } else {
@@ -214,7 +234,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
             &model,
             &params,
             &BootstrapParams {
-                n_resamples: args.bootstrap,
+                n_resamples: n_boot,
                 unit,
                 seed: args.seed,
                 pair: PairParams {
@@ -243,6 +263,16 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
         outputs,
         n_records,
     })
+}
+
+/// The state with the lowest VAF of the model's free response.
+fn worst_vaf(model: &TimeInvariantModel) -> Option<(String, f64)> {
+    model
+        .states
+        .iter()
+        .zip(&model.fit.vaf_percent)
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(n, &v)| (n.clone(), v))
 }
 
 /// The JSON summary (the shape documented in the README).
@@ -431,6 +461,16 @@ pub fn to_table(outcome: &Outcome) -> String {
 
 /// Run `rotorsid identify`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
+    if args.oma.is_output_only() {
+        return crate::cmd_identify_oma::run(args);
+    }
+    let given = args.oma.given();
+    if !given.is_empty() {
+        bail!(
+            "{} belong to the output-only methods: add --method era or --method ssi-cov",
+            given.join(", ")
+        );
+    }
     if args.periodic.is_periodic() {
         return crate::cmd_identify_periodic::run_from(args);
     }

@@ -91,7 +91,7 @@ pub fn run_from(args: &crate::cmd_identify::IdentifyArgs) -> anyhow::Result<()> 
         (!args.outputs.is_empty(), "--outputs"),
         (!args.groups.is_empty(), "--groups"),
         (!args.displacements.is_empty(), "--displacements"),
-        (args.bootstrap > 0, "--bootstrap"),
+        (args.bootstrap.is_some_and(|n| n > 0), "--bootstrap"),
     ] {
         if given {
             bail!(

@@ -39,6 +39,7 @@ mod cmd_bem;
 mod cmd_blade;
 mod cmd_floquet;
 mod cmd_identify;
+mod cmd_identify_oma;
 mod cmd_identify_periodic;
 mod cmd_info;
 mod cmd_linearize;

@@ -429,10 +429,12 @@ pub fn ssi_cov(
     check_params(params, p.min(r))?;
     let n_lags = 2 * i;
     let n_blocks = params.bootstrap.n_blocks.max(1);
+    // Covariances up to lag 2i need records of at least twice that, and
+    // each bootstrap block too.
     let needed = if params.bootstrap.n_resamples > 0 {
-        (4 * n_lags * n_blocks).max(4 * n_lags)
+        2 * n_lags * n_blocks
     } else {
-        4 * n_lags
+        2 * n_lags
     };
     check_length(experiments, needed, i)?;
     let zeros = || vec![Mat::<f64>::zeros(p, r); n_lags];
