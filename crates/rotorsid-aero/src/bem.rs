@@ -5,9 +5,12 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::Error;
+use crate::choice::InductionLayout;
 use crate::momentum::{brent, induction_from_thrust_coefficient, prandtl_loss, thrust_coefficient};
 use crate::polar::{Coefficients, Interpolation, Polar};
-use crate::rotor::{BladeFrame, Model, OperatingPoint, blade_frame, free_stream_in_blade_frame};
+use crate::rotor::{
+    BladeFrame, Model, OperatingPoint, Section, blade_frame, free_stream_in_blade_frame,
+};
 
 /// Below this a velocity component counts as zero [m/s].
 pub const SMALL_SPEED: f64 = 1e-6;
@@ -16,16 +19,23 @@ const PHI_EPS: f64 = 1e-6;
 /// How the induction of a steady solve is found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum InductionModel {
-    /// One axial induction a for the whole rotor from the rotor thrust balance
-    /// C_T = 4a(1 − a) (Buhl above a = 0.4); a′ per section from the torque
-    /// balance (the reference study's model).
-    Uniform,
-    /// a and a′ per annulus with Prandtl losses and Buhl's correction, solved
-    /// as a 1-D residual in the inflow angle (Ning 2014).
-    Annular,
+    /// Solved by momentum balance in the given layout:
+    /// [`InductionLayout::Uniform`] finds one axial induction a for the whole
+    /// rotor from the rotor thrust balance C_T = 4a(1 − a) (Buhl above a = 0.4)
+    /// and a′ per section from the torque balance (the reference study's model);
+    /// [`InductionLayout::Annular`] finds a and a′ per annulus with Prandtl
+    /// losses and Buhl's correction, as a 1-D residual in the inflow angle
+    /// (Ning 2014).
+    Momentum(InductionLayout),
     /// The induction already in [`Data`] (`sections[i].a`, `.a_prime`) is kept
     /// (frozen wake).
     Frozen,
+}
+
+impl From<InductionLayout> for InductionModel {
+    fn from(layout: InductionLayout) -> Self {
+        InductionModel::Momentum(layout)
+    }
 }
 
 /// Knobs of a steady solve.
@@ -53,9 +63,9 @@ pub struct SolveParams {
 impl SolveParams {
     /// Tight tolerances suited to tests and the CLI: φ to 1e-10 rad, uniform a to
     /// 1e-10, 100 iterations, 10 bracket points per quadrant, 8 azimuths.
-    pub fn tight(induction: InductionModel, tip_loss: bool, hub_loss: bool) -> Self {
+    pub fn tight(induction: impl Into<InductionModel>, tip_loss: bool, hub_loss: bool) -> Self {
         Self {
-            induction,
+            induction: induction.into(),
             tip_loss,
             hub_loss,
             phi_tolerance: 1e-10,
@@ -341,18 +351,20 @@ fn solve_phi<F: FnMut(f64) -> f64>(
     None
 }
 
-/// Section force (y_B, z_B) per unit span and moment about x_B at the load point.
+/// Section force (y_B, z_B) per unit span and moment about x_B at the load
+/// point of section `sec` (its chord, aerodynamic centre and load point).
 #[inline]
 fn section_forces(
     rho: f64,
-    chord: f64,
+    sec: &Section,
     w: f64,
     u_n: f64,
     u_t: f64,
     theta: f64,
     coef: &Coefficients,
-    ac_minus_lp: f64,
 ) -> (f64, f64, f64) {
+    let chord = sec.chord;
+    let ac_minus_lp = sec.aero_centre - sec.load_point;
     let q = 0.5 * rho * w * w;
     let (fy, fz) = if w > 0.0 {
         // lift ⟂ to the relative flow, drag along it
@@ -537,16 +549,7 @@ fn rigid_blade(
         let w = u_n.hypot(u_t);
         let phi = if w > 0.0 { u_n.atan2(u_t) } else { 0.0 };
         let coef = ctx.coef(phi);
-        let (fy, fz, mx) = section_forces(
-            rho,
-            sec.chord,
-            w,
-            u_n,
-            u_t,
-            theta,
-            &coef,
-            sec.aero_centre - sec.load_point,
-        );
+        let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
         *st = SectionState {
             a,
             a_prime: ap,
@@ -617,9 +620,11 @@ pub fn bem_solve(
     let q_area = 0.5 * model.spec().air_density * model.rotor_area();
     let mut uniform_a = None;
     let (thrust, torque) = match params.induction {
-        InductionModel::Annular => run(data, Mode::Annular, &mut iterations, &mut without_root),
+        InductionModel::Momentum(InductionLayout::Annular) => {
+            run(data, Mode::Annular, &mut iterations, &mut without_root)
+        }
         InductionModel::Frozen => run(data, Mode::Frozen, &mut iterations, &mut without_root),
-        InductionModel::Uniform => {
+        InductionModel::Momentum(InductionLayout::Uniform) => {
             let a = if v_ax.abs() < SMALL_SPEED {
                 0.0
             } else {
@@ -774,6 +779,20 @@ pub enum AxialInduction<'a> {
     PerSection(&'a [f64]),
 }
 
+impl<'a> AxialInduction<'a> {
+    /// The induction elements `a` of a layout (a dynamic-inflow state's
+    /// `x[..n]`): `a[0]` for the whole rotor, or one per section.
+    ///
+    /// # Panics
+    /// If `a` is empty with [`InductionLayout::Uniform`] (a programming error).
+    pub fn of(layout: InductionLayout, a: &'a [f64]) -> Self {
+        match layout {
+            InductionLayout::Uniform => AxialInduction::Uniform(a[0]),
+            InductionLayout::Annular => AxialInduction::PerSection(a),
+        }
+    }
+}
+
 /// Knobs of [`blade_loads`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct LoadParams {
@@ -926,16 +945,7 @@ pub fn blade_loads_selected(
             model
                 .section_polar(i)
                 .eval_hinted_wrapped(alpha, model.interpolation(), &mut hints[i]);
-        let (fy, fz, mx) = section_forces(
-            rho,
-            sec.chord,
-            w,
-            u_n,
-            u_t,
-            theta,
-            &coef,
-            sec.aero_centre - sec.load_point,
-        );
+        let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
         torque += ws * (r * cb * fy + mx * sb);

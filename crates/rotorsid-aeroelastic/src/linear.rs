@@ -2,6 +2,7 @@
 //! Jacobian of the full state derivative, the inflow state included when it
 //! is on) and its modes, labelled by the participation of the hinge groups.
 
+use rotorsid_aero::Wake;
 use rotorsid_integrate::System;
 use rotorsid_multibody::{
     EquilibriumParams, Hub, LinearizeParams, StateForm, linearize as mb_linearize,
@@ -10,8 +11,8 @@ use rotorsid_multibody::{
 
 use crate::Error;
 use crate::steady::SteadyState;
-use crate::structure::StructuralTable;
-use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, Wake, structure_model};
+use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, structure_model};
+use rotorsid_blade::StructuralTable;
 
 /// One mode of the linearized system.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -161,7 +162,7 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
             }
         }
     }
-    let raw = isolated(|| mb_modes(&a, ns, n)).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, ns, n))?;
     let real = if matches!(model.coupling.wake, Wake::DynamicInflow(_)) {
         "inflow"
     } else {
@@ -210,8 +211,7 @@ pub fn structural_modes(
             fd_step: 1e-7,
         },
         |_, _| {},
-    )
-    .map_err(Error::Multibody)?;
+    )?;
     let mut x = eq.q.clone();
     x.extend(std::iter::repeat_n(0.0, n));
     let a = mb_linearize(
@@ -225,7 +225,7 @@ pub fn structural_modes(
         },
         |_, _| {},
     );
-    let raw = isolated(|| mb_modes(&a, 2 * n, n)).map_err(|e| Error::Eigen(e.0))?;
+    let raw = isolated(|| mb_modes(&a, 2 * n, n))?;
     Ok(label_modes(
         &raw,
         [&layout.lag, &layout.flap, &layout.torsion],

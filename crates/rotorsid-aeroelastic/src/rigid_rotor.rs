@@ -47,7 +47,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rotorsid_aero::{
-    AxialInduction, BladeInput, InductionModel, LoadFrame as AeroFrame, LoadParams,
+    AxialInduction, BladeInput, InductionLayout, LoadFrame as AeroFrame, LoadParams,
     Model as AeroModel, OperatingPoint, RotorBuilder, SectionAirfoil, SectionSpec, SolveParams,
     bem_solve, blade_frame, free_stream_in_blade_frame,
 };
@@ -63,9 +63,9 @@ use rotorsid_multibody::{
 };
 use std::f64::consts::TAU;
 
-use crate::blade::{Blade, standstill_frequencies, strip_centre_model};
+use crate::catalogue::standstill_frequencies;
 use crate::flaplag::{FlapLagParams, newton_on_period_map, strip_theory_a4};
-use crate::structure::StructuralTable;
+use rotorsid_blade::{Blade, StructuralTable, strip_centre_model};
 
 /// Errors of the rigid rotor.
 #[derive(Debug, thiserror::Error)]
@@ -581,7 +581,7 @@ impl RigidRotorModel {
                     &aero,
                     &mut d,
                     &axial,
-                    &SolveParams::tight(InductionModel::Annular, true, true),
+                    &SolveParams::tight(InductionLayout::Annular, true, true),
                 )
                 .map_err(Error::Aero)?;
                 (
@@ -627,7 +627,7 @@ impl RigidRotorModel {
             }
         };
         let rigid = rigid.with_springs(springs, op.rotor_speed)?;
-        let aero = strip_centre_model(&blade.aero)?;
+        let aero = strip_centre_model(&blade.aero).map_err(crate::Error::from)?;
         Self::new(blade.name.clone(), rigid, &aero, op, induction, hub_height)
     }
 

@@ -9,7 +9,7 @@ use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi
 use serde::Serialize;
 
 use crate::cmd_identify::IdentifyArgs;
-use crate::plots::{Chart, Series, Style};
+use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
 
 /// The identification method of `rotorsid identify`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
@@ -262,6 +262,7 @@ fn diagram_chart(result: &OmaResult) -> Chart {
         x_label: "frequency [Hz]".into(),
         y_label: "model order [-]".into(),
         log_y: false,
+        legend: Legend::UpperRight,
         series: classes
             .iter()
             .zip(points)
@@ -283,7 +284,7 @@ fn write_diagram(result: &OmaResult, out: &Path) -> anyhow::Result<()> {
     write_atomic(&stem.with_extension("json"), text.as_bytes())
         .with_context(|| "writing the stabilization diagram data")?;
     diagram_chart(result)
-        .write(&stem)
+        .write(&Theme::REPORT, &stem)
         .with_context(|| "drawing the stabilization diagram")?;
     Ok(())
 }
