@@ -64,18 +64,28 @@ fn simulate_nm80_writes_a_record_identify_reads() {
     }
     // 0.5 s at 2 kHz: 1001 samples
     assert_eq!(text.lines().count(), 1 + 1001);
-    let o = Command::new(BIN)
-        .args(["identify"])
-        .arg(&out)
-        .args([
-            "--states",
-            "q1,q2,q3,qd1,qd2,qd3",
-            "--max-condition",
-            "1e14",
-        ])
-        .output()
-        .unwrap();
+    // the full state of the coupled blade with a dynamic wake: [q, a, q̇]
+    let full: Vec<String> = (1..=15)
+        .map(|i| format!("q{i}"))
+        .chain(["a".to_string()])
+        .chain((1..=15).map(|i| format!("qd{i}")))
+        .collect();
+    let identify = |states: &str| {
+        Command::new(BIN)
+            .args(["identify"])
+            .arg(&out)
+            .args(["--states", states, "--max-condition", "1e14"])
+            .output()
+            .unwrap()
+    };
+    let o = identify(&full.join(","));
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // three hinges of fifteen are not the state: refused, pointing to the
+    // output-only methods (the free response explains VAF −119 % of qd2)
+    let o = identify("q1,q2,q3,qd1,qd2,qd3");
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("--method era"), "{err}");
 }
 
 #[test]
