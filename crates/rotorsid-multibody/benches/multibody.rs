@@ -5,26 +5,14 @@
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use nalgebra::Vector3;
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
-use rotorsid_multibody::superelement::{SuperelementParams, superelement_beam, uniform_stations};
+use rotorsid_multibody::superelement::uniform_reference_blade;
 use rotorsid_multibody::{
-    Data, Hub, Model, hamiltonian_derivative, momentum, second_order_derivative,
-    update_configuration,
+    Data, Model, hamiltonian_derivative, momentum, second_order_derivative, update_configuration,
 };
 
 fn blade(n_el: usize) -> Model {
-    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
-    let params = SuperelementParams {
-        root_radius: 1.2,
-        tip_radius: 40.0,
-        boundaries: None,
-        n_elements: n_el,
-        dummy_mass_fraction: 1e-6,
-    };
-    superelement_beam(Hub::spinning(1.7), Vector3::zeros(), &st, &params, &[])
-        .unwrap()
-        .0
+    uniform_reference_blade(n_el).unwrap().0
 }
 
 fn state(model: &Model) -> Vec<f64> {

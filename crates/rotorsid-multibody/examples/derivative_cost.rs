@@ -6,24 +6,14 @@
 
 use std::hint::black_box;
 
-use nalgebra::Vector3;
-use rotorsid_multibody::superelement::{SuperelementParams, superelement_beam, uniform_stations};
-use rotorsid_multibody::{Data, Hub, hamiltonian_derivative, momentum};
+use rotorsid_multibody::superelement::uniform_reference_blade;
+use rotorsid_multibody::{Data, hamiltonian_derivative, momentum};
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let n_el: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(3);
     let reps: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(10_000);
-    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
-    let params = SuperelementParams {
-        root_radius: 1.2,
-        tip_radius: 40.0,
-        boundaries: None,
-        n_elements: n_el,
-        dummy_mass_fraction: 1e-6,
-    };
-    let (model, _) =
-        superelement_beam(Hub::spinning(1.7), Vector3::zeros(), &st, &params, &[]).unwrap();
+    let (model, _) = uniform_reference_blade(n_el).unwrap();
     let n = model.n_dof();
     let q: Vec<f64> = (0..n).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
     let qd: Vec<f64> = (0..n).map(|i| 0.1 * ((i as f64) * 1.3).cos()).collect();

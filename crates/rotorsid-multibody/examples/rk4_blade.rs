@@ -6,10 +6,9 @@
 
 use std::time::Instant;
 
-use nalgebra::Vector3;
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
-use rotorsid_multibody::superelement::{SuperelementParams, superelement_beam, uniform_stations};
-use rotorsid_multibody::{Data, Hub, Model, hamiltonian_derivative, momentum};
+use rotorsid_multibody::superelement::uniform_reference_blade;
+use rotorsid_multibody::{Data, Model, hamiltonian_derivative, momentum};
 
 struct Blade<'a> {
     model: &'a Model,
@@ -44,16 +43,7 @@ fn cpu_seconds() -> f64 {
 }
 
 fn main() {
-    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
-    let params = SuperelementParams {
-        root_radius: 1.2,
-        tip_radius: 40.0,
-        boundaries: None,
-        n_elements: 3,
-        dummy_mass_fraction: 1e-6,
-    };
-    let (model, _) =
-        superelement_beam(Hub::spinning(1.7), Vector3::zeros(), &st, &params, &[]).unwrap();
+    let (model, _) = uniform_reference_blade(3).unwrap();
     let n = model.n_dof();
     let q: Vec<f64> = (0..n).map(|i| 0.01 * ((i as f64) * 0.7).sin()).collect();
     let qd = vec![0.0; n];

@@ -509,6 +509,29 @@ pub fn superelement_beam(
     Ok((b.build()?, layout))
 }
 
+/// The reference uniform blade of the benchmarks, examples and tests: 38.8 m
+/// of NM80-like size and stiffness (root 1.2 m, tip 40 m, 150 kg/m, EI flap
+/// 5.3e8 N m², EI edge 8.8e8 N m², GJ 1.6e8 N m²; 3 elements give 15 DOF,
+/// lowest flap ≈ 0.75 Hz, highest hinge mode ≈ 75 Hz) with `n_elements`
+/// elements (5 DOF each), on a hub spinning at 1.7 rad/s without gravity.
+pub fn uniform_reference_blade(n_elements: usize) -> Result<(Model, BeamLayout), Error> {
+    let stations = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
+    let params = SuperelementParams {
+        root_radius: 1.2,
+        tip_radius: 40.0,
+        boundaries: None,
+        n_elements,
+        dummy_mass_fraction: 1e-6,
+    };
+    superelement_beam(
+        Hub::spinning(1.7),
+        Vector3::zeros(),
+        &stations,
+        &params,
+        &[],
+    )
+}
+
 /// A uniform beam's two stations (helper for tests and examples).
 pub fn uniform_stations(
     root_radius: f64,

@@ -128,7 +128,7 @@ pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
 }
 
 use rotorsid_multibody::superelement::{
-    BeamLayout, SuperelementParams, superelement_beam, uniform_stations,
+    BeamLayout, SuperelementParams, superelement_beam, uniform_reference_blade, uniform_stations,
 };
 use rotorsid_multibody::{LinearizeParams, StateForm, linearize, modes};
 
@@ -275,13 +275,5 @@ pub fn to_hamiltonian(model: &Model, t: f64, x: &[f64]) -> Vec<f64> {
 /// A 15-DOF (3-element) uniform blade of NM80-like size and frequencies
 /// (lowest flap ≈ 0.75 Hz, highest hinge mode ≈ 75 Hz) on a hub at 1.7 rad/s.
 pub fn nm80_like_beam(n_el: usize) -> (Model, BeamLayout) {
-    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
-    let params = SuperelementParams {
-        root_radius: 1.2,
-        tip_radius: 40.0,
-        boundaries: None,
-        n_elements: n_el,
-        dummy_mass_fraction: 1e-6,
-    };
-    superelement_beam(Hub::spinning(1.7), Vector3::zeros(), &st, &params, &[]).unwrap()
+    uniform_reference_blade(n_el).unwrap()
 }

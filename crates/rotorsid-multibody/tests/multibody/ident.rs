@@ -7,7 +7,6 @@ use std::f64::consts::TAU;
 use rotorsid_capture::{Channel, Experiments, Recorder};
 use rotorsid_ident::{C64, IdentParams, PairParams, identify, pair_modes};
 use rotorsid_integrate::{Rk4Params, Rk4Work, rk4_integrate};
-use rotorsid_multibody::superelement::{SuperelementParams, superelement_beam, uniform_stations};
 use rotorsid_multibody::*;
 
 use crate::common::*;
@@ -47,23 +46,9 @@ fn rk4_factor(z: C64) -> C64 {
 /// ζ_RK4 (3.6e-6, 5.1e-6) dominates and must be matched to 5 % (actual ≤ 0.03 %).
 #[test]
 fn identified_free_decay_matches_linearization() {
-    let st = uniform_stations(1.2, 40.0, 150.0, 5.3e8, 8.8e8, 1.6e8, 100.0, 5.0);
-    let beam = SuperelementParams {
-        root_radius: 1.2,
-        tip_radius: 40.0,
-        boundaries: None,
-        n_elements: 3,
-        dummy_mass_fraction: 1e-6,
-    };
-    let model = superelement_beam(
-        Hub::spinning(1.7),
-        nalgebra::Vector3::zeros(),
-        &st,
-        &beam,
-        &[],
-    )
-    .unwrap()
-    .0;
+    let model = rotorsid_multibody::superelement::uniform_reference_blade(3)
+        .unwrap()
+        .0;
     let n = model.n_dof();
     assert_eq!(n, 15);
     let ns = 2 * n;
