@@ -281,10 +281,11 @@ impl Chart {
     }
 
     /// Write `<stem>.png` and `<stem>.svg`, each atomically; returns both
-    /// paths. Nothing is written when the chart cannot be drawn.
+    /// paths. The extension is appended, so a stem with a dot in it
+    /// (`fig4_q1_10.4ms`) keeps it. Nothing is written when the chart
+    /// cannot be drawn.
     pub fn write(&self, theme: &Theme, stem: &Path) -> Result<[PathBuf; 2], Error> {
-        let png = stem.with_extension("png");
-        let svg = stem.with_extension("svg");
+        let [png, svg] = figure_paths(stem);
         let (png_bytes, svg_text) = (self.to_png(theme)?, self.to_svg(theme)?);
         rotorsid_capture::write_atomic(&png, &png_bytes)?;
         rotorsid_capture::write_atomic(&svg, svg_text.as_bytes())?;
@@ -431,9 +432,29 @@ impl Chart {
     }
 }
 
+/// The `.png` and `.svg` paths of a figure stem: the extension is appended,
+/// never substituted for what follows the stem's last dot.
+fn figure_paths(stem: &Path) -> [PathBuf; 2] {
+    let with = |ext: &str| {
+        let mut name = stem.as_os_str().to_owned();
+        name.push(ext);
+        PathBuf::from(name)
+    };
+    [with(".png"), with(".svg")]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn figure_names_keep_the_decimals_of_the_stem() {
+        let [a, _] = figure_paths(Path::new("out/fig4_q1_10.4ms"));
+        let [b, bs] = figure_paths(Path::new("out/fig4_q1_10.6ms"));
+        assert_eq!(a, Path::new("out/fig4_q1_10.4ms.png"));
+        assert_eq!(b, Path::new("out/fig4_q1_10.6ms.png"));
+        assert_eq!(bs, Path::new("out/fig4_q1_10.6ms.svg"));
+    }
 
     fn campbell() -> Chart {
         let winds = [7.0, 10.0, 13.0, 16.0, 19.0];
