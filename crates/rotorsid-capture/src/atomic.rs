@@ -6,7 +6,8 @@
 //! target: a reader sees the old file or the complete new one, never a
 //! partial one, and a failure leaves no file behind. A target that is a
 //! directory (or a link to one, or a path ending in a separator) is refused
-//! rather than written into.
+//! rather than written into, and so is a target without write permission
+//! (a read-only file is an error, never silently replaced).
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -43,6 +44,12 @@ pub fn write_atomic_with(
             )));
         }
     };
+    if std::fs::metadata(path).is_ok_and(|m| m.permissions().readonly()) {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::PermissionDenied,
+            "is read-only: refusing to replace it",
+        )));
+    }
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -120,6 +127,21 @@ mod tests {
         // a path ending in a separator that names no directory yet is refused too
         let e = write_atomic(&dir.path().join("new/"), b"x").unwrap_err();
         assert!(e.to_string().contains("is a directory"), "{e}");
+    }
+
+    #[test]
+    fn a_read_only_target_is_an_error_and_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("keep.csv");
+        std::fs::write(&p, b"old").unwrap();
+        let mut perm = std::fs::metadata(&p).unwrap().permissions();
+        perm.set_readonly(true);
+        std::fs::set_permissions(&p, perm).unwrap();
+        let e = write_atomic(&p, b"new").unwrap_err();
+        assert!(e.to_string().contains("read-only"), "{e}");
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        assert!(std::fs::metadata(&p).unwrap().permissions().readonly());
+        assert_eq!(names(dir.path()), ["keep.csv"]);
     }
 
     #[test]
