@@ -162,6 +162,32 @@ pub fn study_options(
     Ok(o)
 }
 
+/// Refuse an output path that names one of the inputs (the same file by
+/// device and inode, so a link or a `./` spelling is caught too): writing it
+/// would destroy the input. `flag` names the output option in the message.
+pub fn refuse_output_that_is_an_input<'a>(
+    flag: &str,
+    out: &Path,
+    inputs: impl IntoIterator<Item = &'a Path>,
+) -> Result<()> {
+    use std::os::unix::fs::MetadataExt;
+    let Ok(o) = std::fs::metadata(out) else {
+        return Ok(()); // a new file is never an input
+    };
+    for input in inputs {
+        if let Ok(i) = std::fs::metadata(input)
+            && (i.dev(), i.ino()) == (o.dev(), o.ino())
+        {
+            bail!(
+                "{flag} {}: is the input {}; refusing to overwrite an input",
+                out.display(),
+                input.display()
+            );
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -190,6 +190,9 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> anyhow::Error {
 
 /// Run `rotorsid bem`.
 pub fn run(args: BemArgs) -> anyhow::Result<()> {
+    if let Some(json) = &args.json {
+        crate::args::refuse_output_that_is_an_input("--json", json, [Path::new(&args.blade)])?;
+    }
     let model = match args.blade.as_str() {
         "nrel5mw" => builtin::nrel5mw(Interpolation::Linear)?,
         "nm80" => builtin::nm80(Interpolation::Linear)?,

@@ -431,6 +431,13 @@ pub fn to_table(outcome: &Outcome) -> String {
 
 /// Run `rotorsid identify`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
+    if let Some(json) = &args.json {
+        crate::args::refuse_output_that_is_an_input(
+            "--json",
+            json,
+            args.files.iter().map(PathBuf::as_path),
+        )?;
+    }
     if args.periodic.is_periodic() {
         return crate::cmd_identify_periodic::run_from(args);
     }

@@ -60,6 +60,16 @@ struct LinearizeJson {
 
 /// Run `rotorsid linearize`.
 pub fn run(args: LinearizeArgs) -> Result<()> {
+    if let Some(json) = &args.json {
+        crate::args::refuse_output_that_is_an_input(
+            "--json",
+            json,
+            args.model
+                .as_deref()
+                .into_iter()
+                .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+        )?;
+    }
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
     }

@@ -86,6 +86,14 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
 
 /// Run `rotorsid simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
+    crate::args::refuse_output_that_is_an_input(
+        "--out",
+        &args.out,
+        args.model
+            .as_deref()
+            .into_iter()
+            .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+    )?;
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::simulate(
             &args.blade,
