@@ -21,54 +21,39 @@ fn copy_example(dir: &Path, name: &str) -> Vec<u8> {
     bytes
 }
 
-/// `identify s.csv --json s.csv` and `simulate --model m.toml --out m.toml`
-/// refuse, and the input is kept byte for byte.
+/// Run `args` in `dir`, expect a refusal naming the input, and `input` kept
+/// byte for byte.
+fn assert_refused_and_kept(dir: &Path, args: &[&str], input: &str, bytes: &[u8]) {
+    let o = run(dir, args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("is the input"), "{err}");
+    assert_eq!(std::fs::read(dir.join(input)).unwrap(), bytes);
+}
+
+/// `identify s.csv --json s.csv`, `simulate --model m.toml --out m.toml` and
+/// `linearize --model m.toml --json m.toml` refuse, and the input is kept.
 #[test]
 fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     let dir = tempfile::tempdir().unwrap();
-    let csv = copy_example(dir.path(), "decay.csv");
-    let o = run(
-        dir.path(),
-        &["identify", "decay.csv", "--json", "./decay.csv"],
-    );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("is the input"), "{err}");
-    assert_eq!(std::fs::read(dir.path().join("decay.csv")).unwrap(), csv);
-
-    let toml = copy_example(dir.path(), "flaplag.toml");
-    let o = run(
-        dir.path(),
-        &[
-            "simulate",
-            "--model",
-            "flaplag.toml",
-            "--duration",
-            "1",
-            "--out",
-            "flaplag.toml",
-        ],
-    );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("is the input"), "{err}");
-    assert_eq!(
-        std::fs::read(dir.path().join("flaplag.toml")).unwrap(),
-        toml
-    );
-
-    let o = run(
-        dir.path(),
-        &[
-            "linearize",
-            "--model",
-            "flaplag.toml",
-            "--json",
-            "flaplag.toml",
-        ],
-    );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success() && err.contains("is the input"), "{err}");
-    assert_eq!(
-        std::fs::read(dir.path().join("flaplag.toml")).unwrap(),
-        toml
-    );
+    let d = dir.path();
+    let csv = copy_example(d, "decay.csv");
+    let identify = ["identify", "decay.csv", "--json", "./decay.csv"];
+    assert_refused_and_kept(d, &identify, "decay.csv", &csv);
+    let toml = copy_example(d, "flaplag.toml");
+    let simulate = [
+        "simulate",
+        "--model",
+        "flaplag.toml",
+        "--out",
+        "flaplag.toml",
+    ];
+    assert_refused_and_kept(d, &simulate, "flaplag.toml", &toml);
+    let linearize = [
+        "linearize",
+        "--model",
+        "flaplag.toml",
+        "--json",
+        "flaplag.toml",
+    ];
+    assert_refused_and_kept(d, &linearize, "flaplag.toml", &toml);
 }
