@@ -20,9 +20,10 @@
 //! * [`system`]: [`system::AeroelasticModel`] and the RK4 [`system::AeroelasticSystem`];
 //! * [`steady`], [`linear`], [`experiment`], [`study`];
 //! * [`catalogue`]: the built-in `nm80` and `nrel5mw` blades and the
-//!   NM80-class derivation with its frequency oracle (docs/nm80-blade.md);
-//! * [`flaplag`]: the periodic rigid flap–lag rotor of the reference study's section 5;
-//! * [`rigid_rotor`]: the same physics through the general crates (multibody + aero).
+//!   NM80-class derivation with its frequency oracle (docs/nm80-blade.md).
+//!
+//! The periodic rigid rotors (the reference study's flap–lag equations and
+//! the rigid blade built from multibody + aero) live in `rotorsid-periodic`.
 //!
 //! # Example: steady state and exact modes of the NM80-class blade at 7 m/s
 //!
@@ -51,10 +52,9 @@
 //!   as its sources (an identification error stays an identification error).
 
 pub mod catalogue;
+pub mod excitation;
 pub mod experiment;
-pub mod flaplag;
 pub mod linear;
-pub mod rigid_rotor;
 pub mod steady;
 pub mod study;
 pub mod system;
@@ -88,6 +88,16 @@ pub enum Error {
         /// Wind speed [m/s].
         wind_speed: f64,
         /// The identification error.
+        #[source]
+        source: rotorsid_ident::Error,
+    },
+    /// The modal analysis of the exact linearization over the whole state
+    /// failed (the mode-shape excitation needs its eigenvectors).
+    #[error("modes of the exact linearization at {wind_speed} m/s")]
+    ExactModes {
+        /// Wind speed [m/s].
+        wind_speed: f64,
+        /// The modal-analysis error.
         #[source]
         source: rotorsid_ident::Error,
     },

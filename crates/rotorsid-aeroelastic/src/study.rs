@@ -19,15 +19,14 @@ use rotorsid_aero::OperatingPoint;
 use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_capture::{Experiments, Record};
 use rotorsid_ident::{
-    IdentParams, Mode, ModePair, PairParams, TimeInvariantModel, TrackParams, identify, pair_modes,
-    track_modes,
+    IdentParams, Mode, ModePair, ModeQuality, PairParams, QualityParams, TimeInvariantModel,
+    TrackParams, assess_modes, identify, pair_modes, track_modes,
 };
 use rotorsid_integrate::System;
 
 use crate::Error;
-use crate::experiment::{
-    DecayParams, DecayRun, free_decay_with_progress, hinge_angle_channel, identified_states,
-};
+use crate::excitation::{Excitation, plan_records, run_records};
+use crate::experiment::{DecayParams, hinge_angle_channel, identified_states};
 use crate::linear::{ExactMode, Linearization, isolated, linearize};
 use crate::steady::{SteadyParams, SteadyState, steady_state};
 use crate::system::{AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams};
@@ -42,6 +41,10 @@ pub struct StudyOptions {
     pub induction: InductionLayout,
     /// The free-decay experiment (duration, step, sampling, amplitude scale).
     pub decay: DecayParams,
+    /// Which free decays are recorded and fitted together.
+    pub excitation: Excitation,
+    /// Knobs of the quality verdict on every identified mode.
+    pub quality: QualityParams,
     /// Include the induction `a` as an identified state (meaningful with a
     /// dynamic wake; the reference study's section 4.2.2).
     pub inflow_state: bool,
@@ -60,12 +63,16 @@ pub struct StudyOptions {
 impl StudyOptions {
     /// The reference study's experiment: 40 s free decay at 2 kHz with RK4 at
     /// 0.5 ms, amplitude scale 1, uniform induction, `a` identified when the
-    /// wake is dynamic, frequency weight 1, tracking MAC ≥ 0.5, 3 elements.
+    /// wake is dynamic, frequency weight 1, tracking MAC ≥ 0.5, 3 elements;
+    /// the reference's single record ([`Excitation::Reference`]) and the
+    /// standard verdict ([`QualityParams::standard`]).
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
             induction: InductionLayout::Uniform,
             decay: DecayParams::reference(1.0),
+            excitation: Excitation::Reference,
+            quality: QualityParams::standard(),
             inflow_state: matches!(wake, Wake::DynamicInflow(_)),
             max_condition: 1e12,
             pair: PairParams {
@@ -74,6 +81,19 @@ impl StudyOptions {
             min_track_mac: 0.5,
             structure: StructureParams::REFERENCE,
             steady: SteadyParams::TIGHT,
+        }
+    }
+}
+
+impl StudyOptions {
+    /// [`StudyOptions::reference`] with the default excitation design, one
+    /// record along each of the first five exact modes
+    /// ([`Excitation::standard`], docs/theory.md "Excitation design"):
+    /// what `rotorsid analyze` runs.
+    pub fn standard(wake: Wake) -> Self {
+        Self {
+            excitation: Excitation::standard(),
+            ..Self::reference(wake)
         }
     }
 }
@@ -116,8 +136,10 @@ pub struct OperatingPointResult {
     pub model: AeroelasticModel,
     /// Steady state.
     pub steady: SteadyState,
-    /// The free-decay record (steady values subtracted).
-    pub record: Record,
+    /// The free-decay records (steady values subtracted), in the order of
+    /// the excitation design; each names its design in the metadata
+    /// `excitation_record` (`reference`, `1st flap`, ...).
+    pub records: Vec<Record>,
     /// The steady value of each record channel.
     pub steady_values: Vec<f64>,
     /// The identified states, in order (`q…`, [`a`], `qd…`).
@@ -133,6 +155,9 @@ pub struct OperatingPointResult {
     pub exact_labels: Vec<String>,
     /// Identified ↔ exact pairs, sorted by exact index.
     pub pairs: Vec<PairedMode>,
+    /// The verdict on every identified mode (one per
+    /// `identified.modal.modes`), with the exact comparison where paired.
+    pub quality: Vec<ModeQuality>,
     /// VAF per identified state [%] (the free response from the record's
     /// initial state).
     pub vaf_percent: Vec<(String, f64)>,
@@ -151,6 +176,14 @@ impl OperatingPointResult {
             .iter()
             .find(|p| p.exact == e)
             .map(|p| (&self.identified.modal.modes[p.identified], p.mac))
+    }
+
+    /// The verdict on the identified partner of exact mode `e`, if any.
+    pub fn quality_for_exact(&self, e: usize) -> Option<&ModeQuality> {
+        self.pairs
+            .iter()
+            .find(|p| p.exact == e)
+            .map(|p| &self.quality[p.identified])
     }
 }
 
@@ -259,6 +292,31 @@ pub fn identify_decay(
     Ok((identified, record))
 }
 
+/// Identify several decay records of the operating point at `wind_speed`
+/// [m/s] together over `states` (no `(x_k, x_k+1)` pair spans two records)
+/// and judge every identified mode from the data alone
+/// ([`assess_modes`]); on a thread of its own ([`isolated`]). The records
+/// are given back. An identification error stays one
+/// ([`Error::Identification`]).
+pub fn identify_records(
+    records: Vec<Record>,
+    states: &[String],
+    params: &IdentParams,
+    quality: &QualityParams,
+    wind_speed: f64,
+) -> Result<(TimeInvariantModel, Vec<ModeQuality>, Vec<Record>), Error> {
+    let names: Vec<&str> = states.iter().map(String::as_str).collect();
+    let experiments = Experiments::new(records)?;
+    // faer's kernels leave the thread slow for SSE code (see linear::isolated)
+    let (identified, judged) = isolated(|| {
+        let id = identify(&experiments, &names, params)?;
+        let q = assess_modes(&experiments, &id, params, quality)?;
+        Ok::<_, rotorsid_ident::Error>((id, q))
+    })
+    .map_err(|source| Error::Identification { wind_speed, source })?;
+    Ok((identified, judged, experiments.into_records()))
+}
+
 /// The coupled model of `blade` at wind speed `wind` [m/s] on its schedule.
 pub fn operating_model(
     blade: &Blade,
@@ -292,20 +350,7 @@ pub fn run_operating_point(
     let steady = steady_state(&model, &options.steady)?;
     timing.steady_s = t.elapsed().as_secs_f64();
 
-    let t = Instant::now();
-    let run: DecayRun = free_decay_with_progress(&model, &steady, &options.decay, |d, n| {
-        progress(Stage::Simulation, d, n)
-    })?;
-    timing.simulation_s = t.elapsed().as_secs_f64();
-
-    progress(Stage::Identification, 0, 1);
-    let t = Instant::now();
-    let n = model.n_dof();
-    let states = state_names(&model, options.inflow_state);
-    let ip = decay_ident_params(&model, options.max_condition);
-    let (identified, record) = identify_decay(run.record, &states, &ip, wind)?;
-    timing.identification_s = t.elapsed().as_secs_f64();
-
+    // the exact linearization first: the mode-shape excitation needs its modes
     progress(Stage::Linearization, 0, 1);
     let t = Instant::now();
     let exact = linearize(&model, &steady)?;
@@ -317,6 +362,33 @@ pub fn run_operating_point(
         .collect();
     let exact_modes: Vec<Mode> = osc.iter().map(|e| exact_as_mode(e)).collect();
     let exact_labels = osc.iter().map(|e| e.label.clone()).collect();
+
+    let t = Instant::now();
+    let plan = plan_records(&model, &steady, &exact, &options.excitation, &options.decay)?;
+    let runs = run_records(&model, &steady, &plan, &options.decay, |d, n| {
+        progress(Stage::Simulation, d, n)
+    })?;
+    let steady_values = runs[0].steady_values.clone();
+    let records: Vec<Record> = runs
+        .into_iter()
+        .zip(&plan)
+        .map(|(run, planned)| {
+            let mut r = run.record;
+            r.metadata
+                .insert("excitation_record".into(), planned.name.clone().into());
+            r
+        })
+        .collect();
+    timing.simulation_s = t.elapsed().as_secs_f64();
+
+    progress(Stage::Identification, 0, 1);
+    let t = Instant::now();
+    let n = model.n_dof();
+    let states = state_names(&model, options.inflow_state);
+    let ip = decay_ident_params(&model, options.max_condition);
+    let (identified, mut quality, records) =
+        identify_records(records, &states, &ip, &options.quality, wind)?;
+    timing.identification_s = t.elapsed().as_secs_f64();
 
     let id_q: Vec<Mode> = identified
         .modal
@@ -333,6 +405,13 @@ pub fn run_operating_point(
         })
         .collect();
     pairs.sort_by_key(|p| p.exact);
+    for p in &pairs {
+        quality[p.identified] = quality[p.identified].clone().with_reference(
+            &exact_modes[p.exact],
+            p.mac,
+            &options.quality,
+        );
+    }
     let vaf_percent = states
         .iter()
         .cloned()
@@ -346,14 +425,15 @@ pub fn run_operating_point(
         rotor_speed: model.op.rotor_speed,
         pitch: model.op.pitch,
         steady,
-        record,
-        steady_values: run.steady_values,
+        records,
+        steady_values,
         states,
         identified,
         exact,
         exact_modes,
         exact_labels,
         pairs,
+        quality,
         vaf_percent,
         condition_number,
         singular_values,

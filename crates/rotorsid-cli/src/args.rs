@@ -141,6 +141,15 @@ pub fn load_blade(spec: &str) -> Result<Blade> {
     }
 }
 
+/// `--excitation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ExcitationArg {
+    /// One record along each of the first five exact modes.
+    Modes,
+    /// The reference study's single record.
+    Reference,
+}
+
 /// The study options of a wake / induction / duration / scale choice
 /// (`analyze` and each case of `sweep`).
 pub fn study_options(
@@ -148,6 +157,7 @@ pub fn study_options(
     induction: InductionLayout,
     duration: f64,
     amplitude_scale: f64,
+    excitation: ExcitationArg,
 ) -> Result<StudyOptions> {
     if !(duration > 0.0 && duration.is_finite()) {
         bail!("--duration {duration} must be > 0");
@@ -155,7 +165,10 @@ pub fn study_options(
     if !amplitude_scale.is_finite() {
         bail!("--amplitude-scale {amplitude_scale} must be finite");
     }
-    let mut o = StudyOptions::reference(wake);
+    let mut o = match excitation {
+        ExcitationArg::Modes => StudyOptions::standard(wake),
+        ExcitationArg::Reference => StudyOptions::reference(wake),
+    };
     o.induction = induction;
     o.decay.duration = duration;
     o.decay.amplitude_scale = amplitude_scale;

@@ -24,6 +24,9 @@ pub enum Style {
     /// over the simulated one: compact where a dashed line over a long
     /// oscillating record would be thousands of dashes).
     Thin,
+    /// Hollow markers (values flagged as not trustworthy, e.g. identified
+    /// modes whose verdict is not `good`).
+    HollowMarkers,
 }
 
 /// One named series of (x, y) points.
@@ -406,6 +409,20 @@ impl Chart {
                     if labelled {
                         a.label(&s.name)
                             .legend(move |(x, y)| Circle::new((x + 11, y), r, color.filled()));
+                    }
+                }
+                Style::HollowMarkers => {
+                    let r = theme.marker_radius + 1;
+                    let a = chart
+                        .draw_series(
+                            pts.iter()
+                                .map(|p| Circle::new(*p, r, color.stroke_width(2))),
+                        )
+                        .map_err(err)?;
+                    if labelled {
+                        a.label(&s.name).legend(move |(x, y)| {
+                            Circle::new((x + 11, y), r, color.stroke_width(2))
+                        });
                     }
                 }
                 Style::Dashed => {
