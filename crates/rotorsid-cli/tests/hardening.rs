@@ -57,3 +57,64 @@ fn an_output_that_is_an_input_is_refused_and_the_input_kept() {
     ];
     assert_refused_and_kept(d, &linearize, "flaplag.toml", &toml);
 }
+
+fn names(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    v.sort();
+    v
+}
+
+fn analyze(dir: &Path, wind: &str, out: &str) -> Output {
+    let args = [
+        "analyze",
+        "--winds",
+        wind,
+        "--wake",
+        "frozen",
+        "--duration",
+        "2",
+        "--threads",
+        "1",
+        "--no-plots",
+        "--quiet",
+        "--out",
+        out,
+    ];
+    run(dir, &args)
+}
+
+/// Re-running `analyze` into an old `--out` replaces it as a whole (no stale
+/// record of a wind not in the new run), leaves no temporary directory, and
+/// an `--out` that is a file is refused before the computation.
+#[test]
+fn analyze_output_is_one_complete_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    for wind in ["7", "8"] {
+        let o = analyze(d, wind, "r");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    let records = names(&d.join("r/records"));
+    assert!(
+        records.iter().any(|n| n.starts_with("decay_8ms"))
+            && !records.iter().any(|n| n.starts_with("decay_7ms")),
+        "{records:?}"
+    );
+    assert_eq!(names(d), ["r"]);
+
+    std::fs::write(d.join("f"), b"keep").unwrap();
+    let start = std::time::Instant::now();
+    let o = analyze(d, "7", "f");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("not a directory"),
+        "{err}"
+    );
+    // refused up front: far less than the study's own run time (seconds)
+    assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
+    assert_eq!(std::fs::read(d.join("f")).unwrap(), b"keep");
+    assert_eq!(names(d), ["f", "r"]);
+}
