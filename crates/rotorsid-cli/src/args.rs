@@ -171,8 +171,31 @@ pub fn study_options(
     };
     o.induction = induction;
     o.decay.duration = duration;
+    // a lower bound: at least one channel (the time) per sample
+    check_record_memory("--duration", duration * o.decay.sample_rate, 1)?;
     o.decay.amplitude_scale = amplitude_scale;
     Ok(o)
+}
+
+/// The most memory one record may take [bytes] (4 GiB): a run that would
+/// need more is refused up front with its estimate, not aborted by the
+/// allocator part way.
+pub const RECORD_MEMORY_LIMIT_BYTES: f64 = 4.0 * 1024.0 * 1024.0 * 1024.0;
+
+/// Refuse a record of `n_samples` × `n_channels` f64 values that would take
+/// more than [`RECORD_MEMORY_LIMIT_BYTES`]; `what` names the flags that set
+/// its size. The message states the estimate.
+pub fn check_record_memory(what: &str, n_samples: f64, n_channels: usize) -> Result<()> {
+    let bytes = n_samples * n_channels as f64 * 8.0;
+    if !(bytes <= RECORD_MEMORY_LIMIT_BYTES) {
+        bail!(
+            "{what}: the record would need at least {bytes:.4e} bytes ({n_samples:.4e} \
+             samples × {n_channels} channel(s) × 8 bytes), more than the limit of \
+             {RECORD_MEMORY_LIMIT_BYTES:.4e} bytes (4 GiB); shorten the duration or lower \
+             the sample rate"
+        );
+    }
+    Ok(())
 }
 
 /// Refuse an output path that names one of the inputs (the same file by

@@ -176,6 +176,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     let n_samples = n_steps / every + 1;
     let width = header.len();
+    crate::args::check_record_memory("--duration, --sample-rate", n_samples as f64, width)?;
     let mut rows = vec![0.0; n_samples * width];
     let mut sys = HamiltonianSystem { model, data };
     let mut out_data = Data::new(model);

@@ -67,7 +67,7 @@ fn names(dir: &Path) -> Vec<String> {
     v
 }
 
-fn analyze(dir: &Path, wind: &str, out: &str) -> Output {
+fn analyze(dir: &Path, wind: &str, duration: &str, out: &str) -> Output {
     let args = [
         "analyze",
         "--winds",
@@ -75,7 +75,7 @@ fn analyze(dir: &Path, wind: &str, out: &str) -> Output {
         "--wake",
         "frozen",
         "--duration",
-        "2",
+        duration,
         "--threads",
         "1",
         "--no-plots",
@@ -94,7 +94,7 @@ fn analyze_output_is_one_complete_run() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     for wind in ["7", "8"] {
-        let o = analyze(d, wind, "r");
+        let o = analyze(d, wind, "2", "r");
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     }
     let records = names(&d.join("r/records"));
@@ -107,7 +107,7 @@ fn analyze_output_is_one_complete_run() {
 
     std::fs::write(d.join("f"), b"keep").unwrap();
     let start = std::time::Instant::now();
-    let o = analyze(d, "7", "f");
+    let o = analyze(d, "7", "2", "f");
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success() && err.contains("not a directory"),
@@ -117,4 +117,32 @@ fn analyze_output_is_one_complete_run() {
     assert!(start.elapsed().as_secs_f64() < 1.0, "{:?}", start.elapsed());
     assert_eq!(std::fs::read(d.join("f")).unwrap(), b"keep");
     assert_eq!(names(d), ["f", "r"]);
+}
+
+/// `simulate --duration 1e8` and `analyze --duration 1e12` are refused with
+/// the memory estimate, not aborted by the allocator (exit 134).
+#[test]
+fn a_record_too_large_for_memory_is_refused_with_its_estimate() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    copy_example(d, "flaplag.toml");
+    let simulate = [
+        "simulate",
+        "--model",
+        "flaplag.toml",
+        "--duration",
+        "1e8",
+        "--dt",
+        "0.001",
+        "--sample-rate",
+        "200",
+        "--out",
+        "x.csv",
+    ];
+    for o in [run(d, &simulate), analyze(d, "7", "1e12", "r")] {
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{err}");
+        assert!(err.contains("bytes") && err.contains("limit"), "{err}");
+    }
+    assert_eq!(names(d), ["flaplag.toml"]);
 }
