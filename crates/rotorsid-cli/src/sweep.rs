@@ -205,10 +205,24 @@ pub fn shard_cases(cases: &[Case], shard: Shard) -> Vec<Case> {
 pub struct CaseResult<T> {
     /// Number of cases in the whole list (to check completeness on merge).
     pub n_cases: usize,
+    /// Fingerprint of the whole case list ([`cases_fingerprint`]): `merge`
+    /// refuses shards of two different lists even when their counts agree.
+    pub cases_fingerprint: String,
     /// The case.
     pub case: Case,
     /// The runner's result.
     pub result: T,
+}
+
+/// A fingerprint of a case list: the 64-bit FNV-1a hash of its JSON text, as
+/// 16 hex digits (deterministic across runs and machines; a check against
+/// mixing lists, not a cryptographic digest).
+pub fn cases_fingerprint(cases: &[Case]) -> Result<String> {
+    let text = serde_json::to_vec(cases)?;
+    let hash = text.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    });
+    Ok(format!("{hash:016x}"))
 }
 
 /// The file name of a case's result.
@@ -226,11 +240,13 @@ pub fn run_shard<T: Serialize>(
 ) -> Result<Vec<PathBuf>> {
     fs::create_dir_all(out).with_context(|| out.display().to_string())?;
     let mut written = Vec::new();
+    let fingerprint = cases_fingerprint(cases)?;
     for case in shard_cases(cases, shard) {
         let result = run(&case).with_context(|| format!("case {}", case.index))?;
         let path = out.join(case_file_name(&case));
         let text = serde_json::to_string_pretty(&CaseResult {
             n_cases: cases.len(),
+            cases_fingerprint: fingerprint.clone(),
             case,
             result,
         })?;
@@ -245,6 +261,7 @@ pub fn run_shard<T: Serialize>(
 pub fn merge<T: for<'de> Deserialize<'de>>(dirs: &[PathBuf]) -> Result<Vec<CaseResult<T>>> {
     let mut by_index: BTreeMap<usize, (PathBuf, CaseResult<T>)> = BTreeMap::new();
     let mut n_cases = None;
+    let mut fingerprint: Option<(PathBuf, String)> = None;
     for dir in dirs {
         let entries = fs::read_dir(dir).with_context(|| dir.display().to_string())?;
         let mut paths: Vec<PathBuf> = entries
@@ -269,6 +286,17 @@ pub fn merge<T: for<'de> Deserialize<'de>>(dirs: &[PathBuf]) -> Result<Vec<CaseR
                         r.n_cases
                     )
                 }
+                _ => {}
+            }
+            match &fingerprint {
+                None => fingerprint = Some((p.clone(), r.cases_fingerprint.clone())),
+                Some((first, f)) if *f != r.cases_fingerprint => bail!(
+                    "{}: from a different case list (fingerprint {}) than {} ({f}); \
+                     refusing to merge shards of two lists",
+                    p.display(),
+                    r.cases_fingerprint,
+                    first.display()
+                ),
                 _ => {}
             }
             if let Some((other, _)) = by_index.get(&r.case.index) {
@@ -359,6 +387,16 @@ duration_s = 20.0
         let dup = vec![shard_dirs[0].clone(), shard_dirs[0].clone()];
         let e = merge::<f64>(&dup).unwrap_err().to_string();
         assert!(e.contains("twice"), "{e}");
+        // Shards of another list with the same count are refused: here the
+        // second study's duration differs, nothing else.
+        let other = parse_cases(&CASES.replace("20.0", "30.0"), "CASES.toml").unwrap();
+        assert_eq!(other.len(), cases.len());
+        let foreign = dir.path().join("foreign");
+        run_shard(&other, Shard { k: 4, count: n }, &foreign, run).unwrap();
+        let mut mixed = shard_dirs[..3].to_vec();
+        mixed.push(foreign);
+        let e = merge::<f64>(&mixed).unwrap_err().to_string();
+        assert!(e.contains("different case list"), "{e}");
     }
 
     #[test]
