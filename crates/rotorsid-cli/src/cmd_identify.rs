@@ -156,6 +156,25 @@ fn parse_group(text: &str) -> anyhow::Result<(String, Vec<String>)> {
     Ok((name.trim().to_string(), members))
 }
 
+/// Every `--groups` option, refusing a group name given twice and a channel
+/// in two groups (either would label modes by whichever group came last).
+fn parse_groups(texts: &[String]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
+    let mut groups: Vec<(String, Vec<String>)> = Vec::with_capacity(texts.len());
+    for text in texts {
+        let (name, members) = parse_group(text)?;
+        if groups.iter().any(|(n, _)| *n == name) {
+            bail!("--groups `{text}`: the group `{name}` is given twice");
+        }
+        for m in &members {
+            if let Some((other, _)) = groups.iter().find(|(_, ms)| ms.contains(m)) {
+                bail!("--groups `{text}`: the channel `{m}` is already in the group `{other}`");
+            }
+        }
+        groups.push((name, members));
+    }
+    Ok(groups)
+}
+
 /// Everything `identify` computes, for printing and JSON.
 pub struct Outcome {
     /// The model.
@@ -211,11 +230,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
     if !args.displacements.is_empty() {
         params.displacements = Some(args.displacements.clone());
     }
-    params.groups = args
-        .groups
-        .iter()
-        .map(|g| parse_group(g))
-        .collect::<anyhow::Result<_>>()?;
+    params.groups = parse_groups(&args.groups)?;
     let model = identify(&experiments, &state_refs, &params)?;
     let worst = worst_vaf(&model);
     if let Some((name, vaf)) = worst
@@ -517,4 +532,24 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
         write_atomic(path, text.as_bytes()).with_context(|| "writing the JSON summary")?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn groups(texts: &[&str]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
+        parse_groups(&texts.iter().map(|t| t.to_string()).collect::<Vec<_>>())
+    }
+
+    #[test]
+    fn duplicated_or_overlapping_groups_are_errors() {
+        let e = groups(&["lag=q1", "lag=q2"]).unwrap_err().to_string();
+        assert!(e.contains("`lag` is given twice"), "{e}");
+        let e = groups(&["lag=q1", "flap=q2,q1"]).unwrap_err().to_string();
+        assert!(e.contains("`q1` is already in the group `lag`"), "{e}");
+        let ok = groups(&["lag=q1", "flap=q2"]).unwrap();
+        assert_eq!(ok.len(), 2);
+        assert_eq!(ok[1], ("flap".to_string(), vec!["q2".to_string()]));
+    }
 }
