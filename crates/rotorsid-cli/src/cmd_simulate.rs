@@ -57,6 +57,8 @@ impl System for HamiltonianSystem<'_> {
 
 /// Apply `--initial` assignments to `q`.
 pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
+    // the name each DOF was set by, to refuse a DOF named twice
+    let mut set_by: Vec<Option<String>> = vec![None; model.n_dof()];
     for item in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (key, value) = item
             .split_once('=')
@@ -79,6 +81,13 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
         if !value.is_finite() {
             bail!("--initial: `{key}` = {value} is not finite");
         }
+        if let Some(first) = &set_by[idx] {
+            bail!(
+                "--initial: `{key}` and `{first}` both set q{} (a DOF named twice)",
+                idx + 1
+            );
+        }
+        set_by[idx] = Some(key.to_string());
         q[idx] = value;
     }
     Ok(())

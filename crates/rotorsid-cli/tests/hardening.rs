@@ -146,3 +146,28 @@ fn a_record_too_large_for_memory_is_refused_with_its_estimate() {
     }
     assert_eq!(names(d), ["flaplag.toml"]);
 }
+
+/// `--initial q1=0.1,lag=0.2` names the DOF `lag` (q1) twice: refused.
+#[test]
+fn a_dof_named_twice_in_initial_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    copy_example(d, "flaplag.toml");
+    for initial in ["q1=0.1,lag=0.2", "flap=0.1,flap=0.1"] {
+        let args = [
+            "simulate",
+            "--model",
+            "flaplag.toml",
+            "--duration",
+            "0.01",
+            "--initial",
+            initial,
+            "--out",
+            "x.csv",
+        ];
+        let o = run(d, &args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains("named twice"), "{err}");
+    }
+    assert_eq!(names(d), ["flaplag.toml"]);
+}
