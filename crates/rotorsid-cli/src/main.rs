@@ -47,6 +47,7 @@ mod cmd_linearize;
 mod cmd_simulate;
 mod cmd_sweep;
 mod json;
+mod staging;
 mod sweep;
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
