@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::args::{ExcitationArg, induction_parser, load_blade, study_options, wake_parser};
 use crate::json::write_json;
+use crate::staging::Staging;
 
 /// Arguments of `rotorsid analyze`.
 #[derive(Debug, Clone, Args)]
@@ -790,6 +791,9 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
         bail!("--winds {:?}: need wind speeds > 0", args.winds);
     }
+    // checked before the computation: an --out that cannot be one is refused now
+    let staging = Staging::new(&args.out)?;
+    let out = staging.tmp.clone();
     let blade = load_blade(&args.blade)?;
     let options = study_options(
         args.wake,
@@ -824,11 +828,10 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         );
     }
     let summary = summarize(&study, &blade.name, args.wake, args.induction, &options);
-    std::fs::create_dir_all(&args.out).with_context(|| args.out.display().to_string())?;
-    write_json(&args.out.join("summary.json"), &summary)?;
-    write_campbell(&args.out.join("campbell.csv"), &[&summary])?;
+    write_json(&out.join("summary.json"), &summary)?;
+    write_campbell(&out.join("campbell.csv"), &[&summary])?;
     if !args.no_records {
-        let dir = args.out.join("records");
+        let dir = out.join("records");
         std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
         for p in &study.points {
             for (k, rec) in p.records.iter().enumerate() {
@@ -844,9 +847,10 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         }
     }
     if !args.no_plots {
-        draw_figures(&study, &args.out, args.modes)?;
-        draw_flaplag(&args.out)?;
+        draw_figures(&study, &out, args.modes)?;
+        draw_flaplag(&out)?;
     }
+    staging.commit()?;
     if args.json {
         outln!("{}", crate::json::to_text(&summary)?);
     } else {

@@ -57,6 +57,8 @@ impl System for HamiltonianSystem<'_> {
 
 /// Apply `--initial` assignments to `q`.
 pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
+    // the name each DOF was set by, to refuse a DOF named twice
+    let mut set_by: Vec<Option<String>> = vec![None; model.n_dof()];
     for item in spec.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         let (key, value) = item
             .split_once('=')
@@ -79,6 +81,13 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
         if !value.is_finite() {
             bail!("--initial: `{key}` = {value} is not finite");
         }
+        if let Some(first) = &set_by[idx] {
+            bail!(
+                "--initial: `{key}` and `{first}` both set q{} (a DOF named twice)",
+                idx + 1
+            );
+        }
+        set_by[idx] = Some(key.to_string());
         q[idx] = value;
     }
     Ok(())
@@ -86,6 +95,14 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
 
 /// Run `rotorsid simulate`.
 pub fn run(args: SimulateArgs) -> Result<()> {
+    crate::args::refuse_output_that_is_an_input(
+        "--out",
+        &args.out,
+        args.model
+            .as_deref()
+            .into_iter()
+            .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+    )?;
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::simulate(
             &args.blade,
@@ -168,6 +185,7 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     }
     let n_samples = n_steps / every + 1;
     let width = header.len();
+    crate::args::check_record_memory("--duration, --sample-rate", n_samples as f64, width)?;
     let mut rows = vec![0.0; n_samples * width];
     let mut sys = HamiltonianSystem { model, data };
     let mut out_data = Data::new(model);
