@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{CsvParams, Experiments, read_csv, write_atomic};
+use rotorsid_capture::{CsvParams, Experiments, read_record_with, write_atomic};
 use rotorsid_ident::{
     BootstrapParams, BootstrapUnit, IdentParams, ModeSpread, OutputModel, PairParams,
     TimeInvariantModel, bootstrap, identify, identify_outputs,
@@ -197,7 +197,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
     };
     let mut records = Vec::with_capacity(args.files.len());
     for f in &args.files {
-        let mut r = read_csv(f, &csv)?;
+        let mut r = read_record_with(f, &csv)?;
         if args.remove_mean {
             r.remove_mean();
         }

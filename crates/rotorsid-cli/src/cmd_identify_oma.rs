@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{CsvParams, Experiments, read_csv, write_atomic};
+use rotorsid_capture::{CsvParams, Experiments, read_record_with, write_atomic};
 use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi_cov};
 use serde::Serialize;
 
@@ -319,7 +319,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
     };
     let mut records = Vec::with_capacity(args.files.len());
     for f in &args.files {
-        let mut r = read_csv(f, &csv)?;
+        let mut r = read_record_with(f, &csv)?;
         if args.remove_mean {
             r.remove_mean();
         }

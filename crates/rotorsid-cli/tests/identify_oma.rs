@@ -139,3 +139,42 @@ fn mixed_method_options_are_refused() {
         assert!(err.contains(needle), "{args:?}: {err}");
     }
 }
+
+/// An OpenFAST text output (`.out`: title lines, names and units rows,
+/// tab-separated, times printed to 4 decimals) read by `identify` through
+/// capture's `read_record`, and its two tip deflections identified by ERA.
+/// The file's channels are analytic (crates/rotorsid-capture/tests/data/
+/// SOURCES.md): `TipDxc1 = 2 e^(−ζωt) cos ωt`, `TipDyc1 = 0.3 e^(−ζωt) sin ωt`,
+/// ω = 2π·0.7 rad/s, ζ = 0.05, so the pole is `λ = −ζω ± iω`:
+/// f = |λ|/2π = 0.7·√(1 + ζ²) Hz and ζ_mode = ζ/√(1 + ζ²). The values are
+/// printed with 4 significant digits (relative rounding ≤ 5e-4), which
+/// bounds the tolerances: f within 1e-3, ζ within 1 % (relative).
+#[test]
+fn era_reads_an_openfast_out_file_and_finds_its_analytic_pole() {
+    let file = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../rotorsid-capture/tests/data/nrel5mw_decay.out"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("of.json");
+    let o = Command::new(BIN)
+        .args(["identify", file, "--method", "era"])
+        .args(["--channels", "TipDxc1,TipDyc1", "--order", "2", "--json"])
+        .arg(&json)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 1, "{v}");
+    let (zeta, f0) = (0.05_f64, 0.7_f64);
+    let f_exact = f0 * (1.0 + zeta * zeta).sqrt();
+    let zeta_exact = zeta / (1.0 + zeta * zeta).sqrt();
+    let f = modes[0]["frequency_hz"].as_f64().unwrap();
+    let z = modes[0]["damping_ratio"].as_f64().unwrap();
+    assert!((f / f_exact - 1.0).abs() < 1e-3, "f {f} against {f_exact}");
+    assert!(
+        (z / zeta_exact - 1.0).abs() < 1e-2,
+        "ζ {z} against {zeta_exact}"
+    );
+}
