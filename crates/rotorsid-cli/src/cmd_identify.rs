@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{CsvParams, Experiments, read_record_with, write_atomic};
+use rotorsid_capture::{CsvParams, Experiments, Record, read_record_with, write_atomic};
 use rotorsid_ident::{
     BootstrapParams, BootstrapUnit, IdentParams, ModeSpread, OutputModel, PairParams,
     TimeInvariantModel, bootstrap, identify, identify_outputs,
@@ -190,8 +190,9 @@ pub struct Outcome {
     pub n_records: usize,
 }
 
-/// Read the records and identify (no printing).
-pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
+/// The records of `args.files`, each read by format (`read_record_with`,
+/// with `--time-tolerance`) and with its mean removed on `--remove-mean`.
+pub fn read_records(args: &IdentifyArgs) -> anyhow::Result<Vec<Record>> {
     let csv = CsvParams {
         time_tolerance: args.time_tolerance,
     };
@@ -203,6 +204,12 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
         }
         records.push(r);
     }
+    Ok(records)
+}
+
+/// Read the records and identify (no printing).
+pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
+    let records = read_records(args)?;
     let first = &records[0];
     let states: Vec<String> = if args.states.is_empty() {
         first

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{CsvParams, Experiments, read_record_with, write_atomic};
+use rotorsid_capture::{Experiments, write_atomic};
 use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi_cov};
 use serde::Serialize;
 
@@ -314,17 +314,7 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
     if o.method == IdentifyMethod::Era && !o.references.is_empty() {
         bail!("--references belong to --method ssi-cov (ERA uses every record as a reference)");
     }
-    let csv = CsvParams {
-        time_tolerance: args.time_tolerance,
-    };
-    let mut records = Vec::with_capacity(args.files.len());
-    for f in &args.files {
-        let mut r = read_record_with(f, &csv)?;
-        if args.remove_mean {
-            r.remove_mean();
-        }
-        records.push(r);
-    }
+    let records = crate::cmd_identify::read_records(args)?;
     let channels: Vec<String> = if o.channels.is_empty() {
         records[0]
             .channel_names()
