@@ -157,17 +157,28 @@ pub fn write_csv(record: &Record, path: &Path) -> Result<(), Error> {
         });
     }
     write_atomic(path, to_csv_string(record).as_bytes())?;
-    let sidecar = Sidecar {
-        channels: record.channels().to_vec(),
-        dt: record.dt(),
-        t0: record.t0(),
-        n_samples: record.n_samples(),
-        metadata: record.metadata.clone(),
-    };
-    let mut json = serde_json::to_string_pretty(&sidecar).map_err(|e| Error::InvalidRecord {
-        file: Some(side.clone()),
+    write_sidecar(&Sidecar::of(record), &side)
+}
+
+impl Sidecar {
+    /// The sidecar of a record: its channels, sampling and metadata.
+    pub fn of(record: &Record) -> Sidecar {
+        Sidecar {
+            channels: record.channels().to_vec(),
+            dt: record.dt(),
+            t0: record.t0(),
+            n_samples: record.n_samples(),
+            metadata: record.metadata.clone(),
+        }
+    }
+}
+
+/// Write a sidecar as pretty-printed JSON to `side`, atomically.
+pub(crate) fn write_sidecar(sidecar: &Sidecar, side: &Path) -> Result<(), Error> {
+    let mut json = serde_json::to_string_pretty(sidecar).map_err(|e| Error::InvalidRecord {
+        file: Some(side.to_path_buf()),
         reason: e.to_string(),
     })?;
     json.push('\n');
-    write_atomic(&side, json.as_bytes())
+    write_atomic(side, json.as_bytes())
 }

@@ -28,6 +28,16 @@
 //! naming file, line and column (the 1-based CSV field); parsing never
 //! panics, whatever the bytes.
 //!
+//! Parquet ([`write_parquet`], [`read_parquet`], [`to_parquet_bytes`],
+//! [`parse_parquet`]): one `DOUBLE` column per channel after `time`,
+//! lossless (BYTE_STREAM_SPLIT + zstd: about 1.5 times smaller than the raw
+//! f64 values of a decay record, 4 times smaller than its CSV, and written
+//! about 10 times faster), the units and metadata in the file's key-value
+//! metadata and in the same JSON sidecar; pandas (`pd.read_parquet`),
+//! polars and MATLAB (`parquetread`) read it directly. The `parquet` crate
+//! (Apache Arrow's Rust implementation, well kept) is used through its
+//! low-level column API only, without arrow, with zstd its one codec.
+//!
 //! Other tools' files, read into the same [`Record`] by one entry point,
 //! [`read_record`], which chooses by extension and content ([`detect_format`]):
 //!
@@ -89,6 +99,7 @@
 //! ```
 
 mod atomic;
+mod columnar;
 mod csv;
 mod delimited;
 mod error;
@@ -100,6 +111,9 @@ mod record;
 mod recorder;
 
 pub use crate::atomic::{write_atomic, write_atomic_with};
+pub use crate::columnar::{
+    PARQUET_MAGIC, is_parquet, parse_parquet, read_parquet, to_parquet_bytes, write_parquet,
+};
 pub use crate::csv::{
     CsvParams, Sidecar, format_value, parse_csv, read_csv, sidecar_path, to_csv_string, write_csv,
 };
@@ -108,6 +122,9 @@ pub use error::{Error, Location};
 pub use hawc2::{Hawc2Sel, parse_hawc2_dat, parse_hawc2_sel, read_hawc2};
 pub use openfast::{parse_openfast_out, parse_openfast_outb};
 pub use preprocess::{DecimateParams, Detrend, glob_match};
-pub use read::{Format, detect_format, read_record, read_record_with};
+pub use read::{
+    Format, detect_format, is_parquet_path, read_record, read_record_with, write_record,
+    write_records,
+};
 pub use record::{Channel, Experiments, Metadata, Record};
 pub use recorder::Recorder;

@@ -1,7 +1,7 @@
 //! `read_record`: one entry point for every record file, the format chosen by
 //! extension and content.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::csv::sidecar_path;
 use crate::{CsvParams, Error, Record};
@@ -19,6 +19,8 @@ pub enum Format {
     OpenFastOutb,
     /// HAWC2 `.sel` + `.dat` ([`crate::read_hawc2`]).
     Hawc2,
+    /// Parquet, rotorsid's own or another tool's ([`crate::read_parquet`]).
+    Parquet,
 }
 
 /// The bytes of a file, or an I/O error naming it.
@@ -37,7 +39,8 @@ fn looks_like_outb(bytes: &[u8]) -> bool {
         && bytes.iter().take(64).any(|&b| b == 0)
 }
 
-/// The format of the file at `path` with content `bytes`: `.outb` or
+/// The format of the file at `path` with content `bytes`: `PAR1` magic
+/// bytes at both ends (or `.parquet`) → Parquet; `.outb` or
 /// binary content with an OpenFAST FileID → OpenFAST binary; `.sel`, or a
 /// `.dat` with a `.sel` beside it → HAWC2; `.out` → OpenFAST text; a `.csv`
 /// with a JSON sidecar → rotorsid's CSV; any other text → delimited.
@@ -46,7 +49,11 @@ pub fn detect_format(path: &Path, bytes: &[u8]) -> Format {
         .extension()
         .map(|e| e.to_string_lossy().to_ascii_lowercase())
         .unwrap_or_default();
+    if crate::columnar::is_parquet(bytes) {
+        return Format::Parquet;
+    }
     match ext.as_str() {
+        "parquet" => Format::Parquet,
         "outb" => Format::OpenFastOutb,
         "sel" => Format::Hawc2,
         "dat" if path.with_extension("sel").is_file() => Format::Hawc2,
@@ -62,6 +69,58 @@ pub fn detect_format(path: &Path, bytes: &[u8]) -> Format {
 /// offset for binary files).
 pub fn read_record(path: &Path) -> Result<Record, Error> {
     read_record_with(path, &CsvParams::default())
+}
+
+/// Whether `path` names a Parquet file by its extension (`.parquet`, any case).
+pub fn is_parquet_path(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("parquet"))
+}
+
+/// Write a record in the format its extension names: `.parquet` →
+/// [`crate::write_parquet`], anything else → [`crate::write_csv`]; each
+/// with its JSON sidecar, atomically.
+pub fn write_record(record: &Record, path: &Path) -> Result<(), Error> {
+    if is_parquet_path(path) {
+        crate::write_parquet(record, path)
+    } else {
+        crate::write_csv(record, path)
+    }
+}
+
+/// Write several records, each to its path in the format its extension
+/// names ([`write_record`]), on up to `threads` threads. Each file is
+/// written whole by one thread, so its bytes do not depend on the thread
+/// count; on failure the error of the first failed job (in `jobs` order).
+pub fn write_records(jobs: &[(PathBuf, &Record)], threads: usize) -> Result<(), Error> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let failed = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        for _ in 0..threads.clamp(1, jobs.len().max(1)) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some((path, record)) = jobs.get(i) else {
+                        break;
+                    };
+                    if let Err(e) = write_record(record, path) {
+                        failed
+                            .lock()
+                            .unwrap_or_else(|p| p.into_inner())
+                            .push((i, e));
+                    }
+                }
+            });
+        }
+    });
+    let mut failed = failed.into_inner().unwrap_or_else(|p| p.into_inner());
+    failed.sort_by_key(|(i, _)| *i);
+    match failed.into_iter().next() {
+        Some((_, e)) => Err(e),
+        None => Ok(()),
+    }
 }
 
 /// [`read_record`] with explicit reading parameters.
@@ -80,5 +139,6 @@ pub fn read_record_with(path: &Path, params: &CsvParams) -> Result<Record, Error
         Format::OpenFastOut => crate::parse_openfast_out(&bytes, file, params),
         Format::OpenFastOutb => crate::parse_openfast_outb(&bytes, file, params),
         Format::Hawc2 => crate::read_hawc2(path, params),
+        Format::Parquet => crate::parse_parquet(bytes, file, params),
     }
 }

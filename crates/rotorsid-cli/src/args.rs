@@ -150,6 +150,27 @@ pub enum ExcitationArg {
     Reference,
 }
 
+/// `--records`: the file format of the decay records `analyze` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RecordsArg {
+    /// Parquet (BYTE_STREAM_SPLIT + zstd, lossless; pandas, polars and
+    /// MATLAB read it), with a JSON sidecar.
+    Parquet,
+    /// rotorsid's CSV (`time,<name> [unit],...`), with a JSON sidecar.
+    Csv,
+}
+
+impl RecordsArg {
+    /// The file extension (`parquet`, `csv`), which selects the writer
+    /// (`rotorsid_capture::write_record`).
+    pub fn extension(self) -> &'static str {
+        match self {
+            RecordsArg::Parquet => "parquet",
+            RecordsArg::Csv => "csv",
+        }
+    }
+}
+
 /// The study options of a wake / induction / duration / scale choice
 /// (`analyze` and each case of `sweep`).
 pub fn study_options(

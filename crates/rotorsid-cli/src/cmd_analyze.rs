@@ -15,10 +15,12 @@ use rotorsid_aeroelastic::study::{
     OperatingPointResult, Progress, Stage, Study, StudyOptions, mode_deflection, run_study,
 };
 use rotorsid_capture::write_atomic_with;
-use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
+use rotorsid_plot::{Chart, Figure, Legend, Series, Style, Theme, thinned};
 use serde::{Deserialize, Serialize};
 
-use crate::args::{ExcitationArg, induction_parser, load_blade, study_options, wake_parser};
+use crate::args::{
+    ExcitationArg, RecordsArg, induction_parser, load_blade, study_options, wake_parser,
+};
 use crate::json::write_json;
 use crate::staging::Staging;
 
@@ -58,9 +60,13 @@ pub struct AnalyzeArgs {
     /// No progress output.
     #[arg(long)]
     pub quiet: bool,
-    /// Do not write the decay records as CSV (they are large: ~30 MB per wind speed at 40 s).
+    /// Do not write the decay records.
     #[arg(long)]
     pub no_records: bool,
+    /// File format of the decay records: `parquet` (lossless, about 4 times
+    /// smaller than CSV and faster to write) or `csv`.
+    #[arg(long, value_enum, default_value = "parquet")]
+    pub records: RecordsArg,
     /// Do not draw the figures.
     #[arg(long)]
     pub no_plots: bool,
@@ -412,13 +418,13 @@ impl Reporter {
     }
 }
 
-fn decimated(t: &[f64], y: &[f64], every: usize) -> Vec<(f64, f64)> {
-    t.iter()
-        .zip(y)
-        .step_by(every.max(1))
-        .map(|(&a, &b)| (a, b))
-        .collect()
-}
+/// The zoomed window of Fig. 4 [s].
+const FIG4_ZOOM_S: f64 = 2.0;
+
+/// Fig. 9's threshold [%]: modes whose damping stays below it (the lag
+/// modes, 0.01–0.8 %) get a panel of their own, where a 0–55 % axis would
+/// flatten them to zero.
+const LIGHT_DAMPING_PERCENT: f64 = 2.0;
 
 /// Draw the figures of a study into `out`.
 pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<PathBuf>> {
@@ -481,10 +487,22 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             x_label: "wind speed [m/s]".into(),
             y_label: y_label.into(),
             log_y: false,
-            legend: Legend::MiddleRight,
+            legend: Legend::Outside,
             series,
         };
-        written.extend(chart.write(&Theme::REPORT, &out.join(stem))?);
+        let stem = out.join(stem);
+        written.extend(if y_label.starts_with("damping") {
+            let light = format!("lightly damped modes (|ζ| < {LIGHT_DAMPING_PERCENT} %)");
+            Figure::split_by_magnitude(
+                chart,
+                LIGHT_DAMPING_PERCENT,
+                "strongly damped modes",
+                &light,
+            )
+            .write(&Theme::REPORT, &stem)?
+        } else {
+            chart.write(&Theme::REPORT, &stem)?
+        });
     }
     // Fig. 3: singular values of the data matrix
     let series = study
@@ -508,7 +526,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         x_label: "index [-]".into(),
         y_label: "singular value [-]".into(),
         log_y: true,
-        legend: Legend::MiddleRight,
+        legend: Legend::Outside,
         series,
     };
     written.extend(chart.write(&Theme::REPORT, &out.join("fig3_singular_values"))?);
@@ -527,38 +545,58 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         let t: Vec<f64> = (0..nk).map(|k| rec.time(k)).collect();
         let col = |i: usize| -> Vec<f64> { (0..nk).map(|k| sim[k * ns + i]).collect() };
         // Fig. 4: the first three hinges, original against identified, one
-        // panel each (their amplitudes differ by an order of magnitude), the
-        // first 10 s
+        // figure each (their amplitudes differ by an order of magnitude): a
+        // zoomed window, where the curves can be told apart, and the
+        // residual over the first 10 s; in rad, as the records
         let k_end = nk.min((10.0 / rec.dt()).round() as usize + 1);
-        let every = (k_end / 4000).max(1);
+        let k_zoom = nk.min((FIG4_ZOOM_S / rec.dt()).round() as usize + 1);
         for i in 0..3.min(p.model.n_dof()) {
             let name = &p.states[i];
-            let orig: Vec<f64> = rec.channel(name)?.iter().map(|v| v.to_degrees()).collect();
-            let idv: Vec<f64> = col(i).iter().map(|v| v.to_degrees()).collect();
+            let orig = rec.channel(name)?.to_vec();
+            let idv = col(i);
+            let residual: Vec<f64> = orig.iter().zip(&idv).map(|(a, b)| a - b).collect();
             let vaf = p.vaf_percent[i].1;
             let hinge = p.model.layout.dof_name(i);
-            let chart = Chart {
-                title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
+            let y_label = "hinge angle − steady [rad]";
+            let zoom = Chart {
+                title: format!("first {:.1} s", rec.time(k_zoom - 1) - rec.t0()),
                 x_label: "time [s]".into(),
-                y_label: "hinge angle − steady [deg]".into(),
+                y_label: y_label.into(),
                 log_y: false,
-                legend: Legend::MiddleRight,
+                legend: Legend::Outside,
                 series: vec![
                     Series {
                         name: "original (simulation)".into(),
-                        points: decimated(&t[..k_end], &orig[..k_end], every),
+                        points: thinned(&t[..k_zoom], &orig[..k_zoom], 4000),
                         style: Style::Line,
                         color: 0,
                     },
                     Series {
                         name: "identified model".into(),
-                        points: decimated(&t[..k_end], &idv[..k_end], every),
+                        points: thinned(&t[..k_zoom], &idv[..k_zoom], 4000),
                         style: Style::Dashed,
                         color: 1,
                     },
                 ],
             };
-            written.extend(chart.write(
+            let rest = Chart {
+                title: format!("residual, first {:.1} s", rec.time(k_end - 1) - rec.t0()),
+                x_label: "time [s]".into(),
+                y_label: "original − identified [rad]".into(),
+                log_y: false,
+                legend: Legend::Outside,
+                series: vec![Series {
+                    name: "residual".into(),
+                    points: thinned(&t[..k_end], &residual[..k_end], 4000),
+                    style: Style::Thin,
+                    color: 2,
+                }],
+            };
+            let figure = Figure {
+                title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
+                panels: vec![zoom, rest],
+            };
+            written.extend(figure.write(
                 &Theme::REPORT,
                 &out.join(format!("fig4_response_{name}_{u}ms")),
             )?);
@@ -572,17 +610,17 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                 x_label: "time [s]".into(),
                 y_label: "a − steady a [-]".into(),
                 log_y: false,
-                legend: Legend::MiddleRight,
+                legend: Legend::Outside,
                 series: vec![
                     Series {
                         name: "original".into(),
-                        points: decimated(&t, &orig, every),
+                        points: thinned(&t, &orig, 4000),
                         style: Style::Line,
                         color: 0,
                     },
                     Series {
                         name: format!("identified (VAF {vaf:.1} %)"),
-                        points: decimated(&t, &col(ia), every),
+                        points: thinned(&t, &col(ia), 4000),
                         style: Style::Dashed,
                         color: 1,
                     },
@@ -663,7 +701,7 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
                 x_label: "radius [m]".into(),
                 y_label: "deflection [m]".into(),
                 log_y: false,
-                legend: Legend::MiddleRight,
+                legend: Legend::Outside,
                 series,
             };
             written.extend(chart.write(&Theme::REPORT, &out.join(fig))?);
@@ -833,18 +871,19 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     if !args.no_records {
         let dir = out.join("records");
         std::fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
+        let ext = args.records.extension();
+        let mut jobs = Vec::new();
         for p in &study.points {
             for (k, rec) in p.records.iter().enumerate() {
-                // one record: decay_<U>ms.csv; several: decay_<U>ms_<k>.csv
-                let path = if p.records.len() == 1 {
-                    dir.join(format!("decay_{}ms.csv", p.wind_speed))
-                } else {
-                    dir.join(format!("decay_{}ms_{}.csv", p.wind_speed, k + 1))
+                // one record: decay_<U>ms.<ext>; several: decay_<U>ms_<k>.<ext>
+                let name = match p.records.len() {
+                    1 => format!("decay_{}ms.{ext}", p.wind_speed),
+                    _ => format!("decay_{}ms_{}.{ext}", p.wind_speed, k + 1),
                 };
-                rotorsid_capture::write_csv(rec, &path)
-                    .with_context(|| path.display().to_string())?;
+                jobs.push((dir.join(name), rec));
             }
         }
+        rotorsid_capture::write_records(&jobs, threads)?;
     }
     if !args.no_plots {
         draw_figures(&study, &out, args.modes)?;
@@ -943,7 +982,11 @@ mod tests {
         ] {
             assert!(d1.join(f).exists(), "{f}");
         }
-        assert!(d2.join("records/decay_7ms_1.csv").exists());
+        // the default record format is Parquet, read back by capture's one reader
+        let rec = d2.join("records/decay_7ms_1.parquet");
+        assert!(d2.join("records/decay_7ms_1.json").exists());
+        let back = rotorsid_capture::read_record(&rec).unwrap();
+        assert_eq!(back.channel_names()[0], "q1");
     }
 
     #[test]

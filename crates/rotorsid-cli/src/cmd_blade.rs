@@ -151,7 +151,7 @@ pub fn simulate(
         b.finish_and_clear();
     }
     let record = &run.record;
-    rotorsid_capture::write_csv(record, out)
+    rotorsid_capture::write_record(record, out)
         .with_context(|| format!("writing {}", out.display()))?;
     outln!(
         "{}: {u} m/s, {:.2} rpm, pitch {:.2}°, steady state in {} iterations (residual {:.1e} N m); \

@@ -26,7 +26,8 @@ pub struct SimulateArgs {
     /// Output sample rate [Hz]; 1/(dt · rate) must be a whole number of steps.
     #[arg(long, default_value_t = 2000.0)]
     pub sample_rate: f64,
-    /// Output CSV file.
+    /// Output record: CSV, or Parquet (with a JSON sidecar) when the name
+    /// ends in `.parquet`.
     #[arg(long)]
     pub out: PathBuf,
     /// Initial hinge angles [rad], overriding the file's `initial_deg`:
@@ -208,14 +209,29 @@ pub fn run(args: SimulateArgs) -> Result<()> {
         }
     })
     .with_context(|| format!("simulating {}", model_path.display()))?;
-    rotorsid_capture::write_atomic_with(&args.out, |w| {
-        writeln!(w, "{}", header.join(","))?;
-        for row in rows.chunks(width) {
-            let line: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
-            writeln!(w, "{}", line.join(","))?;
-        }
-        Ok(())
-    })?;
+    if rotorsid_capture::is_parquet_path(&args.out) {
+        // the same channels as a record: Parquet with its JSON sidecar
+        let channels = header[1..]
+            .iter()
+            .map(|h| {
+                let (name, unit) = h.split_once(" [").unwrap_or((h, "]"));
+                rotorsid_capture::Channel::new(name, unit.trim_end_matches(']'))
+            })
+            .collect();
+        let values = rows.chunks(width).flat_map(|r| &r[1..]).copied().collect();
+        let dt = args.dt * every as f64;
+        let record = rotorsid_capture::Record::from_sample_major(channels, dt, 0.0, values)?;
+        rotorsid_capture::write_parquet(&record, &args.out)?;
+    } else {
+        rotorsid_capture::write_atomic_with(&args.out, |w| {
+            writeln!(w, "{}", header.join(","))?;
+            for row in rows.chunks(width) {
+                let line: Vec<String> = row.iter().map(|v| format!("{v}")).collect();
+                writeln!(w, "{}", line.join(","))?;
+            }
+            Ok(())
+        })?;
+    }
     eprintln!(
         "simulated {} s of {} ({n} DOF) in {n_steps} steps; wrote {n_samples} samples to {}",
         args.duration,
@@ -246,23 +262,51 @@ name = "tip"
 position = [0.0, 0.0, -1.0]
 "#;
 
+    /// 1 s of the pendulum from q1 = 0.2 rad at 100 Hz, its tip recorded, into `out`.
+    fn run_pendulum(model: &std::path::Path, out: &std::path::Path) {
+        run(SimulateArgs {
+            model: Some(model.to_path_buf()),
+            blade: crate::cmd_blade::BladeSimArgs::none(),
+            duration: 1.0,
+            dt: 1e-3,
+            sample_rate: 100.0,
+            out: out.to_path_buf(),
+            initial: Some("q1=0.2".into()),
+            points: Some("tip".into()),
+        })
+        .unwrap();
+    }
+
+    /// `--out x.parquet` writes the same channels and the same bits as
+    /// the CSV, both read back by capture's one reader.
+    #[test]
+    fn simulate_writes_parquet_by_extension_with_the_csv_values() {
+        let dir = tempfile::tempdir().unwrap();
+        let model = dir.path().join("p.toml");
+        std::fs::write(&model, PENDULUM).unwrap();
+        let sim = |out: &std::path::Path| {
+            run_pendulum(&model, out);
+            rotorsid_capture::read_record(out).unwrap()
+        };
+        let csv = sim(&dir.path().join("run.csv"));
+        let pq = sim(&dir.path().join("run.parquet"));
+        assert!(dir.path().join("run.json").is_file());
+        assert_eq!(pq.channels(), csv.channels());
+        assert_eq!(pq.n_samples(), 101);
+        assert!((pq.dt() - 0.01).abs() < 1e-15, "{}", pq.dt());
+        let bits = |r: &rotorsid_capture::Record| -> Vec<u64> {
+            r.as_slice().iter().map(|v| v.to_bits()).collect()
+        };
+        assert_eq!(bits(&pq), bits(&csv));
+    }
+
     #[test]
     fn simulate_writes_capture_csv_and_linearize_writes_modes() {
         let dir = tempfile::tempdir().unwrap();
         let model = dir.path().join("p.toml");
         std::fs::write(&model, PENDULUM).unwrap();
         let out = dir.path().join("run.csv");
-        run(SimulateArgs {
-            model: Some(model.clone()),
-            blade: crate::cmd_blade::BladeSimArgs::none(),
-            duration: 1.0,
-            dt: 1e-3,
-            sample_rate: 100.0,
-            out: out.clone(),
-            initial: Some("q1=0.2".into()),
-            points: Some("tip".into()),
-        })
-        .unwrap();
+        run_pendulum(&model, &out);
         let text = std::fs::read_to_string(&out).unwrap();
         let mut lines = text.lines();
         assert_eq!(

@@ -24,23 +24,62 @@ fn read(path: &Path) -> String {
     std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// `analyze` at 7 m/s, frozen wake, the reference's single record of `duration` s.
+fn tiny_analyze(duration: &str) -> Command {
+    let mut cmd = Command::new(BIN);
+    cmd.args(["analyze", "--winds", "7", "--wake", "frozen"])
+        .args(["--duration", duration, "--excitation", "reference"]);
+    cmd
+}
+
+/// The default records (Parquet) hold the same bits as `--records csv`,
+/// both read back by capture's one reader (the route `identify` takes), and
+/// are several times smaller.
+#[test]
+fn parquet_records_hold_the_csv_records_bits() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |format: Option<&str>, out: &Path| {
+        let mut cmd = tiny_analyze("1");
+        cmd.args(["--threads", "1", "--quiet"])
+            .arg("--no-plots")
+            .arg("--out")
+            .arg(out);
+        if let Some(f) = format {
+            cmd.args(["--records", f]);
+        }
+        let r = cmd.output().unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    };
+    let (a, b) = (dir.path().join("pq"), dir.path().join("csv"));
+    run(None, &a);
+    run(Some("csv"), &b);
+    let pq_path = a.join("records/decay_7ms.parquet");
+    let csv_path = b.join("records/decay_7ms.csv");
+    let pq = rotorsid_capture::read_record(&pq_path).unwrap();
+    let csv = rotorsid_capture::read_record(&csv_path).unwrap();
+    assert_eq!(pq.channels(), csv.channels());
+    assert_eq!(pq.dt().to_bits(), csv.dt().to_bits());
+    assert_eq!(pq.metadata, csv.metadata);
+    let bits = |r: &rotorsid_capture::Record| -> Vec<u64> {
+        r.as_slice().iter().map(|v| v.to_bits()).collect()
+    };
+    assert_eq!(bits(&pq), bits(&csv));
+    let size = |p: &Path| std::fs::metadata(p).unwrap().len();
+    assert!(
+        3 * size(&pq_path) < size(&csv_path),
+        "{} vs {} bytes",
+        size(&pq_path),
+        size(&csv_path)
+    );
+}
+
 #[test]
 fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("results");
-    let run = Command::new(BIN)
-        .args([
-            "analyze",
-            "--winds",
-            "7",
-            "--wake",
-            "frozen",
-            "--duration",
-            "2",
-            // the reference's single record: the pinned record checks below
-            "--excitation",
-            "reference",
-        ])
+    // the reference's single record: the pinned record checks below
+    let run = tiny_analyze("2")
+        .args(["--records", "csv"])
         .args([
             "--amplitude-scale",
             "0.01",

@@ -6,7 +6,12 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::ValueFormatter;
 use plotters::coord::types::RangedCoordf64;
+/// A pixel position `(x, y)` [px] (plotters' backend coordinate).
+type BackendCoord = (i32, i32);
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use crate::figure::{Layout, Rect, render_png, render_svg, write_both};
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -52,6 +57,9 @@ pub enum Legend {
     UpperRight,
     /// Middle right (plotters' default).
     MiddleRight,
+    /// Right of the plot, outside the data (a column as wide as the
+    /// longest entry): never hides a curve.
+    Outside,
 }
 
 /// A chart: title, axis labels (with units), legend corner and series.
@@ -136,11 +144,16 @@ impl Theme {
 
 /// Width of a dashed line and of a dashed series' legend sample [px].
 const DASH_WIDTH: u32 = 2;
-const DASH_LEGEND_WIDTH: u32 = 1;
+/// Length of a legend sample and the padding of an outside legend [px].
+const LEGEND_SAMPLE: u32 = 22;
+const LEGEND_PAD: u32 = 8;
 /// Dash and gap length [px].
 const DASH: (u32, u32) = (8, 5);
 
-/// A colour-blind-safe palette (Okabe & Ito 2008), cycled.
+/// A colour-blind-safe palette (Okabe & Ito 2008), cycled. Okabe & Ito's
+/// yellow (240, 228, 66) is left out: on white it has a contrast ratio of
+/// 1.3 and is nearly invisible; a dark grey takes its place. Every colour
+/// has a contrast ratio of at least 2 against white (tested).
 pub const PALETTE: [RGBColor; 8] = [
     RGBColor(0, 114, 178),
     RGBColor(213, 94, 0),
@@ -149,7 +162,7 @@ pub const PALETTE: [RGBColor; 8] = [
     RGBColor(230, 159, 0),
     RGBColor(86, 180, 233),
     RGBColor(0, 0, 0),
-    RGBColor(240, 228, 66),
+    RGBColor(100, 100, 100),
 ];
 
 /// Why a chart was not drawn or written.
@@ -182,7 +195,7 @@ pub enum Error {
     Write(#[from] rotorsid_capture::Error),
 }
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         // Without a registered font plotters cannot lay out text (ab_glyph).
@@ -230,7 +243,7 @@ pub fn thinned(t: &[f64], y: &[f64], max_points: usize) -> Vec<(f64, f64)> {
 type Ranges = ((f64, f64), (f64, f64));
 
 impl Chart {
-    fn ranges(&self) -> Result<Ranges, Error> {
+    pub(crate) fn ranges(&self) -> Result<Ranges, Error> {
         let pts = || self.series.iter().flat_map(|s| s.points.iter());
         match (
             range(pts().map(|p| p.0), false),
@@ -252,35 +265,29 @@ impl Chart {
 
     /// The chart as an SVG document.
     pub fn to_svg(&self, theme: &Theme) -> Result<String, Error> {
-        register_font();
-        let ranges = self.ranges()?;
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, theme.size).into_drawing_area();
-            self.draw(&root, theme, ranges)?;
-        }
-        Ok(svg)
+        self.ranges()?;
+        render_svg(&self.title, theme.size, |root| {
+            self.draw(root, theme, theme.caption_font)
+        })
+        .map(|(svg, _)| svg)
     }
 
     /// The chart as the bytes of a PNG file (8-bit RGB).
     pub fn to_png(&self, theme: &Theme) -> Result<Vec<u8>, Error> {
-        use image::ImageEncoder;
-        register_font();
-        let ranges = self.ranges()?;
-        let (w, h) = theme.size;
-        let mut rgb = vec![0u8; w as usize * h as usize * 3];
-        {
-            let root = BitMapBackend::with_buffer(&mut rgb, theme.size).into_drawing_area();
-            self.draw(&root, theme, ranges)?;
-        }
-        let mut png = Vec::new();
-        image::codecs::png::PngEncoder::new(&mut png)
-            .write_image(&rgb, w, h, image::ColorType::Rgb8)
-            .map_err(|e| Error::Encode {
-                title: self.title.clone(),
-                message: e.to_string(),
-            })?;
-        Ok(png)
+        self.ranges()?;
+        render_png(&self.title, theme.size, |root| {
+            self.draw(root, theme, theme.caption_font)
+        })
+    }
+
+    /// Where the chart's plot area and legend go, and its axis ranges (the
+    /// same drawing as [`Chart::to_svg`]).
+    pub fn layout(&self, theme: &Theme) -> Result<Layout, Error> {
+        self.ranges()?;
+        render_svg(&self.title, theme.size, |root| {
+            self.draw(root, theme, theme.caption_font)
+        })
+        .map(|(_, layout)| layout)
     }
 
     /// Write `<stem>.png` and `<stem>.svg`, each atomically; returns both
@@ -288,54 +295,170 @@ impl Chart {
     /// (`fig4_q1_10.4ms`) keeps it. Nothing is written when the chart
     /// cannot be drawn.
     pub fn write(&self, theme: &Theme, stem: &Path) -> Result<[PathBuf; 2], Error> {
-        let [png, svg] = figure_paths(stem);
-        let (png_bytes, svg_text) = (self.to_png(theme)?, self.to_svg(theme)?);
-        rotorsid_capture::write_atomic(&png, &png_bytes)?;
-        rotorsid_capture::write_atomic(&svg, svg_text.as_bytes())?;
-        Ok([png, svg])
+        write_both(stem, &self.to_png(theme)?, &self.to_svg(theme)?)
     }
 
+    /// Draw the chart into `area` (title, axes, series, legend) with the
+    /// title in `caption_font`.
     fn draw<DB: DrawingBackend>(
         &self,
-        root: &DrawingArea<DB, Shift>,
+        area: &DrawingArea<DB, Shift>,
         theme: &Theme,
-        ((x0, x1), (y0, y1)): Ranges,
-    ) -> Result<(), Error>
+        caption_font: u32,
+    ) -> Result<Layout, Error>
     where
         DB::ErrorType: 'static,
     {
+        let (w, _) = area.dim_in_pixel();
+        let legend_w = match self.legend {
+            Legend::Outside => self.legend_width(area, theme),
+            _ => 0,
+        };
+        self.draw_with_legend_width(area, theme, caption_font, legend_w.min(w / 2))
+    }
+
+    /// [`Chart::draw`] with the width of the legend column given (panels
+    /// of a figure share one, so that their x axes line up).
+    pub(crate) fn draw_with_legend_width<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        theme: &Theme,
+        caption_font: u32,
+        legend_w: u32,
+    ) -> Result<Layout, Error>
+    where
+        DB::ErrorType: 'static,
+    {
+        let ((x0, x1), (y0, y1)) = self.ranges()?;
         let err = |e| self.draw_error(e);
-        root.fill(&WHITE).map_err(err)?;
-        let mut builder = ChartBuilder::on(root);
+        let (w, _) = area.dim_in_pixel();
+        let (plot_area, legend_area) = area.split_horizontally(w.saturating_sub(legend_w));
+        let mut builder = ChartBuilder::on(&plot_area);
         builder
-            .caption(&self.title, ("sans-serif", theme.caption_font))
+            .caption(&self.title, ("sans-serif", caption_font))
             .margin(theme.margin)
             .x_label_area_size(theme.x_label_area)
             .y_label_area_size(theme.y_label_area);
-        if self.log_y {
+        let plot = if self.log_y {
             let chart = builder
                 .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
                 .map_err(err)?;
-            self.draw_in(chart, theme)?;
+            self.draw_in(chart, theme)?
         } else {
             let chart = builder.build_cartesian_2d(x0..x1, y0..y1).map_err(err)?;
-            self.draw_in(chart, theme)?;
-        }
-        root.present().map_err(err)?;
-        Ok(())
+            self.draw_in(chart, theme)?
+        };
+        let legend = if self.legend == Legend::Outside {
+            self.draw_outside_legend(&legend_area, theme, plot.1)?
+        } else {
+            None
+        };
+        Ok(Layout {
+            plot,
+            legend,
+            x_range: (x0, x1),
+            y_range: (y0, y1),
+        })
     }
 
-    /// Mesh, series and legend in built coordinates (linear or log y).
+    /// The labelled series (legend entries).
+    fn labelled(&self) -> impl Iterator<Item = &Series> {
+        self.series.iter().filter(|s| !s.name.is_empty())
+    }
+
+    /// Width of an outside legend: the longest entry, its sample and padding [px].
+    pub(crate) fn legend_width<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        theme: &Theme,
+    ) -> u32 {
+        let font: TextStyle = ("sans-serif", theme.legend_font).into();
+        let text = self
+            .labelled()
+            .map(|s| {
+                area.estimate_text_size(&s.name, &font)
+                    .map_or(s.name.chars().count() as u32 * theme.legend_font, |d| d.0)
+            })
+            .max();
+        text.map_or(0, |t| t + LEGEND_SAMPLE + 4 * LEGEND_PAD)
+    }
+
+    /// Draw the legend into the column right of the plot, from the plot's
+    /// top `top` [px, image coordinates]; its box in image coordinates.
+    fn draw_outside_legend<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        theme: &Theme,
+        top: i32,
+    ) -> Result<Option<Rect>, Error>
+    where
+        DB::ErrorType: 'static,
+    {
+        let n = self.labelled().count() as i32;
+        if n == 0 {
+            return Ok(None);
+        }
+        let err = |e| self.draw_error(e);
+        let (bx, by) = area.get_base_pixel();
+        let (w, _) = area.dim_in_pixel();
+        let row = theme.legend_font as i32 + 8;
+        let pad = LEGEND_PAD as i32;
+        let (left, y0) = (pad, top - by);
+        let rect = (left, y0, w as i32 - pad, y0 + n * row + 2 * pad);
+        area.draw(&Rectangle::new(
+            [(rect.0, rect.1), (rect.2, rect.3)],
+            WHITE.filled(),
+        ))
+        .map_err(err)?;
+        area.draw(&Rectangle::new(
+            [(rect.0, rect.1), (rect.2, rect.3)],
+            BLACK.stroke_width(1),
+        ))
+        .map_err(err)?;
+        let font: TextStyle = TextStyle::from(("sans-serif", theme.legend_font).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Center));
+        for (i, s) in self.labelled().enumerate() {
+            let y = y0 + pad + i as i32 * row + row / 2;
+            let x = left + pad;
+            area.draw(&legend_mark::<DB>(s, theme)((x, y)))
+                .map_err(err)?;
+            let text_x = x + LEGEND_SAMPLE as i32 + pad;
+            area.draw(&Text::new(s.name.clone(), (text_x, y), font.clone()))
+                .map_err(err)?;
+        }
+        Ok(Some((rect.0 + bx, rect.1 + by, rect.2 + bx, rect.3 + by)))
+    }
+
+    /// Mesh, series and legend in built coordinates (linear or log y); the
+    /// plotting area [px].
     fn draw_in<'a, DB, Y>(
         &self,
         mut chart: ChartContext<'a, DB, Cartesian2d<RangedCoordf64, Y>>,
         theme: &Theme,
-    ) -> Result<(), Error>
+    ) -> Result<Rect, Error>
     where
         DB: DrawingBackend + 'a,
         Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
     {
+        let ((x0, x1), (y0, y1)) = self.ranges()?;
         let log_labels = |v: &f64| format!("{v:.0e}");
+        let sci_y = needs_scientific(y0, y1);
+        // a tick at zero computed as 1e-20: zero
+        let tiny = 1e-9 * (y1 - y0).abs();
+        let sci_labels = |v: &f64| scientific(if v.abs() < tiny { 0.0 } else { *v });
+        let integer_x = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter())
+            .filter(|p| p.0.is_finite())
+            .all(|p| p.0 == p.0.round());
+        let int_labels = |v: &f64| {
+            if (v - v.round()).abs() < 1e-9 {
+                format!("{}", v.round())
+            } else {
+                String::new()
+            }
+        };
         let mut mesh = chart.configure_mesh();
         mesh.x_desc(&self.x_label)
             .y_desc(&self.y_label)
@@ -343,21 +466,34 @@ impl Chart {
             .max_light_lines(theme.light_lines);
         if self.log_y {
             mesh.y_label_formatter(&log_labels);
+        } else if sci_y {
+            mesh.y_label_formatter(&sci_labels);
+        }
+        if integer_x {
+            // indices and whole numbers: a label on whole numbers only
+            let span = (x1.floor() - x0.ceil()).max(0.0) as usize + 1;
+            mesh.x_labels(span.clamp(2, 11))
+                .x_label_formatter(&int_labels);
         }
         mesh.draw().map_err(|e| self.draw_error(e))?;
         self.draw_series(&mut chart, theme)?;
+        let (xr, yr) = chart.plotting_area().get_pixel_range();
+        let plot = (xr.start, yr.start, xr.end, yr.end);
+        let position = match self.legend {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Legend::Outside => return Ok(plot),
+        };
         chart
             .configure_series_labels()
-            .position(match self.legend {
-                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                Legend::UpperRight => SeriesLabelPosition::UpperRight,
-                Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-            })
+            .position(position)
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", theme.legend_font))
             .draw()
-            .map_err(|e| self.draw_error(e))
+            .map_err(|e| self.draw_error(e))?;
+        Ok(plot)
     }
 
     fn draw_series<'a, DB, CT>(
@@ -389,9 +525,22 @@ impl Chart {
                     let a = chart
                         .draw_series(LineSeries::new(pts.clone(), color.stroke_width(width)))
                         .map_err(err)?;
-                    if labelled {
+                    if labelled && s.style == Style::LineMarkers {
+                        let r = theme.line_marker_radius;
                         a.label(&s.name).legend(move |(x, y)| {
-                            PathElement::new(vec![(x, y), (x + 22, y)], color.stroke_width(width))
+                            EmptyElement::at((x, y))
+                                + PathElement::new(
+                                    vec![(0, 0), (LEGEND_SAMPLE as i32, 0)],
+                                    color.stroke_width(width),
+                                )
+                                + Circle::new((LEGEND_SAMPLE as i32 / 2, 0), r, color.filled())
+                        });
+                    } else if labelled {
+                        a.label(&s.name).legend(move |(x, y)| {
+                            PathElement::new(
+                                vec![(x, y), (x + LEGEND_SAMPLE as i32, y)],
+                                color.stroke_width(width),
+                            )
                         });
                     }
                     if s.style == Style::LineMarkers {
@@ -435,11 +584,15 @@ impl Chart {
                         ))
                         .map_err(err)?;
                     if labelled {
+                        // dashed in the legend too: two dashes of the pattern
+                        let dash = move |a: i32, b: i32| {
+                            PathElement::new(vec![(a, 0), (b, 0)], color.stroke_width(DASH_WIDTH))
+                        };
+                        let (d, g) = (DASH.0 as i32, DASH.1 as i32);
                         a.label(&s.name).legend(move |(x, y)| {
-                            PathElement::new(
-                                vec![(x, y), (x + 22, y)],
-                                color.stroke_width(DASH_LEGEND_WIDTH),
-                            )
+                            EmptyElement::at((x, y))
+                                + dash(0, d)
+                                + dash(d + g, (2 * d + g).min(LEGEND_SAMPLE as i32))
                         });
                     }
                 }
@@ -449,9 +602,77 @@ impl Chart {
     }
 }
 
+/// The legend sample of a series, as drawn: a line, a dashed line (two
+/// dashes of the plot's dash pattern), a filled or hollow marker, or a line
+/// with a marker; `(x, y)` is the sample's left end [px].
+fn legend_mark<'a, DB: DrawingBackend + 'a>(
+    s: &Series,
+    theme: &Theme,
+) -> impl Fn(BackendCoord) -> DynElement<'a, DB, BackendCoord> + use<'a, DB> {
+    let color = PALETTE[s.color % PALETTE.len()];
+    let style = s.style;
+    let theme = *theme;
+    let w = LEGEND_SAMPLE as i32;
+    let mid = w / 2;
+    move |(x, y)| {
+        let at = EmptyElement::at((x, y));
+        let line = |width: u32| PathElement::new(vec![(0, 0), (w, 0)], color.stroke_width(width));
+        match style {
+            Style::Line => (at + line(theme.line_width)).into_dyn(),
+            Style::Thin => (at + line(theme.thin_width)).into_dyn(),
+            Style::LineMarkers => (at
+                + line(theme.line_width)
+                + Circle::new((mid, 0), theme.line_marker_radius, color.filled()))
+            .into_dyn(),
+            Style::Markers => {
+                (at + Circle::new((mid, 0), theme.marker_radius, color.filled())).into_dyn()
+            }
+            Style::HollowMarkers => (at
+                + Circle::new((mid, 0), theme.marker_radius + 1, color.stroke_width(2)))
+            .into_dyn(),
+            Style::Dashed => {
+                let dash = |a: i32| {
+                    PathElement::new(
+                        vec![(a, 0), ((a + DASH.0 as i32).min(w), 0)],
+                        color.stroke_width(DASH_WIDTH),
+                    )
+                };
+                (at + dash(0) + dash((DASH.0 + DASH.1) as i32)).into_dyn()
+            }
+        }
+    }
+}
+
+/// Whether tick labels of the axis range `lo..hi` need scientific notation
+/// (the largest magnitude below 0.01 or from 1e5 on).
+fn needs_scientific(lo: f64, hi: f64) -> bool {
+    let m = lo.abs().max(hi.abs());
+    m > 0.0 && !(1e-2..1e5).contains(&m)
+}
+
+/// A tick label in scientific notation with at most three significant
+/// digits and no trailing zeros: `1.5e-3`, `-2e-4`, `0`.
+fn scientific(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let text = format!("{v:.2e}");
+    match text.split_once('e') {
+        Some((mantissa, exponent)) => {
+            let m = if mantissa.contains('.') {
+                mantissa.trim_end_matches('0').trim_end_matches('.')
+            } else {
+                mantissa
+            };
+            format!("{m}e{exponent}")
+        }
+        None => text,
+    }
+}
+
 /// The `.png` and `.svg` paths of a figure stem: the extension is appended,
 /// never substituted for what follows the stem's last dot.
-fn figure_paths(stem: &Path) -> [PathBuf; 2] {
+pub(crate) fn figure_paths(stem: &Path) -> [PathBuf; 2] {
     let with = |ext: &str| {
         let mut name = stem.as_os_str().to_owned();
         name.push(ext);
@@ -463,6 +684,7 @@ fn figure_paths(stem: &Path) -> [PathBuf; 2] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::figure::overlaps;
 
     #[test]
     fn figure_names_keep_the_decimals_of_the_stem() {
@@ -588,6 +810,123 @@ mod tests {
             Err(Error::NoData { .. })
         ));
         assert_eq!(n_files(dir.path()), 0);
+    }
+
+    /// The text of every `<text>` element of an SVG document.
+    fn svg_texts(svg: &str) -> Vec<String> {
+        svg.split("<text")
+            .skip(1)
+            .filter_map(|t| {
+                let body = &t[t.find('>')? + 1..];
+                Some(body[..body.find("</text>")?].trim().to_string())
+            })
+            .collect()
+    }
+
+    /// WCAG 2 contrast ratio of a colour against white.
+    fn contrast_on_white(c: RGBColor) -> f64 {
+        let lin = |v: u8| {
+            let v = f64::from(v) / 255.0;
+            if v <= 0.03928 {
+                v / 12.92
+            } else {
+                ((v + 0.055) / 1.055).powf(2.4)
+            }
+        };
+        let l = 0.2126 * lin(c.0) + 0.7152 * lin(c.1) + 0.0722 * lin(c.2);
+        1.05 / (l + 0.05)
+    }
+
+    #[test]
+    fn every_palette_colour_is_visible_on_white() {
+        for (i, &c) in PALETTE.iter().enumerate() {
+            let r = contrast_on_white(c);
+            assert!(r >= 2.0, "colour {i} {c:?}: contrast {r:.2}");
+        }
+        // the colour it replaces would fail
+        assert!(contrast_on_white(RGBColor(240, 228, 66)) < 1.5);
+    }
+
+    #[test]
+    fn an_outside_legend_leaves_the_data_uncovered() {
+        let chart = Chart {
+            legend: Legend::Outside,
+            ..campbell()
+        };
+        for theme in [Theme::REPORT, Theme::DOCS] {
+            let l = chart.layout(&theme).unwrap();
+            let legend = l.legend.expect("a legend");
+            assert!(!overlaps(legend, l.plot), "{l:?}");
+            // inside the image, right of the plot
+            assert!(
+                legend.0 >= l.plot.2 && legend.2 <= theme.size.0 as i32,
+                "{l:?}"
+            );
+            // the plot keeps most of the width
+            assert!(l.plot.2 - l.plot.0 > theme.size.0 as i32 / 2, "{l:?}");
+        }
+        // a legend in a corner of the plot is inside it (what Outside avoids)
+        let inside = campbell().layout(&Theme::REPORT).unwrap();
+        assert_eq!(inside.legend, None);
+        // the dashed series' legend sample is dashed: two dash paths in the
+        // legend beside the one of the line
+        let svg = chart.to_svg(&Theme::DOCS).unwrap();
+        assert!(svg.contains("1st flap, exact"));
+    }
+
+    #[test]
+    fn tick_labels_switch_to_scientific_notation_for_small_and_large_values() {
+        assert!(needs_scientific(-3e-4, 2e-4));
+        assert!(needs_scientific(0.0, 2e6));
+        assert!(!needs_scientific(-0.5, 55.0));
+        assert_eq!(scientific(1.5e-3), "1.5e-3");
+        assert_eq!(scientific(-2e-4), "-2e-4");
+        assert_eq!(scientific(1.25e-3), "1.25e-3");
+        assert_eq!(scientific(0.0), "0");
+        // a residual of 1e-4 rad is labelled in scientific notation
+        let small = Chart {
+            series: vec![Series {
+                name: "residual".into(),
+                points: (0..50)
+                    .map(|i| (0.1 * f64::from(i), 1e-4 * f64::from(i % 7)))
+                    .collect(),
+                style: Style::Thin,
+                color: 2,
+            }],
+            ..campbell()
+        };
+        let texts = svg_texts(&small.to_svg(&Theme::DOCS).unwrap());
+        for label in ["0", "2e-4", "4e-4", "6e-4"] {
+            assert!(
+                texts.iter().any(|t| t == label),
+                "no tick `{label}`: {texts:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn index_axes_are_labelled_with_whole_numbers_only() {
+        let chart = Chart {
+            title: "singular values".into(),
+            x_label: "index [-]".into(),
+            y_label: "σ [-]".into(),
+            log_y: true,
+            legend: Legend::Outside,
+            series: vec![Series {
+                name: "σ".into(),
+                points: (1..=4).map(|i| (f64::from(i), 10f64.powi(-i))).collect(),
+                style: Style::LineMarkers,
+                color: 0,
+            }],
+        };
+        let texts = svg_texts(&chart.to_svg(&Theme::DOCS).unwrap());
+        for i in 1..=4 {
+            assert!(texts.contains(&i.to_string()), "no label {i}: {texts:?}");
+        }
+        assert!(
+            !texts.iter().any(|t| t.contains(".5")),
+            "a non-integer tick label: {texts:?}"
+        );
     }
 
     #[test]

@@ -16,6 +16,14 @@
 //!   as plotters would save it).
 //! - [`Chart::write`]: `<stem>.png` and `<stem>.svg`, each written atomically
 //!   by `rotorsid_capture::write_atomic` (the project's one writer).
+//! - [`Figure`]: panels stacked under one title, each a chart with its own
+//!   scale and legend ([`Figure::split_by_magnitude`]: lightly damped modes
+//!   on a panel of their own); [`Chart::layout`] / [`Figure::layout`] say
+//!   where the plot and legend went ([`Layout`]), for checks.
+//! - [`Legend::Outside`]: the legend in a column right of the plot, never
+//!   over the data. Dashed series are dashed in the legend too; tick labels
+//!   switch to scientific notation below 0.01 and from 1e5 on; an x axis of
+//!   whole numbers only (indices) is labelled with whole numbers only.
 //! - [`thinned`]: at most n evenly strided points of a long time series (for
 //!   drawing only).
 //!
@@ -55,5 +63,7 @@
 //! - `thiserror`: the typed [`Error`].
 
 mod chart;
+mod figure;
 
 pub use chart::{Chart, Error, Legend, PALETTE, Series, Style, Theme, thinned};
+pub use figure::{Figure, Layout, Rect, overlaps};
