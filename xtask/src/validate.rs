@@ -176,7 +176,7 @@ fn beam_checks() -> Vec<Check> {
     use rotorsid_multibody::superelement::{
         SuperelementParams, superelement_beam, uniform_stations,
     };
-    use rotorsid_multibody::{Data, Hub, LinearizeParams, StateForm, linearize, modes};
+    use rotorsid_multibody::{Data, Hub, LinearizeParams, linearize, modes};
 
     // Uniform unit beam (m = EI = GJ = L = 1), clamped at the hub centre; its
     // flap frequencies [rad/s], from the flap block of the linearization
@@ -200,10 +200,7 @@ fn beam_checks() -> Vec<Check> {
             &mut data,
             0.0,
             &vec![0.0; 2 * n],
-            &LinearizeParams {
-                form: StateForm::SecondOrder,
-                q_step: 1e-3,
-            },
+            &LinearizeParams::second_order(1e-3),
             |_, _| {},
         );
         let ix: Vec<usize> = layout

@@ -227,7 +227,7 @@ impl Ctx<'_> {
         let ct = coef.cl * sphi - coef.cd * cphi;
         let f = self.loss(sphi);
         let mut k = cn * self.sigma_p / (4.0 * f * sphi * sphi);
-        let mut kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
+        let kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
         if phi < 0.0 {
             k = -k;
         }
@@ -255,14 +255,7 @@ impl Ctx<'_> {
                 ((g1 - g2.sqrt()) / g3, (g2.sqrt() + f - 15.0 / 9.0) / g3)
             }
         };
-        if self.vx < 0.0 {
-            kp = -kp;
-        }
-        let ap = if (1.0 - kp).abs() < 1e-12 {
-            1e12
-        } else {
-            kp / (1.0 - kp)
-        };
+        let (kp, ap) = self.tangential(kp);
         let one_minus_a = if one_minus_a.abs() < 1e-300 {
             1e-300
         } else {
@@ -272,6 +265,18 @@ impl Ctx<'_> {
         Eval { residual, a, ap }
     }
 
+    /// κ′ with the sign of the in-plane flow V_x, and a′ = κ′/(1 − κ′)
+    /// (capped at 1e12 where κ′ → 1).
+    fn tangential(&self, kp: f64) -> (f64, f64) {
+        let kp = if self.vx < 0.0 { -kp } else { kp };
+        let ap = if (1.0 - kp).abs() < 1e-12 {
+            1e12
+        } else {
+            kp / (1.0 - kp)
+        };
+        (kp, ap)
+    }
+
     /// Residual at a given axial induction `a` (uniform model): a′ from the
     /// section torque balance, tan φ = Vx(1 − a)/(Vy(1 + a′)).
     fn fixed_a(&self, a: f64, phi: f64) -> Eval {
@@ -279,15 +284,8 @@ impl Ctx<'_> {
         let coef = self.coef(phi);
         let ct = coef.cl * sphi - coef.cd * cphi;
         let f = self.loss(sphi);
-        let mut kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
-        if self.vx < 0.0 {
-            kp = -kp;
-        }
-        let ap = if (1.0 - kp).abs() < 1e-12 {
-            1e12
-        } else {
-            kp / (1.0 - kp)
-        };
+        let kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
+        let (kp, ap) = self.tangential(kp);
         let residual = sphi / (1.0 - a) - self.vx / self.vy * cphi * (1.0 - kp);
         Eval { residual, a, ap }
     }

@@ -16,7 +16,7 @@ fn solve(
     model: &Model,
     data: &mut Data,
     op: &OperatingPoint,
-    induction: InductionModel,
+    induction: impl Into<InductionModel>,
     losses: bool,
 ) -> RotorSummary {
     bem_solve(
@@ -114,13 +114,7 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         let model = ideal_rotor(tsr, n);
         let mut data = Data::new(&model);
         let op = op_tsr(&model, 10.0, tsr, 0.0);
-        let s = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Annular),
-            false,
-        );
+        let s = solve(&model, &mut data, &op, InductionLayout::Annular, false);
         for (i, st) in data.sections.iter().enumerate() {
             // the design is an exact BEM solution: a = 1/3 to the φ tolerance
             assert!(
@@ -145,13 +139,7 @@ fn ideal_rotor_has_a_one_third_and_cp_tending_to_betz() {
         last_gap = gap;
         // uniform induction on the same rotor: the rotor balance gives the same a,
         // short only by the hub hole (r_hub/R)² = 4e-4 in C_T
-        let su = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Uniform),
-            false,
-        );
+        let su = solve(&model, &mut data, &op, InductionLayout::Uniform, false);
         assert!(
             (su.axial_induction - 1.0 / 3.0).abs() < 1e-3,
             "uniform a = {}",
@@ -208,13 +196,7 @@ fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade
         (18.0, 4.2, 14.0),
     ] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Annular),
-            true,
-        );
+        let s = solve(&model, &mut data, &op, InductionLayout::Annular, true);
         assert_eq!(s.sections_without_root, 0);
         let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
         let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
@@ -262,13 +244,7 @@ fn every_uniform_solution_satisfies_the_rotor_momentum_balance() {
     let mut data = Data::new(&model);
     for (wind, tsr, pitch) in [(8.0, 7.55, 0.0), (11.4, 7.0, 0.0), (18.0, 4.2, 14.0)] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Uniform),
-            false,
-        );
+        let s = solve(&model, &mut data, &op, InductionLayout::Uniform, false);
         assert!(
             (s.ct - thrust_coefficient(s.axial_induction, 1.0)).abs() < 1e-8,
             "C_T {} vs 4a(1-a) at a = {}",
@@ -370,20 +346,8 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         // same momentum theory both ways (no losses): the means differ only
         // because mean(4a(1 − a)) ≠ 4ā(1 − ā) (≈ var(a)/(1 − 2ā) in a) and a′
         // enters differently; measured ≤ 1.2 %. Tolerance 3 % of a.
-        let u = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Uniform),
-            false,
-        );
-        let an = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Annular),
-            false,
-        );
+        let u = solve(&model, &mut data, &op, InductionLayout::Uniform, false);
+        let an = solve(&model, &mut data, &op, InductionLayout::Annular, false);
         assert!(
             (u.axial_induction - an.axial_induction).abs() < 0.03 * an.axial_induction,
             "λ {tsr}: uniform {} vs annular mean {}",
@@ -392,13 +356,7 @@ fn uniform_a_is_close_to_the_area_weighted_annular_a_which_is_larger_outboard() 
         );
         // with Prandtl losses the annular a (at the blade) rises outboard; the
         // annulus mean of a·F matches the uniform a (measured 0.3 % at λ = 7.55; tolerance 3 %)
-        let an = solve(
-            &model,
-            &mut data,
-            &op,
-            InductionModel::Momentum(InductionLayout::Annular),
-            true,
-        );
+        let an = solve(&model, &mut data, &op, InductionLayout::Annular, true);
         let (mut num, mut den) = (0.0, 0.0);
         for (sec, st) in model.sections().iter().zip(&data.sections) {
             num += st.a * st.loss_factor * sec.radius * sec.span_weight;
@@ -542,13 +500,7 @@ fn section_motion_downwind_is_damped_in_attached_flow() {
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(8.0, 7.55 * 8.0 / 63.0, 0.0);
-    solve(
-        &model,
-        &mut data,
-        &op,
-        InductionModel::Momentum(InductionLayout::Annular),
-        true,
-    );
+    solve(&model, &mut data, &op, InductionLayout::Annular, true);
     let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
     let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
     let params = blade_frame_params(true);
@@ -634,10 +586,7 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
     // (the annular solve must refuse them as out of range).
     for (wind, omega) in [(1e300, 1.0), (8.0, 1e300)] {
         let op = OperatingPoint::axial(wind, omega, 0.0);
-        for ind in [
-            InductionModel::Momentum(InductionLayout::Annular),
-            InductionModel::Momentum(InductionLayout::Uniform),
-        ] {
+        for ind in [InductionLayout::Annular, InductionLayout::Uniform] {
             match bem_solve(&model, &mut data, &op, &SolveParams::tight(ind, true, true)) {
                 Err(Error::InvalidParams(m)) => assert!(m.contains("out of range"), "{m}"),
                 // the uniform rotor balance may already fail, with its residual
@@ -744,13 +693,7 @@ fn nm80_built_in_rotor_is_near_the_estimated_schedule() {
     assert_eq!(model.n_sections(), 23);
     let mut data = Data::new(&model);
     let op = OperatingPoint::axial(10.0, 17.24 * PI / 30.0, 0.1f64.to_radians());
-    let s = solve(
-        &model,
-        &mut data,
-        &op,
-        InductionModel::Momentum(InductionLayout::Annular),
-        true,
-    );
+    let s = solve(&model, &mut data, &op, InductionLayout::Annular, true);
     assert!(
         (s.power / 1.55e6 - 1.0).abs() < 0.2,
         "P = {} MW",

@@ -1,6 +1,8 @@
-//! A short free decay of the NM80-class blade for instruction counting:
+//! A free decay of the NM80-class blade at 7 m/s, timed (wall and CPU) and
+//! ready for instruction counting:
 //! `valgrind --tool=callgrind target/release/examples/nm80_profile [seconds] [frozen|dynamic]`
-//! (defaults 1 s, frozen wake at 7 m/s; the steady state is solved first).
+//! (defaults 1 s, frozen wake; the steady state is solved first; `40` is the
+//! reference run, also measured by the criterion bench `aeroelastic/simulate`).
 
 use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;

@@ -5,8 +5,8 @@
 use rotorsid_aero::Wake;
 use rotorsid_integrate::System;
 use rotorsid_multibody::{
-    EquilibriumParams, Hub, LinearizeParams, StateForm, linearize as mb_linearize,
-    modes as mb_modes, static_equilibrium,
+    EquilibriumParams, Hub, LinearizeParams, linearize as mb_linearize, modes as mb_modes,
+    static_equilibrium,
 };
 
 use crate::Error;
@@ -219,10 +219,7 @@ pub fn structural_modes(
         &mut data,
         0.0,
         &x,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-5,
-        },
+        &LinearizeParams::second_order(1e-5),
         |_, _| {},
     );
     let raw = isolated(|| mb_modes(&a, 2 * n, n))?;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use anyhow::{Context, Result};
 use clap::Args;
 use rotorsid_multibody::{
-    Data, EquilibriumParams, LinearizeParams, StateForm, linearize, modes, static_equilibrium,
+    Data, EquilibriumParams, LinearizeParams, linearize, modes, static_equilibrium,
 };
 use serde::Serialize;
 
@@ -104,10 +104,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
         &mut data,
         args.time,
         &x,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-3,
-        },
+        &LinearizeParams::second_order(1e-3),
         |_, _| {},
     );
     let ms = modes(&a, 2 * n, n).context("modal analysis")?;

@@ -206,6 +206,17 @@ pub struct LinearizeParams {
     pub q_step: f64,
 }
 
+impl LinearizeParams {
+    /// The second-order layout `[q, q̇]` (the coupled blade's) with base
+    /// angle step `q_step` [rad].
+    pub const fn second_order(q_step: f64) -> Self {
+        Self {
+            form: StateForm::SecondOrder,
+            q_step,
+        }
+    }
+}
+
 /// The Jacobian `A = ∂f/∂x` (2n×2n, row-major) of the state derivative at
 /// `(t, x)` without external loads (add loads through `loads`, called after
 /// the kinematics of every evaluation, as in the step loop).

@@ -106,4 +106,6 @@ pub use analysis::{
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;
 pub use file::{ModelFile, parse_model, read_model_file};
-pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};
+pub use model::{
+    AXIS_UNIT_TOL, Body, BodyOf, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point,
+};

@@ -347,12 +347,16 @@ impl Joint {
 }
 
 /// A rigid body and the hinge joining it to its parent (one degree of freedom).
+///
+/// The parent is referred to by `P`: an index into the [`Model`]'s bodies in
+/// a built model ([`Body`]), a name in a [`ModelBuilder`] description
+/// ([`BodySpec`]); `None` is the hub's root frame.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Body {
+pub struct BodyOf<P> {
     /// Unique name.
     pub name: String,
-    /// Index of the parent body; `None` for the hub's root frame.
-    pub parent: Option<usize>,
+    /// The parent body (an index or a name, see above); `None` for the hub's root frame.
+    pub parent: Option<P>,
     /// Mass [kg].
     pub mass: f64,
     /// Centre of mass in the body frame [m].
@@ -363,22 +367,11 @@ pub struct Body {
     pub joint: Joint,
 }
 
+/// A body of a built [`Model`]: its parent is an index into the model's bodies.
+pub type Body = BodyOf<usize>;
+
 /// A body (or hub) description for the [`ModelBuilder`]: the parent is named.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BodySpec {
-    /// Unique name.
-    pub name: String,
-    /// Name of the parent body; `None` for the hub's root frame.
-    pub parent: Option<String>,
-    /// Mass [kg].
-    pub mass: f64,
-    /// Centre of mass in the body frame [m].
-    pub com: Vector3<f64>,
-    /// Inertia tensor about the centre of mass in the body frame [kg m²].
-    pub inertia: Matrix3<f64>,
-    /// The hinge to the parent.
-    pub joint: Joint,
-}
+pub type BodySpec = BodyOf<String>;
 
 /// A named point fixed in a body (hinge points, aerodynamic sections, markers).
 #[derive(Debug, Clone, PartialEq)]

@@ -162,10 +162,7 @@ pub fn beam_frequencies(model: &Model, layout: &BeamLayout) -> (Vec<f64>, Vec<f6
         &mut data,
         0.0,
         &x,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-3,
-        },
+        &LinearizeParams::second_order(1e-3),
         |_, _| {},
     );
     // Flap and lag decouple at the straight equilibrium of a beam without
@@ -243,6 +240,24 @@ impl<'a> Sim<'a> {
         }
         rotorsid_multibody::jacobi_integral(self.model, &self.data)
     }
+}
+
+/// Fixed-step RK4 from `t = 0` over `n_steps` steps of `dt`, overwriting `x`
+/// with the final state (no samples kept).
+pub fn rk4_to_end<S: rotorsid_integrate::System>(
+    sys: &mut S,
+    x: &mut [f64],
+    dt: f64,
+    n_steps: usize,
+) {
+    let mut work = rotorsid_integrate::Rk4Work::new(x.len());
+    let params = rotorsid_integrate::Rk4Params {
+        dt,
+        n_steps,
+        observe_every: n_steps,
+        bound: None,
+    };
+    rotorsid_integrate::rk4_integrate(sys, &mut work, &params, 0.0, x, |_, _, _, _| {}).unwrap();
 }
 
 impl rotorsid_integrate::System for Sim<'_> {

@@ -62,10 +62,7 @@ fn identified_free_decay_matches_linearization() {
         &mut data,
         0.0,
         &x_eq,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-3,
-        },
+        &LinearizeParams::second_order(1e-3),
         |_, _| {},
     );
     let exact = modes(&a, ns, n).unwrap();

@@ -160,22 +160,8 @@ fn rk4_order_four_and_agreement_with_adaptive_reference() {
     let mut errs = Vec::new();
     for dt in [4e-3, 2e-3, 1e-3] {
         let mut x = x0.clone();
-        let mut work = Rk4Work::new(4);
         let n_steps = (t_end / dt).round() as usize;
-        rk4_integrate(
-            &mut sim,
-            &mut work,
-            &Rk4Params {
-                dt,
-                n_steps,
-                observe_every: n_steps,
-                bound: None,
-            },
-            0.0,
-            &mut x,
-            |_, _, _, _| {},
-        )
-        .unwrap();
+        rk4_to_end(&mut sim, &mut x, dt, n_steps);
         errs.push(max_diff(&x, &reference));
     }
     for w in errs.windows(2) {
@@ -247,10 +233,7 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
         &mut data,
         0.0,
         &x_eq,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-3,
-        },
+        &LinearizeParams::second_order(1e-3),
         |_, _| {},
     );
     let ms = modes(&a, 2 * n, 2 * n).unwrap();
@@ -290,22 +273,8 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
     for dt in [1e-3_f64, 5e-4, 2.5e-4] {
         let n_steps = (t_end / dt).round() as usize;
         let mut sim = Sim::new(&model, StateForm::Hamiltonian);
-        let mut work = rotorsid_integrate::Rk4Work::new(2 * n);
         let mut x = xh0.clone();
-        rk4_integrate(
-            &mut sim,
-            &mut work,
-            &Rk4Params {
-                dt,
-                n_steps,
-                observe_every: n_steps,
-                bound: None,
-            },
-            0.0,
-            &mut x,
-            |_, _, _, _| {},
-        )
-        .unwrap();
+        rk4_to_end(&mut sim, &mut x, dt, n_steps);
         let obs = sim.jacobi(t_end, &x) - sim.jacobi(0.0, &xh0);
         let pred: f64 = modal
             .iter()
