@@ -4,10 +4,7 @@
 
 use rotorsid_aero::Wake;
 use rotorsid_integrate::System;
-use rotorsid_multibody::{
-    EquilibriumParams, Hub, LinearizeParams, linearize as mb_linearize, modes as mb_modes,
-    static_equilibrium,
-};
+use rotorsid_multibody::{EquilibriumParams, Hub, linearize_at_equilibrium, modes as mb_modes};
 
 use crate::Error;
 use crate::steady::SteadyState;
@@ -200,7 +197,7 @@ pub fn structural_modes(
     let (model, layout) = structure_model(table, root_radius, &params, hub, &[])?;
     let n = model.n_dof();
     let mut data = rotorsid_multibody::Data::new(&model);
-    let eq = static_equilibrium(
+    let (_, a) = linearize_at_equilibrium(
         &model,
         &mut data,
         0.0,
@@ -210,18 +207,8 @@ pub fn structural_modes(
             max_iterations: 50,
             fd_step: 1e-7,
         },
-        |_, _| {},
+        1e-5,
     )?;
-    let mut x = eq.q.clone();
-    x.extend(std::iter::repeat_n(0.0, n));
-    let a = mb_linearize(
-        &model,
-        &mut data,
-        0.0,
-        &x,
-        &LinearizeParams::second_order(1e-5),
-        |_, _| {},
-    );
     let raw = isolated(|| mb_modes(&a, 2 * n, n))?;
     Ok(label_modes(
         &raw,

@@ -5,9 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
-use rotorsid_multibody::{
-    Data, EquilibriumParams, LinearizeParams, linearize, modes, static_equilibrium,
-};
+use rotorsid_multibody::{Data, EquilibriumParams, linearize_at_equilibrium, modes};
 use serde::Serialize;
 
 use rotorsid_capture::write_atomic;
@@ -85,7 +83,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
     let model = &file.model;
     let n = model.n_dof();
     let mut data = Data::new(model);
-    let eq = static_equilibrium(
+    let (eq, a) = linearize_at_equilibrium(
         model,
         &mut data,
         args.time,
@@ -95,18 +93,8 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             max_iterations: 50,
             fd_step: 1e-6,
         },
-        |_, _| {},
+        1e-3,
     )?;
-    let mut x = eq.q.clone();
-    x.extend(std::iter::repeat_n(0.0, n));
-    let a = linearize(
-        model,
-        &mut data,
-        args.time,
-        &x,
-        &LinearizeParams::second_order(1e-3),
-        |_, _| {},
-    );
     let ms = modes(&a, 2 * n, n).context("modal analysis")?;
     let mut states: Vec<String> = model.bodies().iter().map(|b| b.name.clone()).collect();
     states.extend(model.bodies().iter().map(|b| format!("{}_dot", b.name)));

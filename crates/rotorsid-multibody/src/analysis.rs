@@ -301,6 +301,32 @@ pub struct Mode {
     pub shape: Vec<(f64, f64)>,
 }
 
+/// The unloaded static equilibrium from `q_guess` (at time `t`) and the
+/// second-order Jacobian `A` (`2n×2n`, row-major, state `[q, q̇]`) about
+/// `x = [q_eq, 0]` with angle step `q_step`: the free-vibration linearization
+/// (e.g. a blade at standstill or spinning in vacuum, without aerodynamics).
+pub fn linearize_at_equilibrium(
+    model: &Model,
+    data: &mut Data,
+    t: f64,
+    q_guess: &[f64],
+    params: &EquilibriumParams,
+    q_step: f64,
+) -> Result<(Equilibrium, Vec<f64>), Error> {
+    let eq = static_equilibrium(model, data, t, q_guess, params, |_, _| {})?;
+    let mut x = eq.q.clone();
+    x.extend(std::iter::repeat_n(0.0, model.n_dof()));
+    let a = linearize(
+        model,
+        data,
+        t,
+        &x,
+        &LinearizeParams::second_order(q_step),
+        |_, _| {},
+    );
+    Ok((eq, a))
+}
+
 /// Error of [`modes`]: the eigen-solver failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("eigen-decomposition failed: {0}")]

@@ -101,7 +101,7 @@ pub mod superelement;
 
 pub use analysis::{
     EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize,
-    lu_solve, modes, static_equilibrium, static_residual,
+    linearize_at_equilibrium, lu_solve, modes, static_equilibrium, static_residual,
 };
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;

@@ -213,7 +213,7 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
     let n = model.n_dof();
     assert_eq!(n, 15);
     let mut data = Data::new(&model);
-    let eq = static_equilibrium(
+    let (eq, a) = linearize_at_equilibrium(
         &model,
         &mut data,
         0.0,
@@ -223,19 +223,11 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
             max_iterations: 20,
             fd_step: 1e-6,
         },
-        |_, _| {},
+        1e-3,
     )
     .unwrap();
     let mut x_eq = eq.q.clone();
     x_eq.extend(vec![0.0; n]);
-    let a = linearize(
-        &model,
-        &mut data,
-        0.0,
-        &x_eq,
-        &LinearizeParams::second_order(1e-3),
-        |_, _| {},
-    );
     let ms = modes(&a, 2 * n, 2 * n).unwrap();
     assert_eq!(ms.len(), n);
     let top_hz = ms[n - 1].frequency_hz;
