@@ -19,6 +19,9 @@
 //! indistinguishable at this tolerance, and the 10 s runs keep the file at a
 //! few seconds.
 
+mod common;
+use common::{first_oscillatory, nearest};
+
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::catalogue;
@@ -68,25 +71,10 @@ fn identify_states(
 fn check(case: &str, exact: &Linearization, id: &TimeInvariantModel, n: usize, q_scale: &[f64]) {
     println!("{case}: condition number {:.2e}", id.lsq.condition_number);
     // oscillatory modes only (the real ones are the inflow relaxations)
-    let exact_osc: Vec<_> = exact
-        .modes
-        .iter()
-        .filter(|m| m.eigenvalue.1 != 0.0)
-        .take(5)
-        .collect();
+    let exact_osc = first_oscillatory(exact, 5);
     assert_eq!(exact_osc.len(), 5, "{case}: five oscillatory exact modes");
     for e in &exact_osc {
-        let best = id
-            .modal
-            .modes
-            .iter()
-            .filter(|m| m.eigenvalue.im != 0.0)
-            .min_by(|x, y| {
-                (x.frequency_hz - e.frequency_hz)
-                    .abs()
-                    .total_cmp(&(y.frequency_hz - e.frequency_hz).abs())
-            })
-            .unwrap();
+        let best = nearest(id, e);
         let df = best.frequency_hz / e.frequency_hz - 1.0;
         let dz = best.damping_ratio - e.damping_ratio;
         let shape: Vec<C64> = best.shape[..n]

@@ -1,6 +1,9 @@
 //! Identification from simulated free decays against the exact
 //! linearization (the reference study's experiment, section 4.2).
 
+mod common;
+use common::{first_oscillatory, nearest};
+
 use rotorsid_aero::Wake;
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aeroelastic::catalogue;
@@ -28,23 +31,9 @@ fn check(wake: Wake, with_a: bool) {
     );
     // the first five exact modes (frozen: all oscillatory; dynamic inflow:
     // skip the real inflow eigenvalue)
-    let exact_osc: Vec<_> = exact
-        .modes
-        .iter()
-        .filter(|m| m.eigenvalue.1 != 0.0)
-        .take(5)
-        .collect();
+    let exact_osc = first_oscillatory(&exact, 5);
     for e in &exact_osc {
-        let best = id
-            .modal
-            .modes
-            .iter()
-            .min_by(|x, y| {
-                (x.frequency_hz - e.frequency_hz)
-                    .abs()
-                    .total_cmp(&(y.frequency_hz - e.frequency_hz).abs())
-            })
-            .unwrap();
+        let best = nearest(&id, e);
         let df = best.frequency_hz / e.frequency_hz - 1.0;
         let dz = best.damping_ratio - e.damping_ratio;
         println!(
