@@ -654,16 +654,8 @@ impl ModelBuilder {
 }
 
 fn check_vec(owner: &str, field: &'static str, v: &Vector3<f64>) -> Result<(), Error> {
-    for &value in v.iter() {
-        if !value.is_finite() {
-            return Err(Error::NonFinite {
-                owner: owner.to_string(),
-                field,
-                value,
-            });
-        }
-    }
-    Ok(())
+    v.iter()
+        .try_for_each(|&value| check_num(owner, field, value))
 }
 
 fn check_num(owner: &str, field: &'static str, value: f64) -> Result<(), Error> {
