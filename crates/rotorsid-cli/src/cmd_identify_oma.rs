@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use rotorsid_capture::{Experiments, write_atomic};
-use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi_cov};
+use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, era, ssi_cov};
 use serde::Serialize;
 
 use crate::cmd_identify::IdentifyArgs;
@@ -203,11 +203,7 @@ pub fn to_table(result: &OmaResult, n_records: usize) -> String {
             .std_damping_ratio
             .map(|v| format!("{:.3}", 100.0 * v))
             .unwrap_or("-".into());
-        let verdict = match m.quality.verdict {
-            Verdict::Good => "good",
-            Verdict::Uncertain => "uncertain",
-            Verdict::Poor => "poor",
-        };
+        let verdict = m.quality.verdict.name();
         let _ = writeln!(
             s,
             "{:>4}  {:>10.4}  {:>9.3}  {f:>10}  {z:>9}  {:>5}  {:>5.2}  {verdict:<9}  {:<12}",

@@ -102,10 +102,11 @@ mod stabilization;
 
 pub use error::Error;
 pub use methods::{Method, OmaParams, OmaResult, era, ssi_cov};
-pub use modes::{
-    BootstrapParams, BootstrapSummary, OmaMode, Quality, QualityParams, Selection, Verdict,
-};
+pub use modes::{BootstrapParams, BootstrapSummary, OmaMode, Quality, QualityParams, Selection};
 pub use realization::{RANK_RATIO, Realization, realize};
+/// The verdict on a mode: one type for the workspace, defined in `rotorsid-ident`
+/// (good, uncertain, poor; serialized lowercase).
+pub use rotorsid_ident::Verdict;
 pub use stabilization::{
     Cluster, ClusterParams, Pole, Stability, StabilizationDiagram, StabilizationParams, mpc,
     mpd_deg, stabilization_diagram,

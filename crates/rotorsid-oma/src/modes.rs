@@ -2,7 +2,7 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rotorsid_ident::{C64, ModalParams, mac};
+use rotorsid_ident::{C64, ModalParams, Verdict, mac};
 use serde::Serialize;
 
 use crate::stabilization::mean_std;
@@ -55,7 +55,10 @@ impl BootstrapParams {
     }
 }
 
-/// Thresholds of the quality verdict.
+/// Thresholds of the output-only quality verdict (the criteria a
+/// stabilization diagram and its bootstrap can check; the state-space
+/// assessment of `rotorsid_ident::quality` has its own knobs,
+/// `rotorsid_ident::QualityParams`). Both give the one [`Verdict`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct QualityParams {
     /// Good needs a bootstrap `σ_f / f` at most this (e.g. 0.01).
@@ -80,22 +83,13 @@ impl QualityParams {
     }
 }
 
-/// The verdict on one mode.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Verdict {
-    /// Every criterion met.
-    Good,
-    /// Some criterion missed by less than a factor 3 (or no bootstrap).
-    Uncertain,
-    /// A criterion missed by a factor 3 or more.
-    Poor,
-}
-
 /// The quality of one mode from what the data alone say, with the numbers behind it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Quality {
-    /// The verdict.
+    /// The verdict, in the one verdict type of the workspace
+    /// ([`rotorsid_ident::Verdict`]): good when every criterion is met,
+    /// uncertain when one is missed by less than a factor 3 (or there is no
+    /// bootstrap), poor when one is missed by a factor 3 or more.
     pub verdict: Verdict,
     /// Bootstrap `σ_f / f` (`None` without bootstrap).
     pub relative_std_frequency: Option<f64>,
