@@ -8,47 +8,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-/// Write to standard output. A closed pipe (`rotorsid ... | head`) ends the
-/// program quietly with success, as Unix filters do; any other write error
-/// is reported as one line. `println!` would panic on both.
-pub(crate) fn write_stdout(args: std::fmt::Arguments<'_>) {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    if let Err(e) = out.write_fmt(args).and_then(|()| out.flush()) {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
-        }
-        eprintln!("error: standard output: {e}");
-        std::process::exit(1);
-    }
-}
-
-/// `print!` through [`write_stdout`].
-macro_rules! out {
-    ($($arg:tt)*) => { $crate::write_stdout(format_args!($($arg)*)) };
-}
-
-/// `println!` through [`write_stdout`].
-macro_rules! outln {
-    () => { $crate::write_stdout(format_args!("\n")) };
-    ($($arg:tt)*) => { $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
-}
-
-mod args;
-mod cmd_analyze;
-mod cmd_bem;
-mod cmd_blade;
-mod cmd_floquet;
-mod cmd_identify;
-mod cmd_identify_oma;
-mod cmd_identify_periodic;
-mod cmd_info;
-mod cmd_linearize;
-mod cmd_simulate;
-mod cmd_sweep;
-mod json;
-mod staging;
-mod sweep;
+use rotorsid_cli::{
+    cmd_analyze, cmd_bem, cmd_floquet, cmd_identify, cmd_info, cmd_linearize, cmd_simulate,
+    cmd_sweep,
+};
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
 #[derive(Debug, Parser)]
