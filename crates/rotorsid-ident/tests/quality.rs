@@ -136,9 +136,8 @@ fn driven_decay(
 /// the estimates over the seeds. That factor is the accuracy claimed for σ
 /// (docs/theory.md), not a sampling tolerance: measured, the ratios are
 /// 0.88/0.92 (f/ζ) for the 1.2 Hz mode but 0.37/0.49 for the faster-decaying
-/// 7 Hz mode, an understatement not yet explained. With white *measurement*
-/// noise (0.1 %) σ_ζ is 7× too large (the residual is then nearly a first
-/// difference whose cancellation no kernel keeps exactly).
+/// 7 Hz mode, an understatement not yet explained. White *measurement*
+/// noise: the next test.
 #[test]
 fn bootstrap_sigma_matches_the_spread_over_noise_seeds() {
     let sys = two_mode_system();
@@ -172,6 +171,95 @@ fn bootstrap_sigma_matches_the_spread_over_noise_seeds() {
         eprintln!("mode {k}: bootstrap σ / seed spread: f {rf:.2}, ζ {rz:.2}");
         assert!((1.0 / 3.0..=3.0).contains(&rf), "mode {k}: f ratio {rf}");
         assert!((1.0 / 3.0..=3.0).contains(&rz), "mode {k}: ζ ratio {rz}");
+    }
+}
+
+/// Mean bootstrap σ (f, ζ) of the two modes over `n_seeds` decays from `x0`
+/// with white measurement noise `noise` (times each channel's RMS), against
+/// the standard deviation of the estimates over the seeds, for each knot
+/// spacing of `blocks`: per block length, per mode, (σ_f ratio, σ_ζ ratio).
+fn measurement_noise_ratios(noise: f64, n_seeds: u64, blocks: &[usize]) -> Vec<[(f64, f64); 2]> {
+    let sys = two_mode_system();
+    let nm = names4();
+    let states: Vec<&str> = nm.iter().map(String::as_str).collect();
+    let params = IdentParams::standard(1e8);
+    let mut f = vec![Vec::new(); 2];
+    let mut z = vec![Vec::new(); 2];
+    let mut sf = vec![[0.0; 2]; blocks.len()];
+    let mut sz = vec![[0.0; 2]; blocks.len()];
+    for seed in 0..n_seeds {
+        let rec = decay(
+            &sys,
+            &[1.0, -0.5, 0.3, 0.8],
+            20_000,
+            0.0,
+            noise,
+            3000 + seed,
+        );
+        let ex = experiments(vec![rec]);
+        let model = identify(&ex, &states, &params).unwrap();
+        for k in 0..2 {
+            f[k].push(model.modal.modes[k].frequency_hz);
+            z[k].push(model.modal.modes[k].damping_ratio);
+        }
+        for (b, &block_len) in blocks.iter().enumerate() {
+            let q = QualityParams {
+                block_len,
+                ..QualityParams::standard()
+            };
+            let qual = assess_modes(&ex, &model, &params, &q).unwrap();
+            for k in 0..2 {
+                sf[b][k] += qual[k].std_frequency_hz.unwrap() / n_seeds as f64;
+                sz[b][k] += qual[k].std_damping_ratio.unwrap() / n_seeds as f64;
+            }
+        }
+    }
+    let std = |v: &[f64]| {
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    };
+    (0..blocks.len())
+        .map(|b| [0, 1].map(|k| (sf[b][k] / std(&f[k]), sz[b][k] / std(&z[k]))))
+        .collect()
+}
+
+/// White MEASUREMENT noise (0.1 % of each channel's RMS), 16 seeds: the
+/// calibration of the bootstrap σ where its assumption fails. The one-step
+/// residual is then `e_k ≈ v_{k+1} − A v_k`, which correlates with its own
+/// regressor `x_k = s_k + v_k` (errors in variables): `E[e_k x_kᵀ] ≈
+/// −A Σ_v + (A − Â) x_k x_kᵀ`, a deterministic product that sums to zero
+/// over the record (the normal equations) but not per block: it is
+/// positive where the decay is large and negative where it has died out.
+/// The wild bootstrap multiplies it by the random knots and so adds a
+/// spurious variance `≈ Σ_b ‖Σ_{k∈b} E[e_k x_kᵀ]‖²`, which grows with the
+/// knot spacing `B` (each block's sum grows as `B`, their number falls as
+/// `1/B`: variance ∝ `B`). Measured (σ / spread, f and ζ): knots every
+/// 2000 pairs (the standard) 0.96/3.9 for the 1.2 Hz mode, 0.45/8.6 for the
+/// 7 Hz one; every 500 pairs 1.08/2.2 and 0.84/6.4. Asserted: σ_f within
+/// the factor 3 claimed for σ; σ_ζ conservative (at least the spread over
+/// the seeds, so noisy measurements err towards `uncertain`, never towards
+/// a false `good`) and lower with a quarter of the knot spacing, as the
+/// mechanism says (the fall is less than the factor 2 of a purely spurious
+/// term: part of the excess is not from the block sums).
+#[test]
+fn bootstrap_sigma_under_measurement_noise_is_conservative_and_grows_with_the_knot_spacing() {
+    let r = measurement_noise_ratios(1e-3, 16, &[2000, 500]);
+    for (b, block) in [2000, 500].iter().enumerate() {
+        for k in 0..2 {
+            eprintln!(
+                "knots every {block}: mode {k}: bootstrap σ / seed spread: f {:.2}, ζ {:.2}",
+                r[b][k].0, r[b][k].1
+            );
+        }
+    }
+    for k in 0..2 {
+        assert!(
+            (1.0 / 3.0..=3.0).contains(&r[0][k].0),
+            "mode {k}: σ_f ratio {}",
+            r[0][k].0
+        );
+        assert!(r[0][k].1 >= 1.0, "mode {k}: σ_ζ ratio {}", r[0][k].1);
+        assert!(r[1][k].1 < r[0][k].1, "mode {k}: {r:?}");
     }
 }
 
