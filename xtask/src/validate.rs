@@ -22,6 +22,8 @@ use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
 mod aero_checks;
 pub mod figures;
+mod identified;
+mod sensitivity;
 mod study_checks;
 
 use figures::Figure;
@@ -107,6 +109,10 @@ pub struct Report {
     /// The figures (written to `docs/validation/`, not to report.json).
     #[serde(skip)]
     pub figures: Vec<Figure>,
+    /// Further Markdown sections of docs/validation.md (tables of the
+    /// reference's numbers beside ours), in run order.
+    #[serde(skip)]
+    pub tables: Vec<String>,
 }
 
 /// Options of a validation run.
@@ -119,15 +125,21 @@ pub struct Options {
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
     let mut figures = Vec::new();
+    let mut tables = Vec::new();
     let mut checks = vec![rk4_order()];
     checks.extend(beam_checks());
     checks.extend(flaplag_checks(&mut figures));
     checks.extend(aero_checks::aero_checks());
-    checks.extend(study_checks::study_checks(opts.quick, &mut figures));
+    checks.extend(study_checks::study_checks(
+        opts.quick,
+        &mut figures,
+        &mut tables,
+    ));
     Report {
         quick: opts.quick,
         checks,
         figures,
+        tables,
     }
 }
 
@@ -435,6 +447,9 @@ pub fn render_markdown(report: &Report) -> String {
             links.join(", ")
         );
     }
+    for t in &report.tables {
+        let _ = writeln!(s, "\n{}", t.trim_end());
+    }
     let notes: Vec<_> = report
         .checks
         .iter()
@@ -576,6 +591,7 @@ mod tests {
                 checks: vec!["x/y".into()],
                 svg: chart.to_svg(&rotorsid_plot::Theme::DOCS).unwrap(),
             }],
+            tables: vec!["## A table\n\n| a |\n|---|\n| 1 |".into()],
         };
         write_outputs(&root, &report).unwrap();
         assert!(figs.join("fig8_frequencies.svg").exists());
@@ -583,6 +599,7 @@ mod tests {
         assert!(figs.join("keep.txt").exists());
         let md = fs::read_to_string(root.join("docs/validation.md")).unwrap();
         assert!(md.contains("| `x/y` |") && md.contains("[Fig. 8](#fig8_frequencies)"));
+        assert!(md.contains("\n## A table\n\n| a |"));
         assert!(md.contains("![Fig. 8](validation/fig8_frequencies.svg)"));
         fs::remove_dir_all(&root).unwrap();
     }

@@ -1,8 +1,10 @@
 //! Checks 1–11 and 13 of the validation issue: the reference study's single
 //! NM80 blade (section 4), run through `rotorsid_aeroelastic::study`.
 //!
-//! Full run: 7, 10, 13, 16, 19 m/s with 40 s records (80 s for the
-//! record-length check); `--quick`: 7, 13, 19 m/s with 10 s records (20 s).
+//! Full run: 7, 10, 13, 16, 19 m/s with 40 s records; `--quick`: 7, 13,
+//! 19 m/s with 10 s records. The reference's sensitivity study is in
+//! [`super::sensitivity`], the trend checks on identified values in
+//! [`super::identified`].
 
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
 use rotorsid_aero::{InductionLayout, Wake};
@@ -15,7 +17,7 @@ use rotorsid_aeroelastic::study::{
 use rotorsid_blade::Blade;
 
 use super::figures::{self, Figure};
-use super::{Check, figure_failed};
+use super::{Check, figure_failed, identified, sensitivity};
 
 /// The method note appended to docs/validation.md.
 pub const METHOD_NOTE: &str = "
@@ -24,30 +26,41 @@ pub const METHOD_NOTE: &str = "
 Every `study/*` check runs the library pipeline of `rotorsid analyze`
 (`rotorsid_aeroelastic::study`): the steady state on the blade's schedule,
 the free decay from the reference perturbation (flap ±10–20 %, torsion
-±60 %, lag ±80–100 % of the steady deflection, times the amplitude scale),
+±60 %, lag ±80–100 % of the steady deflection, times the amplitude scale;
+the reference's single record, `--excitation reference`, for every check of
+the reference's experiments, and the default one record along each of the
+first five exact modes, `--excitation modes`, for the `study/identified_*`
+checks),
 RK4 at 0.5 ms sampled at 2 kHz, the identification of `A_d` from
 `[q, (a), q̇]`, and the exact linearization (Jacobian of the coupled
 derivative). Modes are named by the exact linearization's labels (energy
 participation of the lag, flap and torsion hinges) and identified modes are
 paired with exact ones by MAC and frequency (Hungarian assignment). The
 `--quick` run (CI) uses 7, 13 and 19 m/s and 10 s records (20 s for the
-record-length check); the full run (`cargo xtask validate`, about 2 minutes
+record-length check); the full run (`cargo xtask validate`, a few minutes
 on two cores in release) uses 7, 10, 13, 16 and 19 m/s and 40 s records
-(80 s). A check marked *differs* has `pass: false` in report.json: our model
+(80 s). The sensitivity study runs at 7 m/s only, as the reference's did. A check marked *differs* has `pass: false` in report.json: our model
 gives another answer than the reference study, and the reason given above is
 what we know, not a tuned agreement.
 ";
 
 const FIRST_FIVE: usize = 5;
 
-struct Setup {
-    blade: Blade,
-    winds: Vec<f64>,
-    duration: f64,
-    threads: usize,
+/// What every blade check runs on.
+pub(super) struct Setup {
+    /// The NM80-class blade.
+    pub blade: Blade,
+    /// The study's wind speeds [m/s].
+    pub winds: Vec<f64>,
+    /// Record length of the reference excitation [s].
+    pub duration: f64,
+    /// Threads of the study runs.
+    pub threads: usize,
 }
 
-fn options(wake: Wake, duration: f64, scale: f64) -> StudyOptions {
+/// The reference experiment (reference excitation) with `wake`, records of
+/// `duration` [s] and amplitude scale `scale`.
+pub(super) fn options(wake: Wake, duration: f64, scale: f64) -> StudyOptions {
     let mut o = StudyOptions::reference(wake);
     o.decay.duration = duration;
     o.decay.amplitude_scale = scale;
@@ -55,8 +68,19 @@ fn options(wake: Wake, duration: f64, scale: f64) -> StudyOptions {
 }
 
 /// Index of the exact mode labelled `label`.
-fn exact_index(p: &OperatingPointResult, label: &str) -> Option<usize> {
+pub(super) fn exact_index(p: &OperatingPointResult, label: &str) -> Option<usize> {
     p.exact_labels.iter().position(|l| l == label)
+}
+
+/// Identified (f [Hz], ζ) of the mode labelled `label` at `p`: the
+/// identified partner of that exact mode, by MAC and frequency (NaN when it
+/// has none). Pairs modes by label, not by position.
+pub(super) fn by_label(p: &OperatingPointResult, label: &str) -> (f64, f64) {
+    exact_index(p, label)
+        .and_then(|e| p.identified_for_exact(e))
+        .map_or((f64::NAN, f64::NAN), |(m, _)| {
+            (m.frequency_hz, m.damping_ratio)
+        })
 }
 
 /// Exact damping ratio of `label` at every point.
@@ -87,37 +111,31 @@ fn identified_vs_exact(s: &Study) -> (f64, f64) {
     (df, dz)
 }
 
-/// Identified (f, ζ) of the first five exact modes of point `p`.
-fn identified_first_five(p: &OperatingPointResult) -> Vec<(f64, f64)> {
-    (0..FIRST_FIVE.min(p.exact_modes.len()))
-        .map(|e| {
-            p.identified_for_exact(e)
-                .map_or((f64::NAN, f64::NAN), |(m, _)| {
-                    (m.frequency_hz, m.damping_ratio)
-                })
-        })
-        .collect()
-}
-
 /// VAF of the hinge angles `q` only.
-fn hinge_vaf(p: &OperatingPointResult) -> Vec<f64> {
+pub(super) fn hinge_vaf(p: &OperatingPointResult) -> Vec<f64> {
     let n = p.model.n_dof();
     p.vaf_percent.iter().take(n).map(|(_, v)| *v).collect()
 }
 
-fn fmt_list(v: &[f64], digits: usize) -> String {
+/// `v` as a comma-separated list with `digits` decimals.
+pub(super) fn fmt_list(v: &[f64], digits: usize) -> String {
     v.iter()
         .map(|x| format!("{x:.digits$}"))
         .collect::<Vec<_>>()
         .join(", ")
 }
 
-fn failed(id: &str, claim: &str, why: &str) -> Check {
+/// A check that could not be made (`why`: the error).
+pub(super) fn failed(id: &str, claim: &str, why: &str) -> Check {
     Check::holds(id, claim, why, f64::NAN, 0.0, false)
 }
 
 /// All blade checks.
-pub fn study_checks(quick: bool, figures: &mut Vec<Figure>) -> Vec<Check> {
+pub fn study_checks(
+    quick: bool,
+    figures: &mut Vec<Figure>,
+    tables: &mut Vec<String>,
+) -> Vec<Check> {
     let blade = match nm80() {
         Ok(b) => b,
         Err(e) => {
@@ -161,8 +179,8 @@ pub fn study_checks(quick: bool, figures: &mut Vec<Figure>) -> Vec<Check> {
     checks.extend(conditioning_checks(&base));
     checks.extend(small_amplitude_checks(&setup, &base, &run));
     checks.extend(dynamic_inflow_checks(&setup, figures));
-    checks.extend(record_length_checks(&setup, &base, &run));
-    checks.extend(amplitude_checks(&setup, &base));
+    checks.extend(sensitivity::sensitivity_checks(&setup, &base, tables));
+    checks.extend(identified::identified_checks(&setup));
     checks.extend(annular_checks(&setup));
     checks
 }
@@ -298,6 +316,20 @@ fn exact_flap_zeta(blade: &Blade, wind: f64, induction: InductionLayout) -> anyh
         .ok_or_else(|| anyhow::anyhow!("no 1st flap mode at {wind} m/s"))
 }
 
+/// Our rated wind speed [m/s] (the schedule's, searched over 9.6–20 m/s).
+pub(super) fn rated_wind(setup: &Setup) -> Result<f64, String> {
+    match rotorsid_aeroelastic::catalogue::nm80_derivation::rated_wind_speed(
+        &setup.blade.aero,
+        &setup.blade.schedule,
+        9.6,
+        20.0,
+    ) {
+        Ok(Some(u)) => Ok(u),
+        Ok(None) => Err("the schedule reaches no rated point in 9.6–20 m/s".into()),
+        Err(e) => Err(e.to_string()),
+    }
+}
+
 /// Check 3: the 1st flap damping dips at rated. Our schedule (2.75 MW
 /// aerodynamic, the project's rule) is rated below the reference study's
 /// 13 m/s, so the dip is looked for where *our* rated is: the exact damping
@@ -307,21 +339,9 @@ fn exact_flap_zeta(blade: &Blade, wind: f64, induction: InductionLayout) -> anyh
 fn rated_dip_check(setup: &Setup) -> Check {
     let id = "study/flap_damping_dip_at_rated";
     let claim = "1st flap damping dips at rated wind speed";
-    let rated = match rotorsid_aeroelastic::catalogue::nm80_derivation::rated_wind_speed(
-        &setup.blade.aero,
-        &setup.blade.schedule,
-        9.6,
-        20.0,
-    ) {
-        Ok(Some(u)) => u,
-        Ok(None) => {
-            return failed(
-                id,
-                claim,
-                "the schedule reaches no rated point in 9.6–20 m/s",
-            );
-        }
-        Err(e) => return failed(id, claim, &e.to_string()),
+    let rated = match rated_wind(setup) {
+        Ok(u) => u,
+        Err(e) => return failed(id, claim, &e),
     };
     let grid: Vec<f64> = (0..=28).map(|k| 9.0 + 0.25 * k as f64).collect();
     let mut z = Vec::with_capacity(grid.len());
@@ -583,191 +603,6 @@ fn dynamic_inflow_checks(setup: &Setup, figures: &mut Vec<Figure>) -> Vec<Check>
             vaf_a >= 75.0,
         ),
     ]);
-    out
-}
-
-/// Check 7: a record twice as long.
-fn record_length_checks(
-    setup: &Setup,
-    base: &Study,
-    run: &dyn Fn(&StudyOptions) -> Result<Study, rotorsid_aeroelastic::Error>,
-) -> Vec<Check> {
-    let long = match run(&options(Wake::Frozen, 2.0 * setup.duration, 1.0)) {
-        Ok(s) => s,
-        Err(e) => {
-            return vec![failed(
-                "study/record_length",
-                "the study with the longer record runs",
-                &e.to_string(),
-            )];
-        }
-    };
-    let mut df: f64 = 0.0;
-    let mut dz: f64 = 0.0;
-    let mut worst = String::new();
-    let mut worst_f = String::new();
-    for (p, q) in base.points.iter().zip(&long.points) {
-        for (k, ((f1, z1), (f2, z2))) in identified_first_five(p)
-            .into_iter()
-            .zip(identified_first_five(q))
-            .enumerate()
-            .skip(1)
-        {
-            let rf = (f2 / f1 - 1.0).abs();
-            if rf > df || rf.is_nan() {
-                worst_f = format!("{} at {} m/s", p.exact_labels[k], p.wind_speed);
-            }
-            df = df.max(rf);
-            let r = (z2 / z1 - 1.0).abs();
-            if r > dz || r.is_nan() {
-                worst = format!("{} at {} m/s", p.exact_labels[k], p.wind_speed);
-            }
-            dz = dz.max(r);
-        }
-    }
-    let (t1, t2) = (setup.duration, 2.0 * setup.duration);
-    vec![
-        Check::holds(
-            "study/record_length_frequencies",
-            &format!(
-                "{t2} s against {t1} s records give the same identified frequencies (modes \
-                 2–5, every wind speed; the 1st flap mode, ζ ≈ 40 %, is over within 2 s and \
-                 is judged by study/small_amplitude_*; measured: max |Δf/f|, pass ≤ 1 %)"
-            ),
-            "the same frequencies (reference §4.2.3, 80 s against 40 s)",
-            df,
-            0.01,
-            df <= 0.01,
-        )
-        .or_differs(&format!(
-            "the largest frequency change is {:.2} % ({worst_f}), above the 1 % we set for \
-             'the same frequencies'; at amplitude scale 1 the identified modes carry the \
-             non-linearity error (study/nonlinearity_error_scale_1), and a longer record \
-             weights the large-amplitude start less, which moves the fit",
-            100.0 * df
-        )),
-        Check::holds(
-            "study/record_length_damping",
-            &format!(
-                "{t2} s against {t1} s records: identified damping ratios of modes 2–5 within \
-                 about 6 % (measured: max relative difference; worst: {worst})"
-            ),
-            "damping within about 6 % (reference §4.2.3)",
-            dz,
-            0.06,
-            dz <= 0.06,
-        )
-        .or_differs(&format!(
-            "the worst case is {worst} ({:.1} %). At amplitude scale 1 our identified damping \
-             carries the non-linearity error (study/nonlinearity_error_scale_1); the longer \
-             record weights the non-linear large-amplitude start less, and lightly damped \
-             modes' identified damping moves more than the reference's 6 %{}",
-            100.0 * dz,
-            if t1 < 40.0 {
-                " (this is the --quick run's 10 s against 20 s; the full run compares 40 s and \
-                 80 s as the reference did)"
-            } else {
-                ""
-            }
-        )),
-    ]
-}
-
-/// Check 8: amplitude scales 4 and 16 at 13 m/s.
-fn amplitude_checks(setup: &Setup, base: &Study) -> Vec<Check> {
-    let wind = 13.0;
-    let Some(p1) = base.points.iter().find(|p| p.wind_speed == wind) else {
-        return Vec::new();
-    };
-    let r1 = identified_first_five(p1);
-    let outboard_vaf = |p: &OperatingPointResult| {
-        let v = hinge_vaf(p);
-        let n = v.len();
-        v[n - 5..].iter().sum::<f64>() / 5.0
-    };
-    let mut out = Vec::new();
-    for (scale, reference) in [(4.0, "−2 to −4 %"), (16.0, "−10 to −30 %")] {
-        let p = match run_operating_point(
-            &setup.blade,
-            wind,
-            &options(Wake::Frozen, setup.duration, scale),
-            |_, _, _| {},
-        ) {
-            Ok(p) => p,
-            Err(e) => {
-                out.push(failed(
-                    &format!("study/amplitude_{scale}"),
-                    &format!("the decay at amplitude scale {scale} runs"),
-                    &e.to_string(),
-                ));
-                continue;
-            }
-        };
-        let r = identified_first_five(&p);
-        let df = r
-            .iter()
-            .zip(&r1)
-            .skip(1)
-            .map(|(a, b)| (a.0 / b.0 - 1.0).abs())
-            .fold(0.0, f64::max);
-        let df_flap = (r[0].0 / r1[0].0 - 1.0).abs();
-        let dz: Vec<f64> = r.iter().zip(&r1).map(|(a, b)| a.1 / b.1 - 1.0).collect();
-        let mean_dz = dz.iter().sum::<f64>() / dz.len() as f64;
-        let (v1, v) = (outboard_vaf(p1), outboard_vaf(&p));
-        out.push(
-            Check::holds(
-            &format!("study/amplitude_{scale}_frequencies"),
-            &format!(
-                "at amplitude scale {scale} (13 m/s) the identified frequencies of modes 2–5 are \
-                 almost unchanged from scale 1 (measured: max |Δf/f|, pass ≤ 5 %; the heavily \
-                 damped 1st flap mode changes by {:.1} %)",
-                100.0 * df_flap
-            ),
-            "almost unchanged (reference §4.2.3)",
-            df,
-            0.05,
-            df <= 0.05,
-        )
-        .or_differs(&format!(
-            "at scale {scale} our responses are far from linear (mean outboard-element VAF \
-             {v:.1} % against {v1:.1} % at scale 1), more than the reference's: the \
-             identified linear model then shifts the frequencies too"
-        )),
-        );
-        out.push(
-            Check::holds(
-                &format!("study/amplitude_{scale}_damping"),
-                &format!(
-                    "at amplitude scale {scale} (13 m/s) the identified damping is lower than at \
-                     scale 1 (measured: mean relative change over the first five modes; per \
-                     mode [%]: {})",
-                    fmt_list(&dz.iter().map(|v| 100.0 * v).collect::<Vec<_>>(), 1)
-                ),
-                &format!("lower: {reference} (reference §4.2.3)"),
-                mean_dz,
-                0.0,
-                mean_dz < 0.0,
-            )
-            .or_differs(
-                "our identified damping of the lag and higher flap modes rises with the amplitude \
-                 (per-mode changes in the claim; only the heavily damped 1st flap falls), where \
-                 the reference's fell. The non-linear terms of our large-angle hinge model act \
-                 on these lightly damped modes as extra dissipation in a linear fit; we have not \
-                 established which term it is.",
-            ),
-        );
-        out.push(Check::holds(
-            &format!("study/amplitude_{scale}_outboard_vaf"),
-            &format!(
-                "at amplitude scale {scale} (13 m/s) the VAF of the outboard element's hinges \
-                     is lower than at scale 1 (measured: mean outboard VAF [%]; scale 1: {v1:.3} %)"
-            ),
-            "lower VAF at outboard hinges (reference §4.2.3)",
-            v,
-            v1,
-            v < v1,
-        ));
-    }
     out
 }
 
