@@ -128,6 +128,9 @@ pub struct PointSummary {
     pub modes: Vec<ModeSummary>,
     /// VAF of each identified state's free response [%].
     pub vaf_percent: BTreeMap<String, f64>,
+    /// Simulated length of each decay record, in the excitation's order [s].
+    #[serde(default)]
+    pub record_durations_s: Vec<f64>,
 }
 
 /// `summary.json`.
@@ -141,7 +144,9 @@ pub struct Summary {
     pub induction: String,
     /// Amplitude scale of the perturbation.
     pub amplitude_scale: f64,
-    /// Decay duration [s].
+    /// The decay parameters' duration [s]: the reference record's length,
+    /// the longest record of the modes excitation (each point's
+    /// `record_durations_s` says what was simulated).
     pub duration_s: f64,
     /// Excitation design (`modes`, `reference`).
     #[serde(default)]
@@ -182,6 +187,11 @@ pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]
         singular_values: p.singular_values.clone(),
         modes,
         vaf_percent: p.vaf_percent.iter().cloned().collect(),
+        record_durations_s: p
+            .records
+            .iter()
+            .map(|r| r.n_samples() as f64 * r.dt())
+            .collect(),
     }
 }
 
@@ -259,13 +269,28 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
 /// Print the table: per mode and wind speed, f and ζ identified and exact,
 /// the MAC; then per wind speed the VAF range and condition number.
 pub fn print_table(summary: &Summary, n_modes: usize) {
+    let lengths = summary
+        .operating_points
+        .iter()
+        .flat_map(|p| p.record_durations_s.iter().copied());
+    let (lo, hi) = lengths.fold((f64::INFINITY, 0.0f64), |(a, b), t| (a.min(t), b.max(t)));
+    let n_records = summary
+        .operating_points
+        .first()
+        .map_or(0, |p| p.record_durations_s.len());
+    let records = if lo > hi {
+        format!("{} s records", summary.duration_s)
+    } else if hi - lo < 0.05 {
+        format!("{n_records} record(s) of {hi:.1} s per wind speed")
+    } else {
+        format!("{n_records} records of {lo:.1}–{hi:.1} s per wind speed")
+    };
     outln!(
-        "blade {}, {} wake, {} induction, amplitude scale {}, {} s records, {} excitation",
+        "blade {}, {} wake, {} induction, amplitude scale {}, {} excitation, {records}",
         summary.blade,
         summary.wake,
         summary.induction,
         summary.amplitude_scale,
-        summary.duration_s,
         summary.excitation
     );
     outln!(
