@@ -556,9 +556,54 @@ pub struct ModeDeflection {
     pub coupling_percent: f64,
 }
 
+/// The hub-frame positions [m] of the hinge points (and the tip) at state `x`.
+fn hinge_point_positions(
+    sys: &mut AeroelasticSystem<'_>,
+    x: &[f64],
+    dx: &mut [f64],
+) -> Vec<[f64; 3]> {
+    sys.derivative(0.0, x, dx);
+    sys.model()
+        .hinge_points
+        .iter()
+        .map(|&k| {
+            let p = sys.mb.point_position_hub(k);
+            [p.x, p.y, p.z]
+        })
+        .collect()
+}
+
+/// The hub-frame positions of the hinge points (and the tip) linearized
+/// at the steady state: row `3k + c` is `∂p_k,c / ∂q` (`c` = x, y, z; the
+/// order of the records' `<hinge point>_x|_y|_z` channels), `n_dof`
+/// columns [m/rad], by central differences of step 1e-6 rad. The output
+/// matrix `y = J q` of an observer that sees only hinge-point positions.
+pub fn hinge_point_jacobian(model: &AeroelasticModel, steady: &SteadyState) -> Vec<Vec<f64>> {
+    let n = model.n_dof();
+    let np = model.hinge_points.len();
+    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut dx = vec![0.0; model.state_dim()];
+    let mut jac = vec![vec![0.0; n]; 3 * np];
+    let h = 1e-6;
+    let mut x = steady.x.clone();
+    for j in 0..n {
+        x[j] = steady.x[j] + h;
+        let pp = hinge_point_positions(&mut sys, &x, &mut dx);
+        x[j] = steady.x[j] - h;
+        let pm = hinge_point_positions(&mut sys, &x, &mut dx);
+        x[j] = steady.x[j];
+        for k in 0..np {
+            for c in 0..3 {
+                jac[3 * k + c][j] = (pp[k][c] - pm[k][c]) / (2.0 * h);
+            }
+        }
+    }
+    jac
+}
+
 /// The deflection of the hinge points in mode shape `shape` (over the hinge
-/// angles), through the kinematics linearized at the steady state (central
-/// differences of the hinge-point positions, step 1e-6 rad).
+/// angles), through the kinematics linearized at the steady state
+/// ([`hinge_point_jacobian`]).
 pub fn mode_deflection(
     model: &AeroelasticModel,
     steady: &SteadyState,
@@ -572,32 +617,15 @@ pub fn mode_deflection(
         "mode_deflection: shape over the hinge angles"
     );
     let np = model.hinge_points.len();
+    let jac = hinge_point_jacobian(model, steady);
     let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
     let mut dx = vec![0.0; model.state_dim()];
-    let mut positions = |x: &[f64], sys: &mut AeroelasticSystem<'_>| -> Vec<[f64; 3]> {
-        sys.derivative(0.0, x, &mut dx);
-        model
-            .hinge_points
-            .iter()
-            .map(|&k| {
-                let p = sys.mb.point_position_hub(k);
-                [p.x, p.y, p.z]
-            })
-            .collect()
-    };
-    let p0 = positions(&steady.x, &mut sys);
+    let p0 = hinge_point_positions(&mut sys, &steady.x, &mut dx);
     let mut d = vec![[C64::new(0.0, 0.0); 3]; np];
-    let h = 1e-6;
-    let mut x = steady.x.clone();
     for (j, phi) in shape.iter().enumerate() {
-        x[j] = steady.x[j] + h;
-        let pp = positions(&x, &mut sys);
-        x[j] = steady.x[j] - h;
-        let pm = positions(&x, &mut sys);
-        x[j] = steady.x[j];
         for k in 0..np {
             for c in 0..3 {
-                d[k][c] += *phi * ((pp[k][c] - pm[k][c]) / (2.0 * h));
+                d[k][c] += *phi * jac[3 * k + c][j];
             }
         }
     }
