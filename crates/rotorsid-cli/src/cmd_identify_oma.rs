@@ -4,7 +4,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{Experiments, write_atomic};
+use rotorsid_capture::{Experiments, Record, write_atomic};
+use rotorsid_mbc::{BladeChannels, RecordAzimuth, mbc_record, record_shape_label};
 use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi_cov};
 use serde::Serialize;
 
@@ -51,6 +52,50 @@ pub struct OmaOptions {
     /// write its data to OUT.json.
     #[arg(long, value_name = "OUT.png")]
     pub stabilization: Option<PathBuf>,
+    /// Rotating records: one quantity on every blade, `[NAME=]B1,B2,B3`
+    /// (repeatable; blade 1 first), transformed to the multi-blade
+    /// (Coleman) channels `NAME_coll`, `NAME_cos`, `NAME_sin` before the
+    /// output-only method, so that the modes come out in the fixed frame,
+    /// labelled `NAME collective|BW|FW`. NAME defaults to the blade
+    /// channels' name without the blade number (`OoPDefl1,OoPDefl2,OoPDefl3`
+    /// → `OoPDefl`). Needs `--azimuth`.
+    #[arg(long = "blades", value_name = "[NAME=]B1,B2,B3", requires = "azimuth")]
+    pub blades: Vec<String>,
+    /// The azimuth channel of blade 1 for `--blades` (OpenFAST `Azimuth`),
+    /// in degrees or radians as its unit says (`deg`, `rad`).
+    #[arg(long, value_name = "CHANNEL", requires = "blades")]
+    pub azimuth: Option<String>,
+    /// The azimuth channel's unit when its unit string says neither.
+    #[arg(long, value_enum, value_name = "deg|rad", requires = "azimuth")]
+    pub azimuth_unit: Option<AngleUnit>,
+}
+
+/// The unit of an azimuth channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum AngleUnit {
+    /// Degrees.
+    Deg,
+    /// Radians.
+    Rad,
+}
+
+impl AngleUnit {
+    /// The unit a channel's unit string names (`deg`, `degree(s)`, `°`;
+    /// `rad`, `radian(s)`), case-insensitive; `None` for any other.
+    fn from_unit(unit: &str) -> Option<Self> {
+        match unit.trim().to_ascii_lowercase().as_str() {
+            "deg" | "degree" | "degrees" | "°" => Some(AngleUnit::Deg),
+            "rad" | "radian" | "radians" => Some(AngleUnit::Rad),
+            _ => None,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            AngleUnit::Deg => "deg",
+            AngleUnit::Rad => "rad",
+        }
+    }
 }
 
 impl OmaOptions {
@@ -69,6 +114,7 @@ impl OmaOptions {
             (self.max_order.is_some(), "--max-order"),
             (self.block_rows.is_some(), "--block-rows"),
             (self.stabilization.is_some(), "--stabilization"),
+            (!self.blades.is_empty(), "--blades"),
         ];
         for (on, name) in flags {
             if on {
@@ -114,11 +160,15 @@ struct JsonOma<'a> {
     orders: &'a [usize],
     modes: Vec<JsonOmaMode<'a>>,
     bootstrap: rotorsid_oma::BootstrapSummary,
+    /// The multi-blade transform (`--blades`): the modes are in the fixed frame.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    multi_blade: Option<&'a MultiBlade>,
 }
 
 /// The JSON summary: the modes schema of `--method state` plus each mode's
-/// order, complexity and quality verdict.
-pub fn to_json(result: &OmaResult) -> anyhow::Result<String> {
+/// order, complexity and quality verdict (and the multi-blade transform,
+/// when one was applied).
+pub fn to_json(result: &OmaResult, multi_blade: Option<&MultiBlade>) -> anyhow::Result<String> {
     let modes = result
         .modes
         .iter()
@@ -157,10 +207,27 @@ pub fn to_json(result: &OmaResult) -> anyhow::Result<String> {
         orders: &result.diagram.orders,
         modes,
         bootstrap: result.bootstrap,
+        multi_blade,
     };
     let mut text = serde_json::to_string_pretty(&json)?;
     text.push('\n');
     Ok(text)
+}
+
+/// The line that says what the multi-blade transform did.
+fn multi_blade_note(mb: &MultiBlade) -> String {
+    let groups: Vec<String> = mb
+        .groups
+        .iter()
+        .map(|g| format!("{} → {}", g.blade_channels.join(","), g.channels.join(",")))
+        .collect();
+    format!(
+        "multi-blade (Coleman) coordinates: {}; azimuth `{}` in {} (from the {}); modes in the fixed frame\n",
+        groups.join("; "),
+        mb.azimuth,
+        mb.azimuth_unit,
+        mb.azimuth_unit_from
+    )
 }
 
 /// The modal table as printed.
@@ -289,8 +356,155 @@ fn write_diagram(result: &OmaResult, out: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Read the records and run the output-only method (no printing).
-pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
+/// The multi-blade transform of `--blades` / `--azimuth`, as applied.
+#[derive(Debug, Clone, Serialize)]
+pub struct MultiBlade {
+    /// The groups: name and blade channels, blade 1 first.
+    groups: Vec<MultiBladeGroup>,
+    /// The azimuth channel of blade 1.
+    azimuth: String,
+    /// Its unit (`deg` or `rad`) ...
+    azimuth_unit: &'static str,
+    /// ... and where that came from (`channel unit` or `--azimuth-unit`).
+    azimuth_unit_from: &'static str,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct MultiBladeGroup {
+    name: String,
+    blade_channels: Vec<String>,
+    channels: Vec<String>,
+}
+
+/// What the output-only path computed.
+pub struct OmaOutcome {
+    /// The identification.
+    pub result: OmaResult,
+    /// Number of records.
+    pub n_records: usize,
+    /// The multi-blade transform, when `--blades` was given.
+    pub multi_blade: Option<MultiBlade>,
+}
+
+/// The name of a blade triplet without its blade number: the channels'
+/// common prefix and suffix (`OoPDefl1,OoPDefl2,OoPDefl3` → `OoPDefl`,
+/// `b1_flap,b2_flap,b3_flap` → `b_flap`), separators at the seam trimmed.
+fn triplet_name(channels: &[String]) -> Option<String> {
+    let first = channels.first()?.as_bytes();
+    let prefix = channels.iter().fold(first.len(), |n, c| {
+        n.min(
+            first
+                .iter()
+                .zip(c.as_bytes())
+                .take_while(|(a, b)| a == b)
+                .count(),
+        )
+    });
+    let suffix = channels.iter().fold(first.len() - prefix, |n, c| {
+        let c = c.as_bytes();
+        n.min(c.len().saturating_sub(prefix)).min(
+            first
+                .iter()
+                .rev()
+                .zip(c.iter().rev())
+                .take_while(|(a, b)| a == b)
+                .count(),
+        )
+    });
+    let head = channels[0][..prefix].trim_end_matches(['_', '-', '.', ' ']);
+    let tail = channels[0][channels[0].len() - suffix..].trim_start_matches(['_', '-', '.', ' ']);
+    let name = match (head.is_empty(), tail.is_empty()) {
+        (false, false) => format!("{head}_{tail}"),
+        _ => format!("{head}{tail}"),
+    };
+    (!name.is_empty()).then_some(name)
+}
+
+/// `--blades [NAME=]B1,B2,B3` as groups of the multi-blade transform.
+fn blade_groups(specs: &[String]) -> anyhow::Result<Vec<BladeChannels>> {
+    specs
+        .iter()
+        .map(|spec| {
+            let (name, list) = match spec.split_once('=') {
+                Some((n, l)) => (Some(n.trim().to_string()), l),
+                None => (None, spec.as_str()),
+            };
+            let channels: Vec<String> = list.split(',').map(|c| c.trim().to_string()).collect();
+            if channels.iter().any(String::is_empty) {
+                bail!("--blades `{spec}`: an empty channel name");
+            }
+            let name = match name {
+                Some(n) if !n.is_empty() => n,
+                Some(_) => bail!("--blades `{spec}`: an empty group name before `=`"),
+                None => triplet_name(&channels).with_context(|| {
+                    format!(
+                        "--blades `{spec}`: the channels share no name to call the group by; \
+                         name it: --blades NAME={list}"
+                    )
+                })?,
+            };
+            let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
+            Ok(BladeChannels::new(name, &refs))
+        })
+        .collect()
+}
+
+/// The record in multi-blade coordinates (`rotorsid_mbc::mbc_record`),
+/// the azimuth channel converted to radians first when it is in degrees.
+fn to_multi_blade(
+    record: &Record,
+    groups: &[BladeChannels],
+    azimuth: &str,
+    unit_flag: Option<AngleUnit>,
+) -> anyhow::Result<(Record, AngleUnit, &'static str)> {
+    let where_ = record
+        .source()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "the record".into());
+    let j = record.channel_index(azimuth)?;
+    let unit_text = record.channels()[j].unit.as_deref().unwrap_or("");
+    let stated = AngleUnit::from_unit(unit_text);
+    let (unit, from) = match (unit_flag, stated) {
+        (Some(f), Some(s)) if f != s => bail!(
+            "{where_}: --azimuth-unit {} contradicts the unit `{unit_text}` of azimuth channel `{azimuth}`",
+            f.name()
+        ),
+        (Some(f), _) => (f, "--azimuth-unit"),
+        (None, Some(s)) => (s, "channel unit"),
+        (None, None) => bail!(
+            "{where_}: azimuth channel `{azimuth}` has the unit `{unit_text}`, neither deg nor rad: \
+             say which with --azimuth-unit deg|rad"
+        ),
+    };
+    let converted;
+    let source = if unit == AngleUnit::Deg {
+        let nc = record.n_channels();
+        let mut values = record.as_slice().to_vec();
+        for v in values.iter_mut().skip(j).step_by(nc) {
+            *v = v.to_radians();
+        }
+        let mut channels = record.channels().to_vec();
+        channels[j].unit = Some("rad".into());
+        let mut r = Record::from_sample_major(channels, record.dt(), record.t0(), values)?;
+        r.metadata = record.metadata.clone();
+        converted = r.with_source(record.source().map(Path::to_path_buf));
+        &converted
+    } else {
+        record
+    };
+    let azimuth = RecordAzimuth::Channels {
+        azimuth: azimuth.to_string(),
+        speed: None,
+    };
+    let mbc = mbc_record(source, groups, &azimuth).with_context(|| {
+        format!("{where_}: the multi-blade (Coleman) transform of the --blades channels")
+    })?;
+    Ok((mbc, unit, from))
+}
+
+/// Read the records (in multi-blade coordinates with `--blades`) and run
+/// the output-only method (no printing).
+pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
     let o = &args.oma;
     let mut wrong: Vec<&str> = Vec::new();
     for (on, name) in [
@@ -314,15 +528,51 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
     if o.method == IdentifyMethod::Era && !o.references.is_empty() {
         bail!("--references belong to --method ssi-cov (ERA uses every record as a reference)");
     }
-    let records = crate::cmd_identify::read_records(args)?;
-    let channels: Vec<String> = if o.channels.is_empty() {
+    let groups = blade_groups(&o.blades)?;
+    let (records, multi_blade) = match &o.azimuth {
+        Some(azimuth) if !groups.is_empty() => {
+            // The means go after the transform: the azimuth keeps its values.
+            let raw = IdentifyArgs {
+                remove_mean: false,
+                ..args.clone()
+            };
+            let mut out = Vec::new();
+            let mut applied = (AngleUnit::Rad, "");
+            for r in crate::cmd_identify::read_records(&raw)? {
+                let (mut m, unit, from) = to_multi_blade(&r, &groups, azimuth, o.azimuth_unit)?;
+                if args.remove_mean {
+                    m.remove_mean();
+                }
+                applied = (unit, from);
+                out.push(m);
+            }
+            let info = MultiBlade {
+                groups: groups
+                    .iter()
+                    .map(|g| MultiBladeGroup {
+                        name: g.name.clone(),
+                        blade_channels: g.blade_channels.clone(),
+                        channels: g.mbc_names(),
+                    })
+                    .collect(),
+                azimuth: azimuth.clone(),
+                azimuth_unit: applied.0.name(),
+                azimuth_unit_from: applied.1,
+            };
+            (out, Some(info))
+        }
+        _ => (crate::cmd_identify::read_records(args)?, None),
+    };
+    let channels: Vec<String> = if !o.channels.is_empty() {
+        o.channels.clone()
+    } else if !groups.is_empty() {
+        groups.iter().flat_map(BladeChannels::mbc_names).collect()
+    } else {
         records[0]
             .channel_names()
             .into_iter()
             .map(str::to_string)
             .collect()
-    } else {
-        o.channels.clone()
     };
     let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
     let records = records
@@ -347,24 +597,51 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
     }
     params.bootstrap.n_resamples = args.bootstrap.unwrap_or(100);
     params.bootstrap.seed = args.seed;
-    let result = match o.method {
+    if !groups.is_empty() {
+        // A whirling mode is complex in multi-blade coordinates by nature
+        // (its cos and sin parts 90° apart: MPC 0, MPD 45°), so the
+        // complexity criteria, meant for the real modes of a fixed
+        // structure, would reject every BW and FW mode.
+        params.diagram.min_mpc = 0.0;
+        params.diagram.max_mpd_deg = 90.0;
+    }
+    let mut result = match o.method {
         IdentifyMethod::Era => era(&experiments, &refs, &params)?,
         IdentifyMethod::SsiCov => ssi_cov(&experiments, &refs, &references, &params)?,
         IdentifyMethod::State => unreachable!("the state method is run by cmd_identify"),
     };
-    Ok((result, n_records))
+    // Fixed-frame labels: the dominant group with its whirl.
+    if !groups.is_empty() {
+        for m in &mut result.modes {
+            m.label = record_shape_label(&m.shape_complex(), &result.channels, &groups)
+                .context("labelling the modes in the fixed frame (--blades)")?
+                .label;
+        }
+    }
+    Ok(OmaOutcome {
+        result,
+        n_records,
+        multi_blade,
+    })
 }
 
 /// Run `rotorsid identify --method era|ssi-cov`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
-    let (result, n_records) = compute(args)?;
-    out!("{}", to_table(&result, n_records));
+    let outcome = compute(args)?;
+    let result = &outcome.result;
+    if let Some(mb) = &outcome.multi_blade {
+        out!("{}", multi_blade_note(mb));
+    }
+    out!("{}", to_table(result, outcome.n_records));
     if let Some(path) = &args.json {
-        write_atomic(path, to_json(&result)?.as_bytes())
-            .with_context(|| "writing the JSON summary")?;
+        write_atomic(
+            path,
+            to_json(result, outcome.multi_blade.as_ref())?.as_bytes(),
+        )
+        .with_context(|| "writing the JSON summary")?;
     }
     if let Some(path) = &args.oma.stabilization {
-        write_diagram(&result, path)?;
+        write_diagram(result, path)?;
     }
     Ok(())
 }

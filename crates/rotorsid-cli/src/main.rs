@@ -63,7 +63,7 @@ enum Command {
     /// Print the crates and their versions.
     Info,
     /// Identify a linear model from CSV records and print its modes.
-    Identify(cmd_identify::IdentifyArgs),
+    Identify(Box<cmd_identify::IdentifyArgs>),
     /// Steady BEM of a rigid rotor: power, thrust, C_P, C_T, induction and per-section results.
     Bem(cmd_bem::BemArgs),
     /// Simulate a multibody model file with RK4 and write a capture CSV.

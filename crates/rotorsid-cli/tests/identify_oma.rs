@@ -178,3 +178,118 @@ fn era_reads_an_openfast_out_file_and_finds_its_analytic_pole() {
         "ζ {z} against {zeta_exact}"
     );
 }
+
+/// An isotropic 3-blade rotor, one flap DOF per blade (rotating frame
+/// 1.0 Hz, ζ = 3 %) at 12.1 rpm, written as an OpenFAST text `.out` file
+/// (`Time`, `Azimuth` in degrees wrapped to [0, 360), `OoPDefl1..3`, and a
+/// constant wind channel). Its fixed-frame modes are known exactly: the
+/// collective at `λ_r`, the backward and forward whirl at `λ_r ∓ iΩ` (Bir
+/// 2008; rotorsid-mbc's doctest). The blade signals are built here from
+/// the fixed-frame decay, `q_b = z₀ + z_c cos ψ_b + z_s sin ψ_b`,
+/// `ψ_b = ψ + 2π b/3`, independently of the crate's transform; the
+/// forward whirl is `(z_c, z_s) ∝ e^{σt}(cos ω t, sin ω t)`, the backward
+/// `(cos ω t, −sin ω t)`. `--blades` + `--azimuth` transform to
+/// `OoPDefl_coll|cos|sin` (the degrees detected from the unit line) and
+/// ERA at order 6 returns the three fixed-frame modes exactly (1e-6, the
+/// issue's noise-free bound; the file carries 11 digits), labelled
+/// `OoPDefl BW`, `OoPDefl collective`, `OoPDefl FW` in frequency order.
+/// Without a unit the azimuth is refused with the flag that settles it.
+#[test]
+fn era_with_blades_and_azimuth_finds_the_fixed_frame_modes_of_an_isotropic_rotor() {
+    use std::f64::consts::TAU;
+    use std::fmt::Write as _;
+    let (f_r, zeta_r) = (1.0_f64, 0.03_f64);
+    let omega = 12.1 * TAU / 60.0; // rotor speed [rad/s]
+    let w_r = TAU * f_r;
+    let sigma = zeta_r * w_r;
+    let w_d = w_r * (1.0 - zeta_r * zeta_r).sqrt();
+    let (w_bw, w_fw) = (w_d - omega, w_d + omega);
+    let exact = |w: f64| {
+        let abs = (sigma * sigma + w * w).sqrt();
+        (abs / TAU, sigma / abs)
+    };
+    let want = [
+        (exact(w_bw), "OoPDefl BW"),
+        (exact(w_d), "OoPDefl collective"),
+        (exact(w_fw), "OoPDefl FW"),
+    ];
+    let (dt, n) = (0.02, 1500);
+    let write = |unit: &str| {
+        let mut s = String::from("Synthetic isotropic rotor (rotorsid test)\n\n\n");
+        s += "Time\tWind1VelX\tAzimuth\tOoPDefl1\tOoPDefl2\tOoPDefl3\n";
+        let _ = writeln!(s, "(s)\t(m/s)\t{unit}\t(m)\t(m)\t(m)");
+        for k in 0..n {
+            let t = k as f64 * dt;
+            let e = (-sigma * t).exp();
+            let z0 = 0.8 * e * (w_d * t + 0.3).cos();
+            let zc = e * (0.5 * (w_bw * t).cos() + 0.7 * (w_fw * t + 1.0).cos());
+            let zs = e * (-0.5 * (w_bw * t).sin() + 0.7 * (w_fw * t + 1.0).sin());
+            let psi = 0.4 + omega * t;
+            let _ = write!(
+                s,
+                "{t:.4}\t8.0\t{:.10e}",
+                psi.to_degrees().rem_euclid(360.0)
+            );
+            for b in 0..3 {
+                let pb = psi + TAU * b as f64 / 3.0;
+                let _ = write!(s, "\t{:.10e}", z0 + zc * pb.cos() + zs * pb.sin());
+            }
+            s.push('\n');
+        }
+        s
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("rotor.out");
+    std::fs::write(&file, write("(deg)")).unwrap();
+    let json = dir.path().join("rotor.json");
+    let o = Command::new(BIN)
+        .arg("identify")
+        .arg(&file)
+        .args(["--method", "era", "--blades", "OoPDefl1,OoPDefl2,OoPDefl3"])
+        .args(["--azimuth", "Azimuth", "--order", "6", "--bootstrap", "0"])
+        .arg("--json")
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        stdout.contains("azimuth `Azimuth` in deg (from the channel unit)"),
+        "{stdout}"
+    );
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    assert_eq!(
+        v["channels"],
+        serde_json::json!(["OoPDefl_coll", "OoPDefl_cos", "OoPDefl_sin"])
+    );
+    assert_eq!(v["multi_blade"]["azimuth_unit"], "deg");
+    let modes = v["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 3, "{v}");
+    for (m, ((f, z), label)) in modes.iter().zip(want) {
+        let fm = m["frequency_hz"].as_f64().unwrap();
+        let zm = m["damping_ratio"].as_f64().unwrap();
+        assert!((fm / f - 1.0).abs() < 1e-6, "{label}: f {fm} against {f}");
+        assert!((zm / z - 1.0).abs() < 1e-6, "{label}: ζ {zm} against {z}");
+        assert_eq!(m["label"], label, "{m}");
+    }
+
+    std::fs::write(&file, write("(-)")).unwrap();
+    let o = Command::new(BIN)
+        .arg("identify")
+        .arg(&file)
+        .args([
+            "--method",
+            "era",
+            "--blades",
+            "flap=OoPDefl1,OoPDefl2,OoPDefl3",
+        ])
+        .args(["--azimuth", "Azimuth", "--order", "6"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8(o.stderr).unwrap();
+    assert!(
+        err.contains("azimuth channel `Azimuth`") && err.contains("--azimuth-unit deg|rad"),
+        "{err}"
+    );
+}

@@ -375,16 +375,54 @@ pub fn fixed_frame_modes(
 fn label_mode(layout: &StateLayout, labels: &LabelParams, mode: Mode) -> FixedFrameMode {
     let (q, w) = (layout.q(), layout.w());
     let w0 = 2 * q.len();
-    let shape = &mode.shape;
+    let l = label_shape(
+        &mode.shape,
+        &[(q, 0, &labels.q_dof_names), (w, w0, &labels.w_dof_names)],
+        &labels.fixed_groups,
+        &mode.label,
+    );
+    FixedFrameMode {
+        mode,
+        label: l.label,
+        whirl: l.whirl,
+        whirl_direction: l.whirl_direction,
+        participation: l.participation,
+    }
+}
+
+/// The whirl label of one shape over multi-blade coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShapeLabel {
+    /// The dominant blade DOF and its whirl ("flap BW"), or the dominant
+    /// fixed group's name.
+    pub label: String,
+    /// Whirl class of the dominant participant.
+    pub whirl: Whirl,
+    /// `(E_FW − E_BW) / E_blades` (see [`FixedFrameMode::whirl_direction`]).
+    pub whirl_direction: f64,
+    /// Participation of every blade DOF and fixed group.
+    pub participation: Vec<Participation>,
+}
+
+/// Label `shape` (multi-blade coordinates, the phase of `e^{λt}` with
+/// `Im λ > 0`): per partition `(part, offset, names)` the energies of each
+/// blade DOF's collective and cyclic parts, per fixed group its energy, and
+/// the dominant one; `fallback` when there is no participant at all.
+pub(crate) fn label_shape(
+    shape: &[C64],
+    parts: &[(&BladePartition, usize, &Vec<String>)],
+    fixed_groups: &[Group],
+    fallback: &str,
+) -> ShapeLabel {
     let mut raw: Vec<(String, bool, [f64; 4], Whirl)> = Vec::new();
-    for (part, offset, names) in [(q, 0, &labels.q_dof_names), (w, w0, &labels.w_dof_names)] {
+    for &(part, offset, names) in parts {
         for (dof, name) in names.iter().enumerate() {
             let e = group_energy(shape, part, offset, dof);
             let whirl = dominant_whirl(shape, part, offset, dof, e);
             raw.push((name.clone(), false, e, whirl));
         }
     }
-    for g in &labels.fixed_groups {
+    for g in fixed_groups {
         let e: f64 = g.states.iter().map(|&i| shape[i].norm_sqr()).sum();
         raw.push((g.name.clone(), true, [e, 0.0, 0.0, 0.0], Whirl::FixedFrame));
     }
@@ -421,10 +459,9 @@ fn label_mode(layout: &StateLayout, labels: &LabelParams, mode: Mode) -> FixedFr
     let (label, whirl) = match dominant {
         Some((_, p)) if p.fixed_frame => (p.name.clone(), Whirl::FixedFrame),
         Some((_, p)) => (format!("{} {}", p.name, p.whirl.tag()), p.whirl),
-        None => (mode.label.clone(), Whirl::FixedFrame),
+        None => (fallback.to_string(), Whirl::FixedFrame),
     };
-    FixedFrameMode {
-        mode,
+    ShapeLabel {
         label,
         whirl,
         whirl_direction,

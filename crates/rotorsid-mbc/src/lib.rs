@@ -37,7 +37,9 @@
 //!   direction and each blade DOF's collective/BW/FW participation.
 //! * [`mbc_record`] / [`blade_record`]: the same transform on records (blade
 //!   channels ↔ collective/cos/sin channels, rates included), so that a
-//!   time-invariant identification can run on rotor records.
+//!   time-invariant identification can run on rotor records;
+//!   [`record_shape_label`] labels a mode identified from such a record
+//!   (collective / BW / FW of its dominant group).
 //! * [`floquet_fixed_frame`], [`floquet_vs_mbc`], [`compare_with_floquet`]:
 //!   Floquet multipliers and fixed-frame principal frequencies
 //!   (`rotorsid-floquet`) against the averaged MBC modes.
@@ -108,13 +110,13 @@ mod tests;
 
 pub use average::{
     AveragedMbc, AzimuthLinearization, FixedFrameMode, FixedFrameModes, LabelParams, Participation,
-    Whirl, average_mbc, average_state_matrix, fixed_frame_modes,
+    ShapeLabel, Whirl, average_mbc, average_state_matrix, fixed_frame_modes,
 };
 pub use floquet::{
     FloquetComparison, FloquetMbcParams, ModeDifference, compare_with_floquet, floquet_fixed_frame,
     floquet_vs_mbc,
 };
-pub use record::{BladeChannels, RecordAzimuth, blade_record, mbc_record};
+pub use record::{BladeChannels, RecordAzimuth, blade_record, mbc_record, record_shape_label};
 pub use transform::{
     BladePartition, Harmonic, LinearSystem, MbcWork, RotorMotion, StateLayout, SystemLayout,
     Transformation, mbc_state_matrix, mbc_system, transformation,
@@ -266,6 +268,17 @@ pub enum Error {
     MissingSpeed {
         /// The rate group.
         group: String,
+    },
+    /// A multi-blade channel of a group is missing from a mode's channels.
+    #[error(
+        "multi-blade channel `{channel}` of group `{group}` is not among the channels: \
+         the whirl of a group needs all of its multi-blade channels"
+    )]
+    MissingMbcChannel {
+        /// The group.
+        group: String,
+        /// The missing channel.
+        channel: String,
     },
     /// A record error (unknown channel, duplicate channel name ...).
     #[error(transparent)]

@@ -11,9 +11,11 @@
 //! ([`blade_record`]) gives back the blade channels.
 
 use rotorsid_capture::{Channel, Record};
+use rotorsid_ident::{C64, Group};
 
 use crate::Error;
-use crate::transform::{Coefficients, Harmonic};
+use crate::average::{ShapeLabel, label_shape};
+use crate::transform::{BladePartition, Coefficients, Harmonic};
 
 /// One quantity measured on every blade.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -309,4 +311,58 @@ pub fn blade_record(
     azimuth: &RecordAzimuth,
 ) -> Result<Record, Error> {
     convert(record, groups, azimuth, Direction::ToBlades)
+}
+
+/// The fixed-frame label of a mode identified from a multi-blade record:
+/// `shape` over `channels` (the phase of `e^{λt}`, `Im λ > 0`), in which
+/// every group's multi-blade channels ([`BladeChannels::mbc_names`]) are
+/// present; each other channel is a fixed-frame participant of its own.
+/// The label is the dominant group with its whirl (`flap BW`, `edge
+/// collective`) or the dominant fixed channel's name.
+///
+/// Errors: a group whose multi-blade channels are not all in `channels`
+/// ([`Error::MissingMbcChannel`]), fewer than 3 blades, groups of unequal size.
+pub fn record_shape_label(
+    shape: &[C64],
+    channels: &[String],
+    groups: &[BladeChannels],
+) -> Result<ShapeLabel, Error> {
+    assert_eq!(
+        shape.len(),
+        channels.len(),
+        "record_shape_label: one shape entry per channel"
+    );
+    let nb = groups.first().map_or(3, |g| g.blade_channels.len());
+    let mut slots = vec![Vec::with_capacity(groups.len()); nb];
+    let mut in_group = vec![false; channels.len()];
+    for g in groups {
+        let names = g.mbc_names();
+        if names.len() != nb {
+            return Err(Error::GroupSize {
+                group: g.name.clone(),
+                expected: nb,
+                found: names.len(),
+            });
+        }
+        for (m, name) in names.iter().enumerate() {
+            let i = channels.iter().position(|c| c == name).ok_or_else(|| {
+                Error::MissingMbcChannel {
+                    group: g.name.clone(),
+                    channel: name.clone(),
+                }
+            })?;
+            in_group[i] = true;
+            slots[m].push(i);
+        }
+    }
+    let part = BladePartition::new(channels.len(), &slots)?;
+    let names: Vec<String> = groups.iter().map(|g| g.name.clone()).collect();
+    let fixed: Vec<Group> = (0..channels.len())
+        .filter(|&i| !in_group[i])
+        .map(|i| Group {
+            name: channels[i].clone(),
+            states: vec![i],
+        })
+        .collect();
+    Ok(label_shape(shape, &[(&part, 0, &names)], &fixed, ""))
 }
