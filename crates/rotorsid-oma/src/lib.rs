@@ -21,8 +21,10 @@
 //!   between orders in frequency, damping and MAC, the hard criteria
 //!   (damping range, [`mpc`], [`mpd_deg`]) and the automatic single-linkage
 //!   clustering into physical modes (Magalhães et al. 2009), as serde data.
-//! * [`OmaMode`]: each mode with its bootstrap σ of f and ζ (blocks of
-//!   Hankel columns for ERA, blocks of samples for SSI-COV), its spread over
+//! * [`OmaMode`]: each mode with its bootstrap σ of f and ζ (moving
+//!   blocks of the noise about the realized free response for ERA, blocks
+//!   of samples for SSI-COV; checked against the spread over noise seeds),
+//!   its spread over
 //!   the orders and a [`Quality`] verdict from the data alone.
 //! * [`realize`] / [`Realization`]: the shared kernel (one SVD, then every
 //!   order from the leading block of `U ᵀH₁ V`).

@@ -241,8 +241,10 @@ fn blocks(n: usize, k: usize) -> Vec<std::ops::Range<usize>> {
 /// together. Channels are used as recorded (a free decay about a non-zero
 /// equilibrium needs its equilibrium removed first). The bootstrap is over
 /// residuals: the free response of the realized model (at the largest
-/// order of the reported modes) fitted to each record, plus moving blocks of
-/// the residuals of that fit (Künsch 1989), realized again.
+/// order of the reported modes) fitted to each record, plus moving blocks
+/// (Künsch 1989) of the noise (the residuals of the same model fitted
+/// over short windows, one initial state each, scaled for the states
+/// fitted), realized again.
 pub fn era(
     experiments: &Experiments,
     channels: &[&str],
@@ -266,14 +268,49 @@ pub fn era(
     let resample = |rng: &mut ChaCha8Rng, order: usize| {
         if fitted.as_ref().is_none_or(|f| f.0 != order) {
             let (a, c) = nominal.matrices(order)?;
-            let yhat = y
-                .iter()
-                .map(|y| free_response_fit(a.as_ref(), c.as_ref(), y.as_ref()))
-                .collect::<Option<Vec<Mat<f64>>>>()
-                .ok_or(Error::NoConvergence {
-                    what: "free response of the realized model (A^t overflows)",
-                })?;
-            let res: Vec<Mat<f64>> = y.iter().zip(&yhat).map(|(y, f)| y - f).collect();
+            // The replicates are the realized model's free response over
+            // each whole record (a system of exactly this order with the
+            // nominal poles) plus resampled noise. The noise is estimated
+            // with one initial state per short window of each record: over
+            // a whole record a pole off by its estimation error Δλ misfits
+            // by ~|Δλ| t · amplitude, above the noise in a lightly damped
+            // decay, and those residuals would carry signal into every
+            // replicate (measured: σ 1.2–3.9× the spread over noise seeds;
+            // with windows of 8·order/p samples 0.82–1.37×, the test
+            // `era_and_ssi_cov_bootstrap_sigma_match_the_spread_over_noise_seeds`).
+            // The `order` states per window absorb the share
+            // `states / (p · N)` of the noise variance, given back by
+            // scaling the residuals (the least-squares degrees of freedom).
+            let overflow = || Error::NoConvergence {
+                what: "free response of the realized model (A^t overflows)",
+            };
+            let mut yhat = Vec::with_capacity(y.len());
+            let mut res = Vec::with_capacity(y.len());
+            // windows of `8·order/p` samples: 8 data per free state
+            let window = (8 * order).div_ceil(p).max(1);
+            let n_windows = |n: usize| n.div_ceil(window);
+            let data: usize = y.iter().map(|y| p * y.ncols()).sum();
+            let states: usize = y.iter().map(|y| order * n_windows(y.ncols())).sum();
+            let scale = if states < data {
+                (data as f64 / (data - states) as f64).sqrt()
+            } else {
+                1.0
+            };
+            for y in &y {
+                yhat.push(
+                    free_response_fit(a.as_ref(), c.as_ref(), y.as_ref()).ok_or_else(overflow)?,
+                );
+                let mut e = Mat::<f64>::zeros(p, y.ncols());
+                for r in blocks(y.ncols(), n_windows(y.ncols())) {
+                    let part = y.subcols(r.start, r.len());
+                    let fit =
+                        free_response_fit(a.as_ref(), c.as_ref(), part).ok_or_else(overflow)?;
+                    e.as_mut()
+                        .subcols_mut(r.start, r.len())
+                        .copy_from(&((part - &fit) * faer::Scale(scale)));
+                }
+                res.push(e);
+            }
             fitted = Some((order, yhat, res));
         }
         let (_, yhat, res) = fitted.as_ref().expect("just fitted");

@@ -23,8 +23,9 @@ pub enum Selection {
 pub struct BootstrapParams {
     /// Number of resamples (0: no bootstrap).
     pub n_resamples: usize,
-    /// Number of blocks the data are cut into (ERA: contiguous blocks of
-    /// Hankel columns; SSI-COV: contiguous blocks of samples of each record).
+    /// Number of blocks the data are cut into (ERA: moving blocks of the
+    /// noise estimate of each record; SSI-COV: contiguous blocks of samples
+    /// of each record).
     pub n_blocks: usize,
     /// Seed of the ChaCha8 generator.
     pub seed: u64,

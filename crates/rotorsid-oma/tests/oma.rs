@@ -203,3 +203,81 @@ fn bad_records_and_requests_are_typed_errors() {
         Err(Error::Invalid(_))
     ));
 }
+
+/// Per exact mode of `sys`: (mean reported bootstrap σ_f, σ_ζ) and
+/// (standard deviation of f, ζ over the seeds), `run(seed)` for each seed.
+fn calibration(
+    sys: &ModalSystem,
+    seeds: std::ops::Range<u64>,
+    run: impl Fn(u64) -> OmaResult,
+) -> Vec<([f64; 2], [f64; 2])> {
+    let m = sys.modes.len();
+    let mut reported = vec![[0.0; 2]; m];
+    let mut values = vec![[Vec::new(), Vec::new()]; m];
+    let n = seeds.end - seeds.start;
+    for seed in seeds {
+        let result = run(seed);
+        let cmp = compare(&result, sys);
+        assert!(cmp.missing.is_empty(), "{}", describe(&result, sys));
+        for &(e, i, _, _, _) in &cmp.matched {
+            let md = &result.modes[i];
+            reported[e][0] += md.std_frequency_hz.unwrap() / n as f64;
+            reported[e][1] += md.std_damping_ratio.unwrap() / n as f64;
+            values[e][0].push(md.frequency_hz);
+            values[e][1].push(md.damping_ratio);
+        }
+    }
+    let spread = |v: &[f64]| {
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    };
+    reported
+        .into_iter()
+        .zip(values)
+        .map(|(r, v)| (r, [spread(&v[0]), spread(&v[1])]))
+        .collect()
+}
+
+/// The bootstrap σ is calibrated: over 20 noise seeds (the 3-mode system
+/// seen by 2 sensors, 2 % noise; ERA on one 1000-sample free decay,
+/// SSI-COV on 5 minutes of ambient response at 50 Hz; the true order, 50
+/// resamples each), the mean reported σ_f and σ_ζ of every mode lies
+/// within a factor 2 of the standard deviation of f and ζ over the seeds.
+/// The band: with 20 seeds the sample standard deviation is within
+/// 0.53–1.52 of the true one with probability 99.8 % (χ² with 19 degrees
+/// of freedom), so a calibrated σ passes every one of the 12 ratios; the
+/// ERA bootstrap before the windowed noise estimate (1.2–3.9×) failed.
+/// Measured: ERA 0.82–1.37, SSI-COV 0.83–1.89.
+#[test]
+fn era_and_ssi_cov_bootstrap_sigma_match_the_spread_over_noise_seeds() {
+    let sys = three_modes();
+    let params = {
+        let mut params = OmaParams::standard(12, 2);
+        params.selection = Selection::Order(6);
+        params.bootstrap.n_resamples = 50;
+        params
+    };
+    let era_cal = calibration(&sys, 100..120, |seed| {
+        let ex = experiments(vec![sys.free_decay(&[1.0, 0.8, 0.6], 1000, 0.02, seed)]);
+        era(&ex, &["y1", "y2"], &params).unwrap()
+    });
+    let ssi_cal = calibration(&sys, 200..220, |seed| {
+        let ex = experiments(vec![sys.ambient(15_000, 0.02, seed)]);
+        ssi_cov(&ex, &["y1", "y2"], &[], &params).unwrap()
+    });
+    for (method, cal) in [("ERA", era_cal), ("SSI-COV", ssi_cal)] {
+        for (mode, (reported, spread)) in cal.iter().enumerate() {
+            for q in 0..2 {
+                let ratio = reported[q] / spread[q];
+                assert!(
+                    (0.5..=2.0).contains(&ratio),
+                    "{method} mode {} {}: bootstrap σ {:.3e}, spread over seeds {:.3e} (ratio {ratio:.2})",
+                    mode + 1,
+                    ["f", "ζ"][q],
+                    reported[q],
+                    spread[q]
+                );
+            }
+        }
+    }
+}
