@@ -339,11 +339,8 @@ fn describe(record: &mut Record, model: &AeroelasticModel, params: &DecayParams,
         (model.op.rotor_speed * 30.0 / std::f64::consts::PI).into(),
     );
     md.insert("pitch_deg".into(), model.op.pitch.to_degrees().into());
-    md.insert("wake".into(), format!("{:?}", model.coupling.wake).into());
-    md.insert(
-        "induction".into(),
-        format!("{:?}", model.coupling.induction).into(),
-    );
+    md.insert("wake".into(), model.coupling.wake.name().into());
+    md.insert("induction".into(), model.coupling.induction.name().into());
     md.insert("amplitude_scale".into(), params.amplitude_scale.into());
     md.insert("dt_s".into(), params.dt.into());
     md.insert("steady_state_subtracted".into(), true.into());
@@ -385,6 +382,12 @@ mod tests {
             p.sample_rate = 500.0; // every 4th step
             let run = free_decay(&m, &st, &p).unwrap();
             assert_eq!(run.record.n_samples(), 11);
+            // the user's spelling (`--wake dynamic`), not a Rust debug name
+            assert_eq!(run.record.metadata["wake"], wake.name());
+            assert_eq!(
+                run.record.metadata["induction"],
+                m.coupling.induction.name()
+            );
             let nc = run.record.n_channels();
             let i75 = m.section_near(0.75);
             let mut sys = AeroelasticSystem::new(&m, &st.induction, &st.a_prime);

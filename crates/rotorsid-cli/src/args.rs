@@ -106,7 +106,10 @@ pub struct BladeArgs {
     /// Uniform wind speed [m/s] (rotor speed and pitch from the blade's schedule).
     #[arg(long)]
     pub wind: Option<f64>,
-    /// Wake model.
+    /// Wake model. The default here is `frozen` (a and a′ fixed, the
+    /// state `[q, q̇]` of the structure alone, as a model file's); `analyze`
+    /// defaults to `dynamic`, the reference study's wake, whose inflow state
+    /// it identifies with the structure.
     #[arg(long, value_parser = wake_parser(), default_value = "frozen")]
     pub wake: Wake,
     /// Induction layout.
@@ -141,6 +144,23 @@ pub fn load_blade(spec: &str) -> Result<Blade> {
     }
 }
 
+/// A number for a message or a table, as a person reads it: at most 12
+/// significant digits (so a dt of `0.09999999999999999` computed from a
+/// time column reads `0.1`), the shortest digits that give that value back,
+/// and scientific notation outside 1e-4 ≤ |x| < 1e15 (`1e300`, never 300
+/// digits). Non-finite values read `NaN`, `inf`, `-inf`.
+pub fn number(x: f64) -> String {
+    if !x.is_finite() {
+        return x.to_string();
+    }
+    let rounded: f64 = format!("{x:.11e}").parse().unwrap_or(x);
+    if rounded == 0.0 || (1e-4..1e15).contains(&rounded.abs()) {
+        rounded.to_string()
+    } else {
+        format!("{rounded:e}")
+    }
+}
+
 /// `--excitation`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ExcitationArg {
@@ -160,22 +180,67 @@ pub fn study_options(
     excitation: ExcitationArg,
 ) -> Result<StudyOptions> {
     if !(duration > 0.0 && duration.is_finite()) {
-        bail!("--duration {duration} must be > 0");
+        bail!("--duration {} must be > 0", number(duration));
     }
     if !amplitude_scale.is_finite() {
-        bail!("--amplitude-scale {amplitude_scale} must be finite");
+        bail!(
+            "--amplitude-scale {} must be finite",
+            number(amplitude_scale)
+        );
     }
     let mut o = match excitation {
         ExcitationArg::Modes => StudyOptions::standard(wake),
         ExcitationArg::Reference => StudyOptions::reference(wake),
     };
     o.induction = induction;
+    whole_steps(duration, o.decay.dt)?;
     o.decay.duration = duration;
     // a lower bound: at least one channel (the time) per sample
     check_record_memory("--duration", duration * o.decay.sample_rate, 1)?;
     o.decay.amplitude_scale = amplitude_scale;
     Ok(o)
 }
+
+/// The one rule for a record's length, in `simulate` (model file or blade),
+/// `analyze` and a sweep's `duration_s`: `--duration` is a whole number of
+/// RK4 steps of `dt` (within 1e-6 of a step), never rounded silently.
+/// Returns the number of steps.
+pub fn whole_steps(duration: f64, dt: f64) -> Result<usize> {
+    let n_steps_f = duration / dt;
+    let n_steps = n_steps_f.round();
+    if !((n_steps_f - n_steps).abs() <= 1e-6) || n_steps < 1.0 {
+        bail!(
+            "--duration {} s is not a whole number of RK4 steps of {} s ({} steps)",
+            number(duration),
+            number(dt),
+            number(n_steps_f)
+        );
+    }
+    Ok(n_steps as usize)
+}
+
+/// The most worker threads `analyze` and `sweep` take: the work is split
+/// over wind speeds, records and cases, so more threads than that only add
+/// stacks (2 MiB each) and can fail to start.
+pub const MAX_THREADS: usize = 256;
+
+/// `--threads N`: at least 1, at most [`MAX_THREADS`].
+pub fn check_threads(n: usize) -> Result<usize> {
+    if n == 0 {
+        bail!("--threads 0: need at least one");
+    }
+    if n > MAX_THREADS {
+        bail!(
+            "--threads {n}: at most {MAX_THREADS} (the work is split over wind speeds, records and cases)"
+        );
+    }
+    Ok(n)
+}
+
+/// The most bootstrap resamples: the relative error of a standard deviation
+/// from N resamples is about 1/√(2N), 0.7 % at 10,000; more only costs time
+/// (each resample is a full identification).
+pub const MAX_BOOTSTRAP: usize = 10_000;
 
 /// The most memory one record may take [bytes] (4 GiB): a run that would
 /// need more is refused up front with its estimate, not aborted by the
@@ -226,6 +291,19 @@ pub fn refuse_output_that_is_an_input<'a>(
 
 #[cfg(test)]
 mod tests {
+    /// Shortest digits, 12 significant at most, exponent form far from 1.
+    #[test]
+    fn numbers_read_as_a_person_wrote_them() {
+        assert_eq!(super::number(1.0 - 0.9), "0.1");
+        assert_eq!(super::number(0.09999999999999999), "0.1");
+        assert_eq!(super::number(5.00001), "5.00001");
+        assert_eq!(super::number(1e300), "1e300");
+        assert_eq!(super::number(-2.5e-7), "-2.5e-7");
+        assert_eq!(super::number(40.0), "40");
+        assert_eq!(super::number(f64::NEG_INFINITY), "-inf");
+        assert!(super::number(f64::MAX).len() < 30);
+    }
+
     use super::*;
     use clap::Parser;
 

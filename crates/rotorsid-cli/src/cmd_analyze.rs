@@ -31,7 +31,10 @@ pub struct AnalyzeArgs {
     /// Wind speeds [m/s], comma separated.
     #[arg(long, value_delimiter = ',', default_value = "7,10,13,16,19")]
     pub winds: Vec<f64>,
-    /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state, identified with a).
+    /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state,
+    /// identified with a). The default is the reference study's `dynamic`;
+    /// `simulate` and `linearize --blade` default to `frozen`, the structure
+    /// alone.
     #[arg(long, value_parser = wake_parser(), default_value = "dynamic")]
     pub wake: Wake,
     /// Induction layout.
@@ -64,6 +67,11 @@ pub struct AnalyzeArgs {
     /// Do not draw the figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// Also draw the reference study's periodic flap–lag rotor (Figs. 14–15
+    /// and flaplag.json) with a blade other than `nm80`, whose study it
+    /// belongs to (with `nm80` it is always drawn).
+    #[arg(long)]
+    pub flaplag: bool,
     /// Excitation design: `modes` (one record along each of the first five
     /// exact modes, fitted together) or `reference` (the reference study's
     /// single record).
@@ -217,34 +225,41 @@ pub fn summarize(
     }
 }
 
-/// Write `campbell.csv` (one row per wind speed and mode).
+/// Write `campbell.csv` (one row per wind speed and mode): the operating
+/// point (wind speed [m/s], rotor speed [rpm], pitch [deg], as in
+/// summary.json) and the modes, frequencies [Hz] and damping ratios in
+/// percent as in the table; each unit in its column name.
 pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
+    let percent = |z: f64| (100.0 * z).to_string();
     write_atomic_with(path, |w| {
         writeln!(
             w,
-            "blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,\
-             f_identified_hz,zeta_identified,f_exact_hz,zeta_exact,mac,verdict"
+            "blade,wake,induction,amplitude_scale,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,\
+             label,f_identified_hz,zeta_identified_percent,f_exact_hz,zeta_exact_percent,mac,\
+             verdict"
         )?;
         for s in summaries {
             for p in &s.operating_points {
                 for m in &p.modes {
                     let (fi, zi) = m.identified.map_or((String::new(), String::new()), |i| {
-                        (i.frequency_hz.to_string(), i.damping_ratio.to_string())
+                        (i.frequency_hz.to_string(), percent(i.damping_ratio))
                     });
                     writeln!(
                         w,
-                        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         s.blade,
                         s.wake,
                         s.induction,
                         s.amplitude_scale,
                         p.wind_speed_m_s,
+                        p.rotor_speed_rpm,
+                        p.pitch_deg,
                         m.track,
                         m.label,
                         fi,
                         zi,
                         m.exact.frequency_hz,
-                        m.exact.damping_ratio,
+                        percent(m.exact.damping_ratio),
                         m.mac.map_or(String::new(), |v| v.to_string()),
                         m.verdict().name()
                     )?;
@@ -692,6 +707,12 @@ struct SpectralRadius {
     identified: f64,
 }
 
+/// Whether this run draws the flap–lag rotor: the NM80 reference study's
+/// figures, so with `--blade nm80` or when asked (`--flaplag`).
+fn draws_flaplag(args: &AnalyzeArgs) -> bool {
+    args.blade == "nm80" || args.flaplag
+}
+
 /// Figs. 14–15: the periodic flap–lag rotor (Eggleston & Stoddard's typical
 /// parameters): the periodic model identified from four unit-perturbation
 /// records, its reconstruction of a fifth (combined) perturbation against
@@ -803,8 +824,7 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         args.excitation,
     )?;
     let threads = match args.threads {
-        Some(0) => bail!("--threads 0: need at least one"),
-        Some(t) => t,
+        Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let reporter = Reporter::new(&args.winds, args.quiet);
@@ -848,7 +868,9 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     }
     if !args.no_plots {
         draw_figures(&study, &out, args.modes)?;
-        draw_flaplag(&out)?;
+        if draws_flaplag(&args) {
+            draw_flaplag(&out)?;
+        }
     }
     staging.commit()?;
     if args.json {
@@ -944,6 +966,13 @@ mod tests {
             assert!(d1.join(f).exists(), "{f}");
         }
         assert!(d2.join("records/decay_7ms_1.csv").exists());
+    }
+
+    #[test]
+    fn the_flaplag_figures_are_the_nm80_studys_unless_asked() {
+        assert!(draws_flaplag(&args(&[])));
+        assert!(!draws_flaplag(&args(&["--blade", "nrel5mw"])));
+        assert!(draws_flaplag(&args(&["--blade", "nrel5mw", "--flaplag"])));
     }
 
     #[test]

@@ -29,7 +29,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use rotorsid_aero::{
     Data, InductionLayout, Interpolation, Model, OperatingPoint, Polar, RotorBuilder, RotorSpec,
-    SectionAirfoil, SectionSpec, SolveParams, bem_solve, builtin,
+    RotorSummary, SectionAirfoil, SectionSpec, SolveParams, bem_solve, builtin,
 };
 use serde::{Deserialize, Serialize};
 
@@ -86,6 +86,76 @@ struct Output {
     ct: f64,
     axial_induction: f64,
     sections: Vec<SectionOut>,
+    /// The operating point outside the model's range of validity (also on
+    /// stderr); empty when inside.
+    warnings: Vec<String>,
+}
+
+/// The tip-speed ratios Ω R / U [-] inside which steady BEM is used in
+/// practice (design points 5–10; Buhl's high-induction correction covers
+/// the lightly loaded and the turbulent-wake ends of this range).
+const TSR_RANGE: std::ops::RangeInclusive<f64> = 1.0..=20.0;
+
+/// The axial inductions [-] momentum theory describes: below −0.5 the rotor
+/// is a propeller, at 1 and above the wake would stand still or reverse.
+const INDUCTION_RANGE: std::ops::Range<f64> = -0.5..1.0;
+
+/// The power coefficient's upper bound, Betz's 16/27 [-].
+const BETZ_CP: f64 = 16.0 / 27.0;
+
+/// Check a solution: warnings outside the tip-speed ratio range or for
+/// sections without a root; an error for a non-physical result (an induction
+/// outside [`INDUCTION_RANGE`], C_P above Betz, a non-finite number).
+fn check_validity(
+    model: &Model,
+    op: &OperatingPoint,
+    s: &RotorSummary,
+    sections: &[SectionOut],
+) -> anyhow::Result<Vec<String>> {
+    let mut problems = Vec::new();
+    let bad_a: Vec<String> = sections
+        .iter()
+        .enumerate()
+        .filter(|(_, x)| !INDUCTION_RANGE.contains(&x.a))
+        .map(|(i, x)| format!("section {} (r = {} m) a = {:.6e}", i + 1, x.r_m, x.a))
+        .collect();
+    if !bad_a.is_empty() || !INDUCTION_RANGE.contains(&s.axial_induction) {
+        problems.push(format!(
+            "axial induction outside [{}, {}) where momentum theory holds: rotor a = {:.6e}{}{}",
+            INDUCTION_RANGE.start,
+            INDUCTION_RANGE.end,
+            s.axial_induction,
+            if bad_a.is_empty() { "" } else { "; " },
+            bad_a.into_iter().take(3).collect::<Vec<_>>().join(", ")
+        ));
+    }
+    if s.cp > BETZ_CP {
+        problems.push(format!("C_P = {:.6e} above the Betz limit 16/27", s.cp));
+    }
+    let all = [s.power, s.thrust, s.torque, s.cp, s.ct, s.axial_induction];
+    if all.iter().any(|v| !v.is_finite()) {
+        problems.push("a non-finite power, thrust, torque or coefficient".into());
+    }
+    if !problems.is_empty() {
+        bail!("non-physical result: {}", problems.join("; "));
+    }
+    let mut warnings = Vec::new();
+    let tsr = op.rotor_speed * model.spec().tip_radius / op.wind_speed;
+    if !TSR_RANGE.contains(&tsr) {
+        warnings.push(format!(
+            "tip-speed ratio {} outside {}..{}, where steady BEM is used in practice",
+            crate::args::number(tsr),
+            TSR_RANGE.start(),
+            TSR_RANGE.end()
+        ));
+    }
+    if s.sections_without_root > 0 {
+        warnings.push(format!(
+            "{} section(s) had no induction root and were evaluated without induction",
+            s.sections_without_root
+        ));
+    }
+    Ok(warnings)
 }
 
 #[derive(Debug, Deserialize)]
@@ -153,7 +223,14 @@ fn load_rotor_file(path: &Path) -> anyhow::Result<Model> {
     }
     for (i, s) in f.section.iter().enumerate() {
         let airfoil = match (s.airfoil, s.thickness) {
-            (Some(k), None) if k >= 1 => SectionAirfoil::Index(k - 1),
+            (Some(k), None) if (1..=f.airfoil.len()).contains(&k) => SectionAirfoil::Index(k - 1),
+            (Some(k), None) => bail!(
+                "{}: section {}: airfoil = {k}: no such airfoil (the file has {} [[airfoil]] \
+                 table(s), numbered from 1)",
+                path.display(),
+                i + 1,
+                f.airfoil.len()
+            ),
             (None, Some(t)) => SectionAirfoil::Thickness(t),
             _ => bail!(
                 "{}: section {}: give exactly one of `airfoil` (1-based index) or `thickness`",
@@ -170,7 +247,21 @@ fn load_rotor_file(path: &Path) -> anyhow::Result<Model> {
             load_point: s.load_point.unwrap_or(0.25),
         });
     }
-    b.build().with_context(|| format!("{}", path.display()))
+    b.build().map_err(|e| match e {
+        // the file's sections are numbered from 1, as in every other message
+        rotorsid_aero::Error::InvalidSection {
+            section,
+            what,
+            value,
+            reason,
+        } => anyhow::anyhow!(
+            "{}: section {}: {what} = {}: {reason}",
+            path.display(),
+            section + 1,
+            crate::args::number(value)
+        ),
+        e => anyhow::Error::new(e).context(path.display().to_string()),
+    })
 }
 
 /// A TOML error as one line, `file:line:column: message` (the toml crate's
@@ -204,7 +295,7 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
         ("--pitch", args.pitch),
     ] {
         if !v.is_finite() {
-            bail!("{what} {v} is not a finite number");
+            bail!("{what} {} is not a finite number", crate::args::number(v));
         }
     }
     // steady BEM of a turbine: wind from upstream, rotor turning the way its
@@ -212,7 +303,10 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
     // momentum theory here does not describe)
     for (what, v) in [("--wind", args.wind), ("--rpm", args.rpm)] {
         if v < 0.0 {
-            bail!("{what} {v}: must be >= 0 (reversed flow or rotation is not modelled)");
+            bail!(
+                "{what} {}: must be >= 0 (reversed flow or rotation is not modelled)",
+                crate::args::number(v)
+            );
         }
     }
     let losses = !args.no_losses;
@@ -251,7 +345,15 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
                 tangential_force_n_per_m: st.force[1],
             })
             .collect(),
+        warnings: Vec::new(),
     };
+    let out = Output {
+        warnings: check_validity(&model, &op, &s, &out.sections)?,
+        ..out
+    };
+    for w in &out.warnings {
+        eprintln!("warning: {w}");
+    }
     // one write of the whole report; a closed pipe (`| head`) is not an error
     use std::fmt::Write as _;
     let mut text = String::new();
@@ -367,6 +469,71 @@ mod tests {
         let msg = format!("{e:#}");
         assert!(!msg.contains('\n'), "{msg}");
         assert!(msg.contains("r.toml:2:14: "), "{msg}");
+    }
+
+    /// `--rpm 1e6` (a = −16,908, C_P = −6e13 before) is refused as
+    /// non-physical; a tip-speed ratio below the range is a warning in the
+    /// JSON; the design point has none.
+    #[test]
+    fn results_outside_the_models_validity_are_refused_or_warned() {
+        let e = run(bem("nrel5mw", 8.0, 1e6, InductionLayout::Annular)).unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(
+            msg.starts_with("non-physical result: axial induction outside"),
+            "{msg}"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let json = dir.path().join("out.json");
+        let warnings = |rpm: f64| {
+            run(BemArgs {
+                json: Some(json.clone()),
+                ..bem("nrel5mw", 8.0, rpm, InductionLayout::Annular)
+            })
+            .unwrap();
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+            v["warnings"].as_array().unwrap().clone()
+        };
+        // Ω R / U = (1 rpm)(63 m)/(8 m/s) = 0.82
+        let w = warnings(1.0);
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(
+            w[0].as_str().unwrap().starts_with("tip-speed ratio 0.82"),
+            "{w:?}"
+        );
+        assert!(warnings(9.156).is_empty());
+    }
+
+    /// `airfoil = 99` and `airfoil = 0` both name the section and the value
+    /// as the file numbers them (from 1), not `airfoil index = 98`.
+    #[test]
+    fn an_airfoil_number_outside_the_file_is_named_as_written() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(
+            dir.path().join("p.csv"),
+            "alpha_deg,cl,cd,cm\n-180,0,0.5,0\n0,0.3,0.008,0\n180,0,0.5,0\n",
+        )
+        .unwrap();
+        let rotor = dir.path().join("r.toml");
+        for k in [99, 0] {
+            std::fs::write(
+                &rotor,
+                format!(
+                    "n_blades = 3\nhub_radius_m = 1.0\ntip_radius_m = 10.0\nair_density_kg_m3 = 1.225\ninterpolation = \"linear\"\n\
+                     [[airfoil]]\nfile = \"p.csv\"\n\
+                     [[section]]\nr_m = 2.0\nchord_m = 1.0\ntwist_deg = 10.0\nairfoil = 1\n\
+                     [[section]]\nr_m = 9.0\nchord_m = 0.5\ntwist_deg = 1.0\nairfoil = {k}\n"
+                ),
+            )
+            .unwrap();
+            let file = rotor.display().to_string();
+            let e = run(bem(&file, 8.0, 60.0, InductionLayout::Annular)).unwrap_err();
+            let msg = format!("{e:#}");
+            assert!(
+                msg.contains(&format!("section 2: airfoil = {k}: no such airfoil")),
+                "{msg}"
+            );
+        }
     }
 
     #[test]

@@ -89,7 +89,7 @@ fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParam
 fn check_wind(wind: Option<f64>) -> Result<f64> {
     let u = wind.context("--wind U [m/s] is required with --blade")?;
     if !(u > 0.0 && u.is_finite()) {
-        bail!("--wind {u} must be > 0");
+        bail!("--wind {} must be > 0", crate::args::number(u));
     }
     Ok(u)
 }
@@ -112,6 +112,7 @@ pub fn simulate(
     if !args.amplitude_scale.is_finite() {
         bail!("--amplitude-scale must be finite");
     }
+    crate::args::whole_steps(duration, dt)?;
     let sp = blade.schedule.at(&blade.aero, u)?;
     let op = OperatingPoint::axial(u, sp.point.rotor_speed, sp.point.pitch);
     let model = AeroelasticModel::new(
@@ -226,13 +227,13 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
     };
     if let Some(r) = args.rotor_speed {
         if !(r >= 0.0 && r.is_finite()) {
-            bail!("--rotor-speed {r} must be >= 0");
+            bail!("--rotor-speed {} must be >= 0", crate::args::number(r));
         }
         omega = r * std::f64::consts::PI / 30.0;
     }
     if let Some(p) = args.pitch {
         if !p.is_finite() {
-            bail!("--pitch {p} must be finite");
+            bail!("--pitch {} must be finite", crate::args::number(p));
         }
         pitch = p.to_radians();
     }

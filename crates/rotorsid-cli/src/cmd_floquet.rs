@@ -97,7 +97,7 @@ pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
     let (doc, text) = analyse(args)?;
     out!("{text}");
     if let Some(path) = &args.json {
-        let s = serde_json::to_string_pretty(&doc)? + "\n";
+        let s = crate::json::to_text(&doc)? + "\n";
         write_atomic(path, s.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
     }
     Ok(())
@@ -277,7 +277,10 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
         bail!("--blade needs --wind U [m/s]");
     };
     if !(wind.is_finite() && wind > 0.0) {
-        bail!("--wind {wind} must be finite and > 0");
+        bail!(
+            "--wind {} must be finite and > 0",
+            crate::args::number(wind)
+        );
     }
     let blade = load_blade(spec)?;
     let sched = blade.schedule.at(&blade.aero, wind)?;

@@ -78,14 +78,10 @@ impl Serialize for Ordered<'_> {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut m = s.serialize_map(Some(self.0.len()))?;
         for (k, v) in self.0 {
-            m.serialize_entry(k, &finite(*v))?;
+            m.serialize_entry(k, v)?;
         }
         m.end()
     }
-}
-
-fn finite(v: f64) -> Option<f64> {
-    v.is_finite().then_some(v)
 }
 
 #[derive(Serialize)]
@@ -132,7 +128,9 @@ struct JsonIdentifiedModel<'a> {
     dt: f64,
     states: &'a [String],
     singular_values: &'a [f64],
-    condition_number: Option<f64>,
+    /// σ_1/σ_R over the R singular values the solution used (R = the
+    /// number of states unless `--rank`).
+    condition_number: f64,
     modes: Vec<JsonIdentifiedMode<'a>>,
     real_modes: Vec<JsonRealMode<'a>>,
     vaf_percent: Ordered<'a>,
@@ -230,15 +228,19 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
         .iter()
         .map(|r| r.select(&used))
         .collect::<Result<Vec<_>, _>>()?;
+    refuse_constant_channels(&records, &used)?;
     let n_records = records.len();
     let experiments = Experiments::new(records)?;
     let mut params = IdentParams::standard(args.max_condition);
     params.lsq.rank = args.rank;
     if !args.displacements.is_empty() {
         params.displacements = Some(args.displacements.clone());
+    } else {
+        params.displacements = default_displacements(&states);
     }
     params.groups = parse_groups(&args.groups)?;
     let model = identify(&experiments, &state_refs, &params)?;
+    check_truncation(&model)?;
     let worst = worst_vaf(&model);
     if let Some((name, vaf)) = worst
         && vaf < MIN_STATE_VAF_PERCENT
@@ -304,6 +306,90 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
     })
 }
 
+/// Without `--displacements`: the states that are not the rate of another
+/// state (`X_dot`, `Xdot`, `X_rate` beside `X`, `qdN` beside `qN`), so that
+/// a mode's shape is normalized on, and labelled by, a displacement and
+/// never a velocity channel. None (every state) when no state is a rate.
+fn default_displacements(states: &[String]) -> Option<Vec<String>> {
+    let is_rate = |s: &str| {
+        states.iter().any(|d| {
+            let d = d.as_str();
+            s.strip_prefix(d)
+                .is_some_and(|rest| ["_dot", "dot", "_rate"].contains(&rest))
+                || (d.starts_with('q') && s.starts_with("qd") && s[2..] == d[1..])
+        })
+    };
+    let displacements: Vec<String> = states.iter().filter(|s| !is_rate(s)).cloned().collect();
+    (displacements.len() < states.len()).then_some(displacements)
+}
+
+/// σ_1/σ_R of the state data over the R singular values the solution
+/// used: the full condition number unless `--rank` truncated it.
+fn used_condition_number(m: &TimeInvariantModel) -> f64 {
+    m.lsq.singular_values[0] / m.lsq.singular_values[m.lsq.rank - 1]
+}
+
+/// Refuse a channel that is constant over every sample of every record: it
+/// carries no dynamics, makes the state data singular (or adds a pole at
+/// zero), and its VAF `100 (1 − var(y − ŷ)/var(y))` divides by zero.
+pub(crate) fn refuse_constant_channels(records: &[Record], names: &[&str]) -> anyhow::Result<()> {
+    for &name in names {
+        let mut range = (f64::INFINITY, f64::NEG_INFINITY);
+        for r in records {
+            for &v in r.channel(name)? {
+                range = (range.0.min(v), range.1.max(v));
+            }
+        }
+        if range.0 == range.1 {
+            bail!(
+                "channel `{name}` is {} in every sample of every record: a constant channel has no \
+                 dynamics to identify and no VAF (its variance is zero); leave it out of \
+                 --states/--outputs",
+                range.0
+            );
+        }
+    }
+    Ok(())
+}
+
+/// With `--rank R`: refuse an R above the rank of the data, and say on
+/// stderr which directions the model leaves out.
+fn check_truncation(m: &TimeInvariantModel) -> anyhow::Result<()> {
+    let (rank, n) = (m.lsq.rank, m.states.len());
+    if rank >= n {
+        return Ok(());
+    }
+    let s = &m.lsq.singular_values;
+    if !(s[rank - 1] > 0.0) {
+        bail!(
+            "--rank {rank}: the state data has a smaller rank (singular value {rank} is {}); \
+             choose --rank below it",
+            s[rank - 1]
+        );
+    }
+    let v = &m.lsq.singular_vectors;
+    // The states that carry the dropped directions (weight ≥ 10 % of the largest).
+    let weights: Vec<f64> = (0..n)
+        .map(|i| (rank..n).map(|j| v[(i, j)] * v[(i, j)]).sum())
+        .collect();
+    let top = weights.iter().copied().fold(0.0, f64::max);
+    let carried: Vec<&str> = (0..n)
+        .filter(|&i| weights[i] >= 0.1 * top)
+        .map(|i| m.states[i].as_str())
+        .collect();
+    eprintln!(
+        "warning: --rank {rank} of {n} states: the model is identified in the {rank} strongest \
+         directions of the state data; the other {} (singular values {:.3e} .. {:.3e}, mostly \
+         {}) are left out, so {} of the {n} eigenvalues are not identified",
+        n - rank,
+        s[rank],
+        s[n - 1],
+        carried.join(", "),
+        n - rank
+    );
+    Ok(())
+}
+
 /// The state with the lowest VAF of the model's free response.
 fn worst_vaf(model: &TimeInvariantModel) -> Option<(String, f64)> {
     model
@@ -350,7 +436,7 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
         dt: m.dt,
         states: &m.states,
         singular_values: &m.lsq.singular_values,
-        condition_number: finite(m.lsq.condition_number),
+        condition_number: used_condition_number(m),
         modes: m
             .modal
             .modes
@@ -396,9 +482,7 @@ pub fn to_json(outcome: &Outcome) -> anyhow::Result<String> {
             vaf_simulated_percent: Ordered(&out_vaf_sim),
         }),
     };
-    let mut text = serde_json::to_string_pretty(&json)?;
-    text.push('\n');
-    Ok(text)
+    Ok(crate::json::to_text(&json)? + "\n")
 }
 
 /// The modal table and fit as printed.
@@ -410,7 +494,7 @@ pub fn to_table(outcome: &Outcome) -> String {
         "time-invariant model: {} record(s), {} sample pairs, dt = {} s, {} states",
         outcome.n_records,
         m.lsq.n_samples,
-        m.dt,
+        crate::args::number(m.dt),
         m.states.len()
     );
     let _ = writeln!(
@@ -418,7 +502,7 @@ pub fn to_table(outcome: &Outcome) -> String {
         "singular values {:.3e} .. {:.3e}, condition number {:.3e} ({:?}{})",
         m.lsq.singular_values[0],
         m.lsq.singular_values[m.lsq.singular_values.len() - 1],
-        m.lsq.condition_number,
+        used_condition_number(m),
         m.lsq.route,
         if m.lsq.rank < m.states.len() {
             format!(", truncated to rank {}", m.lsq.rank)
@@ -519,6 +603,15 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
             args.files.iter().map(PathBuf::as_path),
         )?;
     }
+    if let Some(n) = args.bootstrap
+        && n > crate::args::MAX_BOOTSTRAP
+    {
+        bail!(
+            "--bootstrap {n}: at most {} resamples (σ to about 0.7 %; each resample is a full \
+             identification)",
+            crate::args::MAX_BOOTSTRAP
+        );
+    }
     if args.oma.is_output_only() {
         return crate::cmd_identify_oma::run(args);
     }
@@ -547,6 +640,23 @@ mod tests {
 
     fn groups(texts: &[&str]) -> anyhow::Result<Vec<(String, Vec<String>)>> {
         parse_groups(&texts.iter().map(|t| t.to_string()).collect::<Vec<_>>())
+    }
+
+    /// Rates are recognized by their names beside their displacement; a
+    /// name that only looks like one (`qd` without `q`, `xdot` without `x`)
+    /// is a displacement.
+    #[test]
+    fn default_displacements_leave_out_the_rates_of_other_states() {
+        let v = |n: &[&str]| n.iter().map(|s| s.to_string()).collect::<Vec<_>>();
+        assert_eq!(
+            default_displacements(&v(&["flap2_4", "lag", "flap2_4_dot", "lag_dot"])),
+            Some(v(&["flap2_4", "lag"]))
+        );
+        assert_eq!(
+            default_displacements(&v(&["q1", "q2", "qd1", "qd2", "a", "q1dot"])),
+            Some(v(&["q1", "q2", "a"]))
+        );
+        assert_eq!(default_displacements(&v(&["qd1", "xdot", "y_rate"])), None);
     }
 
     #[test]

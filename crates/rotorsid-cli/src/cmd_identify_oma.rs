@@ -158,9 +158,7 @@ pub fn to_json(result: &OmaResult) -> anyhow::Result<String> {
         modes,
         bootstrap: result.bootstrap,
     };
-    let mut text = serde_json::to_string_pretty(&json)?;
-    text.push('\n');
-    Ok(text)
+    Ok(crate::json::to_text(&json)? + "\n")
 }
 
 /// The modal table as printed.
@@ -174,7 +172,7 @@ pub fn to_table(result: &OmaResult, n_records: usize) -> String {
         s,
         "{method}: {n_records} record(s), {} samples, dt = {} s, channels {}, {} block rows",
         result.n_samples,
-        result.dt,
+        crate::args::number(result.dt),
         result.channels.join(","),
         result.block_rows
     );
@@ -279,8 +277,7 @@ fn diagram_chart(result: &OmaResult) -> Chart {
 
 fn write_diagram(result: &OmaResult, out: &Path) -> anyhow::Result<()> {
     let stem = out.with_extension("");
-    let mut text = serde_json::to_string_pretty(&result.diagram)?;
-    text.push('\n');
+    let text = crate::json::to_text(&result.diagram)? + "\n";
     write_atomic(&stem.with_extension("json"), text.as_bytes())
         .with_context(|| "writing the stabilization diagram data")?;
     diagram_chart(result)

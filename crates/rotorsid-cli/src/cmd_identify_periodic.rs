@@ -123,7 +123,7 @@ pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
     let (doc, table) = analyse(inputs, opts)?;
     out!("{table}");
     if let Some(path) = &inputs.json {
-        let text = serde_json::to_string_pretty(&doc)? + "\n";
+        let text = crate::json::to_text(&doc)? + "\n";
         write_atomic(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
     }
@@ -175,6 +175,7 @@ fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, St
         }
     };
     let state_refs: Vec<&str> = states.iter().map(String::as_str).collect();
+    crate::cmd_identify::refuse_constant_channels(&records, &state_refs)?;
     let mut prepared = prepare_periodic(&records, &state_refs, source)?;
     if inputs.remove_mean {
         for r in &mut prepared.records {

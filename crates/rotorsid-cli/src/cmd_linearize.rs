@@ -3,14 +3,12 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use rotorsid_multibody::{
     Data, EquilibriumParams, LinearizeParams, StateForm, linearize, modes, static_equilibrium,
 };
 use serde::Serialize;
-
-use rotorsid_capture::write_atomic;
 
 /// Arguments of `rotorsid linearize`.
 #[derive(Debug, Args)]
@@ -21,15 +19,46 @@ pub struct LinearizeArgs {
     /// The aero-elastic blade instead of a model file (module cmd_blade).
     #[command(flatten)]
     pub blade: crate::cmd_blade::BladeLinArgs,
-    /// Output JSON file (required with --model).
+    /// Also write the equilibrium, the state matrix and the modes as JSON.
     #[arg(long)]
     pub json: Option<PathBuf>,
-    /// Time of the linearization [s] (matters only with yaw or gravity off the shaft).
-    #[arg(long, default_value_t = 0.0)]
+    /// Time of the linearization [s] (matters only with yaw or gravity off
+    /// the shaft; `--model` only).
+    #[arg(
+        long,
+        default_value_t = 0.0,
+        allow_negative_numbers = true,
+        conflicts_with = "blade"
+    )]
     pub time: f64,
-    /// Newton tolerance on the residual generalized force [N m].
-    #[arg(long, default_value_t = 1e-8)]
+    /// Newton tolerance on the residual generalized force [N m], in
+    /// [1e-15, 1e3] (`--model` only; the blade's steady state has its own).
+    #[arg(
+        long,
+        default_value_t = 1e-8,
+        allow_negative_numbers = true,
+        conflicts_with = "blade"
+    )]
     pub tolerance: f64,
+}
+
+/// The Newton tolerances [N m] `--tolerance` accepts: below 1e-15 is under
+/// the rounding of a unit generalized force (Newton would never stop), above
+/// 1e3 the "equilibrium" is not one.
+const TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-15..=1e3;
+
+/// Above this many DOF the cost is said on stderr before the work starts.
+const ANNOUNCE_DOF: usize = 100;
+
+/// The most DOF `linearize --model` takes (estimated about 3 minutes; a
+/// chain of 500 bodies would take about half an hour).
+const MAX_DOF: usize = 400;
+
+/// The estimated time [s] of equilibrium and linearization of `n` DOF:
+/// measured on two cores (dev profile) for a chain of hinged bodies,
+/// 2.15 s at 100 DOF and 21.0 s at 200, so ∝ n^3.3.
+fn estimated_seconds(n: usize) -> f64 {
+    2.15 * (n as f64 / 100.0).powf(3.3)
 }
 
 #[derive(Debug, Serialize)]
@@ -77,13 +106,38 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
         .model
         .clone()
         .context("--model or --blade is required")?;
-    let json_path = args
-        .json
-        .clone()
-        .context("--json OUT.json is required with --model")?;
+    if !args.time.is_finite() {
+        bail!(
+            "--time {}: must be a finite time [s]",
+            crate::args::number(args.time)
+        );
+    }
+    if !TOLERANCE_RANGE.contains(&args.tolerance) {
+        bail!(
+            "--tolerance {}: must be in [{:e}, {:e}] N m",
+            crate::args::number(args.tolerance),
+            TOLERANCE_RANGE.start(),
+            TOLERANCE_RANGE.end()
+        );
+    }
     let file = rotorsid_multibody::read_model_file(&model_path)?;
     let model = &file.model;
     let n = model.n_dof();
+    if n > MAX_DOF {
+        bail!(
+            "{}: {n} DOF: linearize takes at most {MAX_DOF} (the cost grows as n^3.3: about {:.0} s \
+             here, {:.0} s at {MAX_DOF})",
+            model_path.display(),
+            estimated_seconds(n),
+            estimated_seconds(MAX_DOF)
+        );
+    }
+    if n > ANNOUNCE_DOF {
+        eprintln!(
+            "note: {n} DOF: equilibrium and linearization take about {:.0} s (∝ n^3.3)",
+            estimated_seconds(n)
+        );
+    }
     let mut data = Data::new(model);
     let eq = static_equilibrium(
         model,
@@ -133,14 +187,24 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             })
             .collect(),
     };
-    let text = serde_json::to_string_pretty(&out)?;
-    write_atomic(&json_path, text.as_bytes())?;
-    eprintln!(
-        "equilibrium residual {:.2e} N m after {} iterations; {} modes written to {}",
+    outln!(
+        "{}: {n} DOF; static equilibrium: residual {:.2e} N m after {} iterations",
+        model_path.display(),
         eq.residual,
-        eq.iterations,
-        ms.len(),
-        json_path.display()
+        eq.iterations
     );
+    outln!("{:>4} {:>10} {:>9}", "mode", "f [Hz]", "ζ [%]");
+    for (k, m) in out.modes.iter().enumerate() {
+        outln!(
+            "{:>4} {:>10.4} {:>9.3}",
+            k + 1,
+            m.frequency_hz,
+            100.0 * m.damping_ratio
+        );
+    }
+    if let Some(path) = &args.json {
+        crate::json::write_json(path, &out)?;
+        outln!("modes written to {}", path.display());
+    }
     Ok(())
 }

@@ -68,6 +68,9 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
             .parse()
             .with_context(|| format!("--initial: `{value}` is not a number"))?;
         let key = key.trim();
+        if key.is_empty() {
+            bail!("--initial: `{item}`: the body or DOF name before `=` is empty");
+        }
         let idx = if let Some(i) = model.body_index(key) {
             i
         } else if let Some(k) = key.strip_prefix('q').and_then(|s| s.parse::<usize>().ok()) {
@@ -79,7 +82,10 @@ pub fn parse_initial(model: &Model, spec: &str, q: &mut [f64]) -> Result<()> {
             bail!("--initial: no body or DOF called `{key}`");
         };
         if !value.is_finite() {
-            bail!("--initial: `{key}` = {value} is not finite");
+            bail!(
+                "--initial: `{key}` = {} is not finite",
+                crate::args::number(value)
+            );
         }
         if let Some(first) = &set_by[idx] {
             bail!(
@@ -120,32 +126,30 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     let model = &file.model;
     let n = model.n_dof();
     if !(args.dt > 0.0 && args.dt.is_finite()) {
-        bail!("--dt {} must be > 0", args.dt);
+        bail!("--dt {} must be > 0", crate::args::number(args.dt));
     }
     if !(args.duration > 0.0 && args.duration.is_finite()) {
-        bail!("--duration {} must be > 0", args.duration);
+        bail!(
+            "--duration {} must be > 0",
+            crate::args::number(args.duration)
+        );
     }
     if !(args.sample_rate > 0.0 && args.sample_rate.is_finite()) {
-        bail!("--sample-rate {} must be > 0", args.sample_rate);
+        bail!(
+            "--sample-rate {} must be > 0",
+            crate::args::number(args.sample_rate)
+        );
     }
     let every_f = 1.0 / (args.dt * args.sample_rate);
     let every = every_f.round() as usize;
     if every == 0 || (every_f - every as f64).abs() > 1e-9 * every_f {
         bail!(
             "--sample-rate {} Hz is not a whole fraction of 1/dt = {} Hz",
-            args.sample_rate,
-            1.0 / args.dt
+            crate::args::number(args.sample_rate),
+            crate::args::number(1.0 / args.dt)
         );
     }
-    let n_steps_f = args.duration / args.dt;
-    let n_steps = n_steps_f.round() as usize;
-    if (n_steps_f - n_steps as f64).abs() > 1e-6 {
-        bail!(
-            "--duration {} is not a whole number of steps of {}",
-            args.duration,
-            args.dt
-        );
-    }
+    let n_steps = crate::args::whole_steps(args.duration, args.dt)?;
     let mut q0 = file.initial_q.clone();
     if let Some(spec) = &args.initial {
         parse_initial(model, spec, &mut q0)?;
@@ -313,5 +317,10 @@ position = [0.0, 0.0, -1.0]
         assert!(run(args(100.0, "q2=0.1")).is_err());
         assert!(run(args(100.0, "nobody=0.1")).is_err());
         assert!(run(args(100.0, "q1")).is_err());
+        let e = run(args(100.0, "q1=0.1, =0.2")).unwrap_err().to_string();
+        assert!(
+            e.contains("`=0.2`: the body or DOF name before `=` is empty"),
+            "{e}"
+        );
     }
 }

@@ -73,9 +73,15 @@ pub fn run_sweep(args: &SweepArgs) -> Result<()> {
         std::fs::read_to_string(&args.cases).with_context(|| args.cases.display().to_string())?;
     let cases = parse_cases(&text, &args.cases.display().to_string())?;
     let shard: Shard = args.shard.parse()?;
-    if args.threads == 0 {
-        bail!("--threads 0: need at least one");
+    crate::args::check_threads(args.threads)?;
+    // refused before the computation, not after it
+    if args.out.exists() && !args.out.is_dir() {
+        bail!(
+            "--out {}: exists and is not a directory",
+            args.out.display()
+        );
     }
+    std::fs::create_dir_all(&args.out).with_context(|| format!("--out {}", args.out.display()))?;
     // Run this shard's cases on a pool, then write them in case order.
     let mine = crate::sweep::shard_cases(&cases, shard);
     let pool = rayon::ThreadPoolBuilder::new()

@@ -14,11 +14,14 @@
 //! duration_s = 40.0
 //! ```
 //!
-//! Every `[[study]]` expands to the Cartesian product of its lists, in the
-//! order blade, wake, induction, amplitude scale, wind; studies follow each
-//! other. Shard K of N (1-based K) takes the cases whose index i satisfies
-//! `i % N == K − 1`, so the shards are disjoint, cover every case and balance
-//! wind speeds across tasks. A SLURM job array runs one shard per task
+//! Each list may also be one value (`blade = "nm80"`, `winds = 10.0`), a
+//! list of one. Every `[[study]]` expands to the Cartesian product of its
+//! lists, in the order blade, wake, induction, amplitude scale, wind; studies
+//! follow each other. Cases and shards are numbered from 1 alike: shard K
+//! of N takes the cases whose number c satisfies `(c − 1) % N == K − 1`, so
+//! the shards are disjoint, cover every case and balance wind speeds across
+//! tasks; case c writes `case-<c, six digits>.json`. `examples/CASES.toml`
+//! is a small example. A SLURM job array runs one shard per task
 //! (`docs/sweep.slurm`).
 
 use std::collections::BTreeMap;
@@ -31,7 +34,7 @@ use serde::{Deserialize, Serialize};
 /// One expanded case: everything that identifies a run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Case {
-    /// Position in the expanded list (0-based).
+    /// Position in the expanded list, numbered from 1 (as shards are).
     pub index: usize,
     /// Built-in blade name or blade file.
     pub blade: String,
@@ -50,16 +53,36 @@ pub struct Case {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Study {
+    #[serde(deserialize_with = "one_or_many")]
     blade: Vec<String>,
+    #[serde(deserialize_with = "one_or_many")]
     winds: Vec<f64>,
-    #[serde(default = "default_wake")]
+    #[serde(default = "default_wake", deserialize_with = "one_or_many")]
     wake: Vec<String>,
-    #[serde(default = "default_induction")]
+    #[serde(default = "default_induction", deserialize_with = "one_or_many")]
     induction: Vec<String>,
-    #[serde(default = "default_scale")]
+    #[serde(default = "default_scale", deserialize_with = "one_or_many")]
     amplitude_scale: Vec<f64>,
     #[serde(default = "default_duration")]
     duration_s: f64,
+}
+
+/// A value or a list of values.
+#[derive(Deserialize)]
+#[serde(untagged, expecting = "a value or a list of values")]
+enum OneOrMany<T> {
+    One(T),
+    Many(Vec<T>),
+}
+
+/// A list, or one value as a list of one.
+fn one_or_many<'de, D: serde::Deserializer<'de>, T: Deserialize<'de>>(
+    d: D,
+) -> Result<Vec<T>, D::Error> {
+    Ok(match OneOrMany::deserialize(d)? {
+        OneOrMany::One(v) => vec![v],
+        OneOrMany::Many(v) => v,
+    })
 }
 
 // The defaults of a study are the reference study's experiment (`analyze`'s defaults).
@@ -109,7 +132,10 @@ pub fn parse_cases(text: &str, file: &str) -> Result<Vec<Case>> {
         if let Some(w) = s.winds.iter().find(|w| !(w.is_finite() && **w >= 0.0)) {
             return Err(ctx(
                 "winds",
-                &format!("wind speed {w} must be finite and >= 0"),
+                &format!(
+                    "wind speed {} must be finite and >= 0",
+                    crate::args::number(*w)
+                ),
             ));
         }
         if let Some(e) = s.wake.iter().find_map(|w| crate::args::parse_wake(w).err()) {
@@ -129,13 +155,16 @@ pub fn parse_cases(text: &str, file: &str) -> Result<Vec<Case>> {
         {
             return Err(ctx(
                 "amplitude_scale",
-                &format!("{a} must be finite and > 0"),
+                &format!("{} must be finite and > 0", crate::args::number(*a)),
             ));
         }
         if !(s.duration_s.is_finite() && s.duration_s > 0.0) {
             return Err(ctx(
                 "duration_s",
-                &format!("{} must be finite and > 0", s.duration_s),
+                &format!(
+                    "{} must be finite and > 0",
+                    crate::args::number(s.duration_s)
+                ),
             ));
         }
         for blade in &s.blade {
@@ -144,7 +173,7 @@ pub fn parse_cases(text: &str, file: &str) -> Result<Vec<Case>> {
                     for &amplitude_scale in &s.amplitude_scale {
                         for &wind_speed_m_s in &s.winds {
                             cases.push(Case {
-                                index: cases.len(),
+                                index: cases.len() + 1,
                                 blade: blade.clone(),
                                 wind_speed_m_s,
                                 wake: wake.clone(),
@@ -195,7 +224,7 @@ impl std::str::FromStr for Shard {
 pub fn shard_cases(cases: &[Case], shard: Shard) -> Vec<Case> {
     cases
         .iter()
-        .filter(|c| c.index % shard.count == shard.k - 1)
+        .filter(|c| (c.index - 1) % shard.count == shard.k - 1)
         .cloned()
         .collect()
 }
@@ -244,7 +273,7 @@ pub fn run_shard<T: Serialize>(
     for case in shard_cases(cases, shard) {
         let result = run(&case).with_context(|| format!("case {}", case.index))?;
         let path = out.join(case_file_name(&case));
-        let text = serde_json::to_string_pretty(&CaseResult {
+        let text = crate::json::to_text(&CaseResult {
             n_cases: cases.len(),
             cases_fingerprint: fingerprint.clone(),
             case,
@@ -311,7 +340,7 @@ pub fn merge<T: for<'de> Deserialize<'de>>(dirs: &[PathBuf]) -> Result<Vec<CaseR
         }
     }
     let n = n_cases.context("no case-*.json files found")?;
-    let missing: Vec<usize> = (0..n).filter(|i| !by_index.contains_key(i)).collect();
+    let missing: Vec<usize> = (1..=n).filter(|i| !by_index.contains_key(i)).collect();
     if !missing.is_empty() {
         bail!(
             "{} of {n} cases missing (first: {:?})",
@@ -358,7 +387,25 @@ duration_s = 20.0
             (last.blade.as_str(), last.wake.as_str(), last.duration_s),
             ("nrel5mw", "dynamic", 20.0)
         );
-        assert!(c.iter().enumerate().all(|(i, c)| c.index == i));
+        // numbered from 1, as shards are
+        assert!(c.iter().enumerate().all(|(i, c)| c.index == i + 1));
+        assert_eq!(case_file_name(&c[0]), "case-000001.json");
+        // one value is a list of one
+        let one = parse_cases(
+            "[[study]]\nblade = \"nm80\"\nwinds = 10\nwake = \"frozen\"\namplitude_scale = 0.5\n",
+            "c.toml",
+        )
+        .unwrap();
+        assert_eq!(one.len(), 1);
+        assert_eq!(
+            (
+                one[0].blade.as_str(),
+                one[0].wind_speed_m_s,
+                one[0].wake.as_str()
+            ),
+            ("nm80", 10.0, "frozen")
+        );
+        assert_eq!(one[0].amplitude_scale, 0.5);
     }
 
     #[test]
@@ -408,9 +455,12 @@ duration_s = 20.0
         .unwrap_err()
         .to_string();
         assert!(e.contains("c.toml") && e.contains("wake"), "{e}");
-        let e = parse_cases("[[study]]\nblade = [\"nm80\"]\nwinds = 7.0\n", "c.toml")
-            .unwrap_err()
-            .to_string();
+        let e = parse_cases(
+            "[[study]]\nblade = [\"nm80\"]\nwinds = \"fast\"\n",
+            "c.toml",
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.starts_with("c.toml:3:"), "{e}");
         let e = parse_cases(
             "[[study]]\nblade = [\"nm80\"]\nwinds = [7.0]\nspeed = 3\n",

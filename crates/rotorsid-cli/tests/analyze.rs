@@ -131,10 +131,25 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
         assert!(f.is_finite() && f > 0.0, "{m}");
     }
     let campbell = read(&out.join("campbell.csv"));
-    assert!(
-        campbell.starts_with("blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,")
-    );
+    assert!(campbell.starts_with(
+        "blade,wake,induction,amplitude_scale,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,\
+         label,f_identified_hz,zeta_identified_percent,f_exact_hz,zeta_exact_percent,"
+    ));
     assert!(campbell.lines().count() > modes.len().min(3), "{campbell}");
+    // the operating point as in summary.json, ζ in percent as in the table
+    let row: Vec<&str> = campbell.lines().nth(1).unwrap().split(',').collect();
+    // (to the last bits: serde_json's default float parser is not
+    // correctly rounded, one ulp off at times)
+    let field = |i: usize| row[i].parse::<f64>().unwrap();
+    let same = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs();
+    assert!(
+        same(field(5), p["rotor_speed_rpm"].as_f64().unwrap()),
+        "{row:?}"
+    );
+    assert!(same(field(6), p["pitch_deg"].as_f64().unwrap()), "{row:?}");
+    assert_eq!(row[7], modes[0]["track"].to_string());
+    let zeta = modes[0]["exact"]["damping_ratio"].as_f64().unwrap();
+    assert!(same(field(12), 100.0 * zeta), "{row:?}");
 
     // Figs. 14–15: the periodic flap–lag rotor, PNG and SVG, titled with
     // the reconstruction VAF, axes with units, a legend

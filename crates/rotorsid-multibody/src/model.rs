@@ -141,8 +141,10 @@ pub enum Error {
         /// The parser's message.
         message: String,
     },
-    /// A description error located in a model file.
-    #[error("{path}:{line}:{column}: field `{field}`: {source}")]
+    /// A description error located in a model file. Its message is the
+    /// location; the reason is its [`source`](std::error::Error::source),
+    /// which a chain printer (`{:#}` of anyhow) adds once.
+    #[error("{path}:{line}:{column}: field `{field}`")]
     InFile {
         /// The file.
         path: String,
