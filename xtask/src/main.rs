@@ -4,7 +4,8 @@
 //!   tests under `cargo test`, so CI enforces them);
 //! * `cargo xtask validate [--quick]` runs the validation checks, writes
 //!   `target/validation/report.json`, regenerates `docs/validation.md` and
-//!   its figures (`docs/validation/*.svg`);
+//!   its figures (`docs/validation/*.svg`); `--quick` writes that page
+//!   under `target/validation/quick/` instead, leaving `docs/` alone;
 //!   it exits non-zero if any check fails.
 
 mod tidy;
@@ -31,7 +32,7 @@ fn main() -> Result<()> {
         Some("validate") => {
             let quick = args.iter().any(|a| a == "--quick");
             let report = validate::run_checks(validate::Options { quick });
-            validate::write_outputs(&tidy::workspace_root(), &report)?;
+            let page = validate::write_outputs(&tidy::workspace_root(), &report)?;
             let failed: Vec<_> = report.checks.iter().filter(|c| c.failed()).collect();
             for c in &report.checks {
                 println!(
@@ -51,9 +52,10 @@ fn main() -> Result<()> {
             }
             if failed.is_empty() {
                 println!(
-                    "validate: {} checks pass, {} differ from the reference (docs/validation.md says why)",
+                    "validate: {} checks pass, {} differ from the reference ({} says why)",
                     report.checks.iter().filter(|c| c.pass).count(),
-                    report.checks.iter().filter(|c| c.differs.is_some()).count()
+                    report.checks.iter().filter(|c| c.differs.is_some()).count(),
+                    page.display()
                 );
                 Ok(())
             } else {

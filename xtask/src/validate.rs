@@ -8,11 +8,12 @@
 //! published number, an analytic answer or an independent algorithm), what we
 //! measured, the tolerance and the verdict. The command exits non-zero when any
 //! check fails. `--quick` uses shorter records and fewer operating points so
-//! that it runs in CI.
+//! that it runs in CI; it writes its page and figures under
+//! `target/validation/quick/`, never over the committed `docs/` ([`page_dir`]).
 
 use std::fmt::Write as _;
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use rotorsid_capture::write_atomic;
@@ -344,20 +345,33 @@ fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
     out
 }
 
-/// The figures' directory, relative to `docs/`.
+/// The figures' directory, relative to the Markdown page's directory.
 pub const FIGURE_DIR: &str = "validation";
 
-/// Write `report.json` atomically, the figures as `docs/validation/*.svg`
-/// (removing SVGs there that this run did not draw) and regenerate
-/// `docs/validation.md`.
-pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
+/// Where a run's Markdown page (`validation.md`) and its figures' directory
+/// go: `docs/` for the full run, which regenerates the committed page, and
+/// `target/validation/quick/` for `--quick` (CI and the tests), so that a
+/// quick run never rewrites what is committed.
+pub fn page_dir(root: &Path, quick: bool) -> PathBuf {
+    if quick {
+        root.join("target/validation/quick")
+    } else {
+        root.join("docs")
+    }
+}
+
+/// Write `report.json` atomically to `target/validation/`, and the page
+/// `validation.md` with its figures (`validation/*.svg`, removing SVGs there
+/// that this run did not draw) to [`page_dir`]. Returns the page's path.
+pub fn write_outputs(root: &Path, report: &Report) -> Result<PathBuf> {
     let dir = root.join("target/validation");
     fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
     write_atomic(
         &dir.join("report.json"),
         serde_json::to_string_pretty(report)?.as_bytes(),
     )?;
-    let figs = root.join("docs").join(FIGURE_DIR);
+    let page = page_dir(root, report.quick);
+    let figs = page.join(FIGURE_DIR);
     fs::create_dir_all(&figs).with_context(|| figs.display().to_string())?;
     for f in &report.figures {
         write_atomic(&figs.join(format!("{}.svg", f.stem)), f.svg.as_bytes())?;
@@ -373,11 +387,9 @@ pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
             fs::remove_file(&path).with_context(|| path.display().to_string())?;
         }
     }
-    write_atomic(
-        &root.join("docs/validation.md"),
-        render_markdown(report).as_bytes(),
-    )?;
-    Ok(())
+    let md = page.join("validation.md");
+    write_atomic(&md, render_markdown(report).as_bytes())?;
+    Ok(md)
 }
 
 /// A number for the table: fixed point in [1e-3, 1e5), scientific otherwise.
@@ -546,7 +558,7 @@ mod tests {
     }
 
     #[test]
-    fn write_outputs_writes_the_figures_and_removes_stale_ones() {
+    fn write_outputs_writes_the_figures_and_a_quick_run_leaves_docs_alone() {
         let root = std::env::temp_dir().join(format!("xtask-validate-{}", std::process::id()));
         let figs = root.join("docs").join(FIGURE_DIR);
         fs::create_dir_all(&figs).unwrap();
@@ -565,8 +577,8 @@ mod tests {
                 color: 0,
             }],
         };
-        let report = Report {
-            quick: true,
+        let mut report = Report {
+            quick: false,
             checks: vec![Check::near("x/y", "c", "r", 1.0, 1.0, 0.1)],
             figures: vec![Figure {
                 stem: "fig8_frequencies".into(),
@@ -577,13 +589,30 @@ mod tests {
                 svg: chart.to_svg(&rotorsid_plot::Theme::DOCS).unwrap(),
             }],
         };
-        write_outputs(&root, &report).unwrap();
+        assert_eq!(
+            write_outputs(&root, &report).unwrap(),
+            root.join("docs/validation.md")
+        );
         assert!(figs.join("fig8_frequencies.svg").exists());
         assert!(!figs.join("old.svg").exists());
         assert!(figs.join("keep.txt").exists());
         let md = fs::read_to_string(root.join("docs/validation.md")).unwrap();
         assert!(md.contains("| `x/y` |") && md.contains("[Fig. 8](#fig8_frequencies)"));
         assert!(md.contains("![Fig. 8](validation/fig8_frequencies.svg)"));
+        // A quick run leaves docs/ as it was and writes under target/.
+        let before = fs::read(root.join("docs/validation.md")).unwrap();
+        report.quick = true;
+        report.figures[0].stem = "fig9_damping".into();
+        let quick = write_outputs(&root, &report).unwrap();
+        assert_eq!(quick, root.join("target/validation/quick/validation.md"));
+        assert!(fs::read_to_string(&quick).unwrap().contains("--quick"));
+        assert!(
+            root.join("target/validation/quick/validation/fig9_damping.svg")
+                .exists()
+        );
+        assert_eq!(fs::read(root.join("docs/validation.md")).unwrap(), before);
+        assert!(figs.join("fig8_frequencies.svg").exists());
+        assert!(!figs.join("fig9_damping.svg").exists());
         fs::remove_dir_all(&root).unwrap();
     }
 
