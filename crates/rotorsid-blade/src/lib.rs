@@ -74,8 +74,9 @@ pub enum Error {
         /// The operating system's message.
         message: String,
     },
-    /// A malformed line in a text file.
-    #[error("{file}:{line}: field `{field}`: {rule}")]
+    /// A malformed line in a text file (`field` empty: the file's syntax,
+    /// not one field).
+    #[error("{file}:{line}: {}{rule}", field_prefix(field))]
     Parse {
         /// The file.
         file: String,
@@ -126,4 +127,13 @@ pub enum Error {
         #[source]
         source: rotorsid_aero::Error,
     },
+}
+
+/// `field `NAME`: ` before a rule, nothing for a syntax error (no field).
+fn field_prefix(field: &str) -> String {
+    if field.is_empty() {
+        String::new()
+    } else {
+        format!("field `{field}`: ")
+    }
 }

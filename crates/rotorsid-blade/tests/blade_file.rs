@@ -211,16 +211,17 @@ fn every_malformed_field_is_located() {
         (
             "air_density = 1.225",
             "air_density = 1.225\ncolour = \"red\"",
-            "toml",
+            "",
             "colour",
         ),
         (
             "air_density = 1.225",
             "air_density = \"thick\"",
-            "toml",
+            "",
             "air_density",
         ),
-        ("[rotor]", "[rotor", "toml", "[rotor"),
+        // a syntax error: the file, not a field (`field `toml`` before)
+        ("[rotor]", "[rotor", "", "[rotor"),
     ];
     for (from, to, field, needle) in cases {
         assert!(good.contains(from), "fixture lacks `{from}`");
@@ -228,11 +229,14 @@ fn every_malformed_field_is_located() {
         let e = parse(&bad).unwrap_err();
         let (line, f) = located(&e);
         assert_eq!(f, field, "{from} -> {to}: {e}");
-        if !needle.is_empty() && field != "section" && field != "schedule" && field != "toml" {
+        if !needle.is_empty() && field != "section" && field != "schedule" && !field.is_empty() {
             let needle_line = line_of(&bad, needle.lines().next().unwrap());
             assert_eq!(line, needle_line, "{from} -> {to}: {e}");
         }
         assert!(line >= 1 && e.to_string().starts_with("test.toml:"), "{e}");
+        // a syntax error names no field (`field `toml`` before)
+        let names_field = e.to_string().starts_with(&format!("test.toml:{line}: field `"));
+        assert_eq!(names_field, !field.is_empty(), "{e}");
     }
 }
 

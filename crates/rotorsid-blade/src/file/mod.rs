@@ -256,7 +256,8 @@ pub fn parse_blade(text: &str, file: &str, dir: &Path) -> Result<Blade, Error> {
     let ctx = Ctx { text, file };
     let raw: RawFile = toml::from_str(text).map_err(|e| {
         let span = e.span().unwrap_or(0..0);
-        ctx.err(&span, "toml", e.message().to_string())
+        // a syntax or schema error of the file as a whole: no field of ours
+        ctx.err(&span, "", e.message().to_string())
     })?;
     let rho = ctx.positive(&raw.air_density, "air_density")?;
     let rot = raw.rotor.get_ref();
