@@ -141,8 +141,10 @@ pub enum Error {
         /// The parser's message.
         message: String,
     },
-    /// A description error located in a model file.
-    #[error("{path}:{line}:{column}: field `{field}`: {source}")]
+    /// A description error located in a model file. Its message is the
+    /// location; the reason is its [`source`](std::error::Error::source),
+    /// which a chain printer (`{:#}` of anyhow) adds once.
+    #[error("{path}:{line}:{column}: field `{field}`")]
     InFile {
         /// The file.
         path: String,
@@ -347,12 +349,16 @@ impl Joint {
 }
 
 /// A rigid body and the hinge joining it to its parent (one degree of freedom).
+///
+/// The parent is referred to by `P`: an index into the [`Model`]'s bodies in
+/// a built model ([`Body`]), a name in a [`ModelBuilder`] description
+/// ([`BodySpec`]); `None` is the hub's root frame.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Body {
+pub struct BodyOf<P> {
     /// Unique name.
     pub name: String,
-    /// Index of the parent body; `None` for the hub's root frame.
-    pub parent: Option<usize>,
+    /// The parent body (an index or a name, see above); `None` for the hub's root frame.
+    pub parent: Option<P>,
     /// Mass [kg].
     pub mass: f64,
     /// Centre of mass in the body frame [m].
@@ -363,22 +369,11 @@ pub struct Body {
     pub joint: Joint,
 }
 
+/// A body of a built [`Model`]: its parent is an index into the model's bodies.
+pub type Body = BodyOf<usize>;
+
 /// A body (or hub) description for the [`ModelBuilder`]: the parent is named.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BodySpec {
-    /// Unique name.
-    pub name: String,
-    /// Name of the parent body; `None` for the hub's root frame.
-    pub parent: Option<String>,
-    /// Mass [kg].
-    pub mass: f64,
-    /// Centre of mass in the body frame [m].
-    pub com: Vector3<f64>,
-    /// Inertia tensor about the centre of mass in the body frame [kg m²].
-    pub inertia: Matrix3<f64>,
-    /// The hinge to the parent.
-    pub joint: Joint,
-}
+pub type BodySpec = BodyOf<String>;
 
 /// A named point fixed in a body (hinge points, aerodynamic sections, markers).
 #[derive(Debug, Clone, PartialEq)]
@@ -661,16 +656,8 @@ impl ModelBuilder {
 }
 
 fn check_vec(owner: &str, field: &'static str, v: &Vector3<f64>) -> Result<(), Error> {
-    for &value in v.iter() {
-        if !value.is_finite() {
-            return Err(Error::NonFinite {
-                owner: owner.to_string(),
-                field,
-                value,
-            });
-        }
-    }
-    Ok(())
+    v.iter()
+        .try_for_each(|&value| check_num(owner, field, value))
 }
 
 fn check_num(owner: &str, field: &'static str, value: f64) -> Result<(), Error> {

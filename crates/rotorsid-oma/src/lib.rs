@@ -21,8 +21,10 @@
 //!   between orders in frequency, damping and MAC, the hard criteria
 //!   (damping range, [`mpc`], [`mpd_deg`]) and the automatic single-linkage
 //!   clustering into physical modes (Magalhães et al. 2009), as serde data.
-//! * [`OmaMode`]: each mode with its bootstrap σ of f and ζ (blocks of
-//!   Hankel columns for ERA, blocks of samples for SSI-COV), its spread over
+//! * [`OmaMode`]: each mode with its bootstrap σ of f and ζ (moving
+//!   blocks of the noise about the realized free response for ERA, blocks
+//!   of samples for SSI-COV; checked against the spread over noise seeds),
+//!   its spread over
 //!   the orders and a [`Quality`] verdict from the data alone.
 //! * [`realize`] / [`Realization`]: the shared kernel (one SVD, then every
 //!   order from the leading block of `U ᵀH₁ V`).
@@ -102,10 +104,11 @@ mod stabilization;
 
 pub use error::Error;
 pub use methods::{Method, OmaParams, OmaResult, era, ssi_cov};
-pub use modes::{
-    BootstrapParams, BootstrapSummary, OmaMode, Quality, QualityParams, Selection, Verdict,
-};
+pub use modes::{BootstrapParams, BootstrapSummary, OmaMode, Quality, QualityParams, Selection};
 pub use realization::{RANK_RATIO, Realization, realize};
+/// The verdict on a mode: one type for the workspace, defined in `rotorsid-ident`
+/// (good, uncertain, poor; serialized lowercase).
+pub use rotorsid_ident::Verdict;
 pub use stabilization::{
     Cluster, ClusterParams, Pole, Stability, StabilizationDiagram, StabilizationParams, mpc,
     mpd_deg, stabilization_diagram,
