@@ -39,6 +39,7 @@ macro_rules! outln {
 
 pub mod args;
 pub mod cmd_analyze;
+pub mod cmd_analyze_figures;
 pub mod cmd_bem;
 pub mod cmd_blade;
 pub mod cmd_floquet;

@@ -171,3 +171,37 @@ fn malformed_input_gives_one_line_naming_file_line_and_column() {
         String::from_utf8_lossy(&ok.stderr)
     );
 }
+
+/// `identify` reads a Parquet record as it reads the CSV it was made from:
+/// the same bits in, the same model out (singular values and modes equal).
+#[test]
+fn identify_reads_parquet_records_to_the_same_model_as_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    let record = rotorsid_capture::read_record(std::path::Path::new(EXAMPLE)).unwrap();
+    let pq = dir.path().join("decay.parquet");
+    rotorsid_capture::write_parquet(&record, &pq).unwrap();
+    let model = |input: &std::path::Path, json: &str| -> serde_json::Value {
+        let out = dir.path().join(json);
+        let run = Command::new(BIN)
+            .arg("identify")
+            .arg(input)
+            .args(["--displacements", "q1,q2,q3", "--json"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+        serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap()
+    };
+    let (a, b) = (
+        model(std::path::Path::new(EXAMPLE), "a.json"),
+        model(&pq, "b.json"),
+    );
+    for key in ["singular_values", "modes", "dt", "states"] {
+        assert_eq!(a[key], b[key], "{key}");
+    }
+    assert_eq!(b["modes"].as_array().unwrap().len(), 3);
+}

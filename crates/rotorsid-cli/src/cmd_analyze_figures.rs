@@ -1,0 +1,420 @@
+//! The figures of `rotorsid analyze`: Figs. 3–9 of a study (singular
+//! values, responses with their residual, induction, mode shapes,
+//! frequencies and damping against wind speed) and Figs. 14–15 of the
+//! periodic flap–lag rotor, drawn by `rotorsid-plot`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use rotorsid_aeroelastic::study::{Study, mode_deflection};
+use rotorsid_plot::{Chart, Figure, Legend, Series, Style, Theme, thinned};
+use serde::Serialize;
+
+use crate::json::write_json;
+
+/// The zoomed window of Fig. 4 [s].
+const FIG4_ZOOM_S: f64 = 2.0;
+
+/// Fig. 9's threshold [%]: modes whose damping stays below it (the lag
+/// modes, 0.01–0.8 %) get a panel of their own, where a 0–55 % axis would
+/// flatten them to zero.
+const LIGHT_DAMPING_PERCENT: f64 = 2.0;
+
+/// Draw the figures of a study into `out`.
+pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let tracks: Vec<_> = study.tracks.iter().take(n_modes).collect();
+    // Figs. 8 and 9: frequency and damping against wind speed
+    for (stem, title, y_label, value) in [
+        (
+            "fig8_frequencies",
+            "Natural frequencies against wind speed",
+            "frequency [Hz]",
+            (|m: &rotorsid_ident::Mode| m.frequency_hz) as fn(&rotorsid_ident::Mode) -> f64,
+        ),
+        (
+            "fig9_damping",
+            "Damping ratios against wind speed",
+            "damping ratio ζ [%]",
+            |m: &rotorsid_ident::Mode| 100.0 * m.damping_ratio,
+        ),
+    ] {
+        let mut series = Vec::new();
+        for (c, t) in tracks.iter().enumerate() {
+            let mut id = Vec::new();
+            let mut flagged = Vec::new();
+            let mut ex = Vec::new();
+            for (s, p) in study.points.iter().enumerate() {
+                if let Some(e) = t.exact[s] {
+                    ex.push((p.wind_speed, value(&p.exact_modes[e])));
+                    if let Some((m, _)) = p.identified_for_exact(e) {
+                        let good = p
+                            .quality_for_exact(e)
+                            .is_some_and(|q| q.verdict == rotorsid_ident::Verdict::Good);
+                        if good { &mut id } else { &mut flagged }.push((p.wind_speed, value(m)));
+                    }
+                }
+            }
+            series.push(Series {
+                name: format!("{} {} identified", t.number, t.label),
+                points: id,
+                style: Style::Markers,
+                color: c,
+            });
+            if !flagged.is_empty() {
+                series.push(Series {
+                    name: format!("{} {} identified, not good", t.number, t.label),
+                    points: flagged,
+                    style: Style::HollowMarkers,
+                    color: c,
+                });
+            }
+            series.push(Series {
+                name: format!("{} {} exact", t.number, t.label),
+                points: ex,
+                style: Style::Dashed,
+                color: c,
+            });
+        }
+        let chart = Chart {
+            title: title.into(),
+            x_label: "wind speed [m/s]".into(),
+            y_label: y_label.into(),
+            log_y: false,
+            legend: Legend::Outside,
+            series,
+        };
+        let stem = out.join(stem);
+        written.extend(if y_label.starts_with("damping") {
+            let light = format!("lightly damped modes (|ζ| < {LIGHT_DAMPING_PERCENT} %)");
+            Figure::split_by_magnitude(
+                chart,
+                LIGHT_DAMPING_PERCENT,
+                "strongly damped modes",
+                &light,
+            )
+            .write(&Theme::REPORT, &stem)?
+        } else {
+            chart.write(&Theme::REPORT, &stem)?
+        });
+    }
+    // Fig. 3: singular values of the data matrix
+    let series = study
+        .points
+        .iter()
+        .enumerate()
+        .map(|(c, p)| Series {
+            name: format!("{} m/s (cond {:.2e})", p.wind_speed, p.condition_number),
+            points: p
+                .singular_values
+                .iter()
+                .enumerate()
+                .map(|(i, &s)| ((i + 1) as f64, s))
+                .collect(),
+            style: Style::LineMarkers,
+            color: c,
+        })
+        .collect();
+    let chart = Chart {
+        title: "Singular values of the data matrix".into(),
+        x_label: "index [-]".into(),
+        y_label: "singular value [-]".into(),
+        log_y: true,
+        legend: Legend::Outside,
+        series,
+    };
+    written.extend(chart.write(&Theme::REPORT, &out.join("fig3_singular_values"))?);
+    for p in &study.points {
+        let u = p.wind_speed;
+        let rec = &p.records[0];
+        let ns = p.states.len();
+        let nk = rec.n_samples();
+        let x0: Vec<f64> = p
+            .states
+            .iter()
+            .map(|s| rec.channel(s).map(|c| c[0]))
+            .collect::<Result<_, _>>()?;
+        let mut sim = vec![0.0; nk * ns];
+        rotorsid_ident::simulate(p.identified.a_d.as_ref(), &x0, &mut sim);
+        let t: Vec<f64> = (0..nk).map(|k| rec.time(k)).collect();
+        let col = |i: usize| -> Vec<f64> { (0..nk).map(|k| sim[k * ns + i]).collect() };
+        // Fig. 4: the first three hinges, original against identified, one
+        // figure each (their amplitudes differ by an order of magnitude): a
+        // zoomed window, where the curves can be told apart, and the
+        // residual over the first 10 s; in rad, as the records
+        let k_end = nk.min((10.0 / rec.dt()).round() as usize + 1);
+        let k_zoom = nk.min((FIG4_ZOOM_S / rec.dt()).round() as usize + 1);
+        for i in 0..3.min(p.model.n_dof()) {
+            let name = &p.states[i];
+            let orig = rec.channel(name)?.to_vec();
+            let idv = col(i);
+            let residual: Vec<f64> = orig.iter().zip(&idv).map(|(a, b)| a - b).collect();
+            let vaf = p.vaf_percent[i].1;
+            let hinge = p.model.layout.dof_name(i);
+            let y_label = "hinge angle − steady [rad]";
+            let zoom = Chart {
+                title: format!("first {:.1} s", rec.time(k_zoom - 1) - rec.t0()),
+                x_label: "time [s]".into(),
+                y_label: y_label.into(),
+                log_y: false,
+                legend: Legend::Outside,
+                series: vec![
+                    Series {
+                        name: "original (simulation)".into(),
+                        points: thinned(&t[..k_zoom], &orig[..k_zoom], 4000),
+                        style: Style::Line,
+                        color: 0,
+                    },
+                    Series {
+                        name: "identified model".into(),
+                        points: thinned(&t[..k_zoom], &idv[..k_zoom], 4000),
+                        style: Style::Dashed,
+                        color: 1,
+                    },
+                ],
+            };
+            let rest = Chart {
+                title: format!("residual, first {:.1} s", rec.time(k_end - 1) - rec.t0()),
+                x_label: "time [s]".into(),
+                y_label: "original − identified [rad]".into(),
+                log_y: false,
+                legend: Legend::Outside,
+                series: vec![Series {
+                    name: "residual".into(),
+                    points: thinned(&t[..k_end], &residual[..k_end], 4000),
+                    style: Style::Thin,
+                    color: 2,
+                }],
+            };
+            let figure = Figure {
+                title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
+                panels: vec![zoom, rest],
+            };
+            written.extend(figure.write(
+                &Theme::REPORT,
+                &out.join(format!("fig4_response_{name}_{u}ms")),
+            )?);
+        }
+        // Fig. 5: the induction factor (when identified)
+        if let Some(ia) = p.states.iter().position(|s| s == "a") {
+            let orig: Vec<f64> = rec.channel("a")?.to_vec();
+            let vaf = p.vaf_percent[ia].1;
+            let chart = Chart {
+                title: format!("Axial induction factor at {u} m/s"),
+                x_label: "time [s]".into(),
+                y_label: "a − steady a [-]".into(),
+                log_y: false,
+                legend: Legend::Outside,
+                series: vec![
+                    Series {
+                        name: "original".into(),
+                        points: thinned(&t, &orig, 4000),
+                        style: Style::Line,
+                        color: 0,
+                    },
+                    Series {
+                        name: format!("identified (VAF {vaf:.1} %)"),
+                        points: thinned(&t, &col(ia), 4000),
+                        style: Style::Dashed,
+                        color: 1,
+                    },
+                ],
+            };
+            written
+                .extend(chart.write(&Theme::REPORT, &out.join(format!("fig5_induction_{u}ms")))?);
+        }
+    }
+    // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
+    if let Some(p) = study.points.first() {
+        let n = p.model.n_dof();
+        for (fig, want) in [
+            ("fig6_first_flap", "1st flap"),
+            ("fig7_first_lag", "1st lag"),
+        ] {
+            let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
+                continue;
+            };
+            let ex = mode_deflection(&p.model, &p.steady, &p.exact_modes[e].shape);
+            let mut series = vec![
+                Series {
+                    name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
+                    points: ex
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(ex.flap.iter().copied())
+                        .collect(),
+                    style: Style::Dashed,
+                    color: 0,
+                },
+                Series {
+                    name: "exact lagwise".into(),
+                    points: ex
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(ex.lag.iter().copied())
+                        .collect(),
+                    style: Style::Dashed,
+                    color: 1,
+                },
+            ];
+            if let Some((m, mac)) = p.identified_for_exact(e) {
+                let id = mode_deflection(&p.model, &p.steady, &m.shape[..n]);
+                series.push(Series {
+                    name: format!(
+                        "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
+                        id.coupling_percent
+                    ),
+                    points: id
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(id.flap.iter().copied())
+                        .collect(),
+                    style: Style::LineMarkers,
+                    color: 0,
+                });
+                series.push(Series {
+                    name: "identified lagwise".into(),
+                    points: id
+                        .radius
+                        .iter()
+                        .copied()
+                        .zip(id.lag.iter().copied())
+                        .collect(),
+                    style: Style::LineMarkers,
+                    color: 1,
+                });
+            }
+            let chart = Chart {
+                title: format!(
+                    "{want} mode at {} m/s ({:.3} Hz), tip deflection 1 m",
+                    p.wind_speed, p.exact_modes[e].frequency_hz
+                ),
+                x_label: "radius [m]".into(),
+                y_label: "deflection [m]".into(),
+                log_y: false,
+                legend: Legend::Outside,
+                series,
+            };
+            written.extend(chart.write(&Theme::REPORT, &out.join(fig))?);
+        }
+    }
+    Ok(written)
+}
+
+/// `flaplag.json`: the numbers behind Figs. 14–15 (keys in alphabetical order).
+#[derive(Debug, Serialize)]
+struct FlapLagSummary {
+    case: &'static str,
+    /// VAF [%] of each state of the identification records.
+    identification_vaf_percent: BTreeMap<String, f64>,
+    /// VAF [%] of the reconstruction of the combined perturbation (`beta`, `zeta`).
+    reconstruction_vaf_percent: BTreeMap<&'static str, f64>,
+    samples_per_revolution: usize,
+    spectral_radius: SpectralRadius,
+}
+
+/// Spectral radius of the identified and the exact monodromy [-].
+#[derive(Debug, Serialize)]
+struct SpectralRadius {
+    exact: f64,
+    exact_error_estimate: f64,
+    identified: f64,
+}
+
+/// Figs. 14–15: the periodic flap–lag rotor (Eggleston & Stoddard's typical
+/// parameters): the periodic model identified from four unit-perturbation
+/// records, its reconstruction of a fifth (combined) perturbation against
+/// the simulation, flap β and lag ζ over four revolutions.
+pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
+    use rotorsid_periodic::flaplag::FlapLagParams;
+    use rotorsid_periodic::{
+        ExperimentParams, FLOQUET_PARAMS, STATE_NAMES, exact_monodromy, identify_rotor,
+        perturbation_record, unit_perturbations,
+    };
+    let p = FlapLagParams::typical();
+    let ex = ExperimentParams {
+        samples_per_revolution: 200,
+        steps_per_sample: 2,
+        revolutions: 4,
+        settle_revolutions: 5,
+    };
+    let d = 1e-6;
+    let id = identify_rotor(&p, &unit_perturbations(&p, d), &ex, &FLOQUET_PARAMS)?;
+    let delta = [d, -0.5 * d, 0.3 * d, 0.0];
+    let sim = perturbation_record(&p, &id.steady, delta, &ex)?;
+    let n_samples = sim.len() / 4;
+    let rec = rotorsid_ident::simulate_periodic(&id.model, &delta, 0, n_samples);
+    let psi: Vec<f64> = (0..n_samples)
+        .map(|k| k as f64 / ex.samples_per_revolution as f64)
+        .collect();
+    let mut written = Vec::new();
+    let mut reconstruction = BTreeMap::new();
+    for (stem, i, name) in [
+        ("fig14_flaplag_flap", 0, "flap β"),
+        ("fig15_flaplag_lag", 1, "lag ζ"),
+    ] {
+        let col = |v: &[f64]| -> Vec<(f64, f64)> {
+            psi.iter()
+                .enumerate()
+                .map(|(k, &x)| (x, v[4 * k + i] / d))
+                .collect()
+        };
+        let (a, b) = (col(&sim), col(&rec));
+        let y = |v: &[(f64, f64)]| -> Vec<f64> { v.iter().map(|p| p.1).collect() };
+        let vaf = rotorsid_ident::vaf_percent(&y(&a), &y(&b));
+        reconstruction.insert(if i == 0 { "beta" } else { "zeta" }, vaf);
+        let chart = Chart {
+            title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
+            x_label: "azimuth ψ / 2π [revolutions]".into(),
+            y_label: format!("{name} − periodic steady state [× 1e-6 rad]"),
+            log_y: false,
+            legend: Legend::Outside,
+            series: vec![
+                Series {
+                    name: "simulated (RK4)".into(),
+                    points: a,
+                    style: Style::Line,
+                    color: 0,
+                },
+                Series {
+                    name: "reconstructed (identified periodic model)".into(),
+                    points: b,
+                    style: Style::Dashed,
+                    color: 1,
+                },
+            ],
+        };
+        written.extend(chart.write(&Theme::REPORT, &out.join(stem))?);
+    }
+    // the numbers behind the figures: reconstruction VAF and the spectral
+    // radius identified against the exact monodromy
+    let exact = exact_monodromy(&p, 2 * ex.samples_per_revolution, 1e-10, 6)?;
+    let exact_radius = exact
+        .multipliers()?
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max);
+    let doc = FlapLagSummary {
+        case: "flaplag (typical parameters)",
+        identification_vaf_percent: STATE_NAMES
+            .iter()
+            .zip(&id.vaf_percent)
+            .map(|(n, v)| (n.to_string(), *v))
+            .collect(),
+        reconstruction_vaf_percent: reconstruction,
+        samples_per_revolution: ex.samples_per_revolution,
+        spectral_radius: SpectralRadius {
+            exact: exact_radius,
+            exact_error_estimate: exact.error_estimate,
+            identified: id.floquet.spectral_radius,
+        },
+    };
+    let path = out.join("flaplag.json");
+    write_json(&path, &doc)?;
+    written.push(path);
+    Ok(written)
+}
