@@ -51,4 +51,5 @@ pub mod cmd_simulate;
 pub mod cmd_sweep;
 pub mod json;
 pub mod staging;
+pub mod summary;
 pub mod sweep;
