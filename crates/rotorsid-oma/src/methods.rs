@@ -8,7 +8,7 @@ use rotorsid_capture::{Experiments, Record};
 use serde::Serialize;
 
 use crate::modes::finish;
-use crate::realization::product;
+use crate::realization::{product, realize_by};
 use crate::{
     BootstrapParams, BootstrapSummary, ClusterParams, Error, OmaMode, QualityParams, Realization,
     Selection, StabilizationDiagram, StabilizationParams, realize, stabilization_diagram,
@@ -335,7 +335,7 @@ pub fn era(
             })
             .collect();
         let (b0, b1) = era_hankel(&star, i);
-        realize(b0.as_ref(), b1.as_ref(), p, dt, order)
+        realize_by(b0.as_ref(), b1.as_ref(), p, dt, order, true)
     };
     conclude(
         Method::Era,
