@@ -773,3 +773,48 @@ fn bad_layouts_records_and_matrices_are_typed_errors() {
         "{e}"
     );
 }
+
+/// `record_shape_label` classifies shapes whose whirl is known from the
+/// travelling-wave form (average.rs, "Whirl"): over `[z₀, z_c, z_s]` of a
+/// group, `(0, 1, −i)` makes every blade `cos(ωt − ψ_b)`, a wave moving
+/// with the rotation (forward), `(0, 1, i)` the backward one, `(1, 0, 0)`
+/// the collective; a fixed-frame channel that dominates names the mode;
+/// half a group is an error, not a guess.
+#[test]
+fn record_shape_label_names_the_whirl_of_known_shapes() {
+    use rotorsid_ident::C64;
+    let flap = BladeChannels::new("flap", &["f1", "f2", "f3"]);
+    let channels: Vec<String> = ["flap_coll", "flap_cos", "flap_sin", "tower"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    let z = |v: [(f64, f64); 4]| v.map(|(re, im)| C64::new(re, im)).to_vec();
+    let label = |shape: Vec<C64>| {
+        record_shape_label(&shape, &channels, std::slice::from_ref(&flap)).unwrap()
+    };
+    let fw = label(z([(0.0, 0.0), (1.0, 0.0), (0.0, -1.0), (0.01, 0.0)]));
+    assert_eq!(
+        (fw.label.as_str(), fw.whirl),
+        ("flap FW", Whirl::Forward(1))
+    );
+    assert!(fw.whirl_direction > 0.99, "{fw:?}");
+    let bw = label(z([(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (0.01, 0.0)]));
+    assert_eq!(
+        (bw.label.as_str(), bw.whirl),
+        ("flap BW", Whirl::Backward(1))
+    );
+    assert!(bw.whirl_direction < -0.99, "{bw:?}");
+    let coll = label(z([(1.0, 0.0), (0.0, 0.0), (0.0, 0.0), (0.1, 0.0)]));
+    assert_eq!(coll.label, "flap collective");
+    let tower = label(z([(0.1, 0.0), (0.0, 0.0), (0.0, 0.0), (1.0, 0.0)]));
+    assert_eq!(
+        (tower.label.as_str(), tower.whirl),
+        ("tower", Whirl::FixedFrame)
+    );
+    let part: Vec<String> = channels[..2].to_vec();
+    let e = record_shape_label(&z([(1.0, 0.0); 4])[..2], &part, &[flap]).unwrap_err();
+    assert!(
+        matches!(&e, Error::MissingMbcChannel { channel, .. } if channel == "flap_sin"),
+        "{e}"
+    );
+}
