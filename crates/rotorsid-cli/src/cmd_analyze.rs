@@ -959,6 +959,14 @@ mod tests {
         assert_eq!(s.operating_points.len(), 2);
         assert_eq!(s.operating_points[0].modes[0].label, "1st flap");
         assert!(s.operating_points[0].vaf_percent.contains_key("a"));
+        // what was simulated: five mode records of the 2 s asked (to a sample)
+        for p in &s.operating_points {
+            let t = &p.record_durations_s;
+            assert!(
+                t.len() == 5 && t.iter().all(|t| (t - 2.0).abs() <= 1e-3),
+                "{t:?}"
+            );
+        }
         for f in [
             "fig8_frequencies.png",
             "fig9_damping.svg",
