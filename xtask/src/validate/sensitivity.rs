@@ -349,22 +349,40 @@ fn table(p1: &OperatingPointResult, t1: f64, rows: &[Row], flap_base: &str) -> S
         let _ = write!(s, " {} | | | |", r.x.frequency);
     }
     let _ = writeln!(s);
+    // the numbers the summary quotes, from the rows
+    let max_abs = |c: &[(f64, f64)], damping: bool| {
+        c[1..]
+            .iter()
+            .map(|v| 100.0 * (if damping { v.1 } else { v.0 }).abs())
+            .fold(0.0, f64::max)
+    };
+    let f_2_5: Vec<String> = rows
+        .iter()
+        .map(|r| format!("{:.2} % ({})", max_abs(&r.reference, false), r.x.title(t1)))
+        .collect();
+    let z_long = rows
+        .iter()
+        .find(|r| r.x.scale == 1.0)
+        .map_or(f64::NAN, |r| max_abs(&r.reference, true));
     let _ = writeln!(
         s,
-        "\nWhat agrees: the frequencies of modes 2–5 do not move with the record length or \
-         the amplitude (Δf/f columns); the 80 s record changes the damping of modes 2–5 by \
-         about 1 %, within the reference's 0–6 %; the fit of the outboard hinges drops by \
-         about a quarter at 16× (`study/sensitivity_16x_outboard_vaf`, the reference's \
-         20–30 %); with the mode-shape records the damping falls with the amplitude by a few \
-         per cent at 4× and by up to about a third at 16×, as the reference's, and the 2nd \
-         lag changes by hundreds of per cent at 16× (the reference's 450 %). What does not: \
-         (1) the 1st flap, which the reference's record barely excites ({flap_base}), so its \
-         identified values move with everything; (2) with the reference's record our \
-         damping of the lag and higher flap modes rises with the amplitude (the single \
-         record's non-linear lag and torsion content fitted as damping; \
-         `study/sensitivity_4x_damping` note); (3) our 2nd lag's damping rises at 16× \
-         where the reference's fell, and the reference's 3rd flap −38 % at 4× has no \
-         counterpart in ours."
+        "\nWhat agrees: the frequencies of modes 2–5 move little (largest change {}); the \
+         longer record changes the damping of modes 2–5 by at most {z_long:.1} %, within the \
+         reference's 0–6 %; the fit of the outboard hinges drops at 16× \
+         (`study/sensitivity_16x_outboard_vaf`; the reference: 20–30 % lower); with the \
+         mode-shape records (one mode released at a time) the damping of the flap modes and \
+         the 1st lag falls with the amplitude, by a few per cent at 4× and by up to about a \
+         third at 16×, as the reference's did, and the lightly damped 2nd lag changes by \
+         hundreds of per cent at 16× (the reference's mode 5: 450 %). What does not: (1) the \
+         1st flap, which the reference's record barely excites ({flap_base}), so its \
+         identified values move with everything; (2) with the reference's record our damping \
+         of the lag and higher flap modes rises with the amplitude, and it falls with the \
+         mode-shape records, so the rise belongs to the single record (all hinges released at \
+         once; its non-linear lag and torsion content is fitted as damping; \
+         `study/sensitivity_4x_damping` note); (3) our 2nd lag's damping rises where the \
+         reference calls its change a decrease, and the reference's 3rd flap −38 % at 4× has \
+         no counterpart in ours.",
+        f_2_5.join(", ")
     );
     s
 }
