@@ -79,7 +79,8 @@ fn trend_checks(s: &Study) -> Vec<Check> {
         let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let band = 100.0 * (hi - lo) / (v.iter().sum::<f64>() / v.len() as f64);
-        worst = if band.is_nan() {
+        // a missing mode (NaN band) fails the check, whatever follows
+        worst = if band.is_nan() || worst.is_nan() {
             f64::NAN
         } else {
             worst.max(band)
@@ -214,7 +215,12 @@ fn errors(studies: &[(&str, Study)]) -> Errors {
     };
     for (blade, s) in studies {
         for p in &s.points {
-            for e in 0..5 {
+            // fewer than five exact modes: the missing ones count as failed
+            if p.exact_modes.len() < 5 {
+                r.n += 5 - p.exact_modes.len();
+                r.df = f64::INFINITY;
+            }
+            for e in 0..5.min(p.exact_modes.len()) {
                 let ex = &p.exact_modes[e];
                 r.n += 1;
                 let (df, dz, mac) = match p.identified_for_exact(e) {
