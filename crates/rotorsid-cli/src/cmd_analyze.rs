@@ -3,7 +3,6 @@
 //! linearization and pairing; modes tracked across wind speeds; a table,
 //! `summary.json`, `campbell.csv`, the records and the figures.
 
-use std::collections::BTreeMap;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
@@ -13,7 +12,6 @@ use clap::Args;
 use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::study::{Progress, Stage, Study, mode_deflection, run_study};
 use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
-use serde::Serialize;
 
 use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{ExcitationArg, induction_parser, load_blade, study_options, wake_parser};
