@@ -160,6 +160,12 @@ impl Record {
         Record::new(channels, dt, t0, data)
     }
 
+    /// The `n_samples × n_channels` samples (standard layout), taking the
+    /// record apart without a copy.
+    pub fn into_data(self) -> Array2<f64> {
+        self.data
+    }
+
     /// The channels, in column order.
     pub fn channels(&self) -> &[Channel] {
         &self.channels

@@ -57,7 +57,7 @@ pub struct BemArgs {
     no_losses: bool,
     /// Write the results as JSON to this file (written atomically).
     #[arg(long)]
-    json: Option<PathBuf>,
+    pub(crate) json: Option<PathBuf>,
 }
 
 #[derive(Debug, Serialize)]
@@ -73,7 +73,7 @@ struct SectionOut {
 }
 
 #[derive(Debug, Serialize)]
-struct Output {
+pub(crate) struct Output {
     blade: String,
     induction: InductionLayout,
     wind_m_s: f64,
@@ -188,11 +188,8 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> anyhow::Error {
     }
 }
 
-/// Run `rotorsid bem`.
-pub fn run(args: BemArgs) -> anyhow::Result<()> {
-    if let Some(json) = &args.json {
-        crate::args::refuse_output_that_is_an_input("--json", json, [Path::new(&args.blade)])?;
-    }
+/// The steady BEM solution: the document of `bem --json` (no printing).
+pub(crate) fn solve(args: &BemArgs) -> anyhow::Result<Output> {
     let model = match args.blade.as_str() {
         "nrel5mw" => builtin::nrel5mw(Interpolation::Linear)?,
         "nm80" => builtin::nm80(Interpolation::Linear)?,
@@ -224,7 +221,7 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
         &op,
         &SolveParams::tight(args.induction, losses, losses),
     )?;
-    let out = Output {
+    Ok(Output {
         blade: args.blade.clone(),
         induction: args.induction,
         wind_m_s: args.wind,
@@ -251,7 +248,16 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
                 tangential_force_n_per_m: st.force[1],
             })
             .collect(),
-    };
+    })
+}
+
+/// Run `rotorsid bem`.
+pub fn run(args: BemArgs) -> anyhow::Result<()> {
+    if let Some(json) = &args.json {
+        crate::args::refuse_output_that_is_an_input("--json", json, [Path::new(&args.blade)])?;
+    }
+    let out = solve(&args)?;
+    let losses = !args.no_losses;
     // one write of the whole report; a closed pipe (`| head`) is not an error
     use std::fmt::Write as _;
     let mut text = String::new();
@@ -272,12 +278,12 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
     writeln!(
         text,
         "power {:.4} MW  thrust {:.2} kN  torque {:.2} kN m  C_P {:.4}  C_T {:.4}  a {:.4}",
-        s.power / 1e6,
-        s.thrust / 1e3,
-        s.torque / 1e3,
-        s.cp,
-        s.ct,
-        s.axial_induction
+        out.power_w / 1e6,
+        out.thrust_n / 1e3,
+        out.torque_nm / 1e3,
+        out.cp,
+        out.ct,
+        out.axial_induction
     )?;
     writeln!(
         text,

@@ -9,7 +9,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use rotorsid_aero::{InductionLayout, OperatingPoint, Wake};
 use rotorsid_aeroelastic::experiment::{
-    DecayParams, Perturbation, free_decay_with_progress, hinge_angle_channel, hinge_rate_channel,
+    DecayParams, DecayRun, Perturbation, free_decay_with_progress, hinge_angle_channel,
+    hinge_rate_channel,
 };
 use rotorsid_aeroelastic::linear::linearize;
 use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
@@ -98,14 +99,29 @@ fn rpm(rad_s: f64) -> f64 {
     rad_s * 30.0 / std::f64::consts::PI
 }
 
-/// `rotorsid simulate --blade ...`: steady state, free decay, capture CSV.
-pub fn simulate(
+/// The steady state and free decay of `simulate --blade`.
+pub struct BladeDecay {
+    /// The blade's name.
+    pub blade: String,
+    /// Wind speed [m/s].
+    pub wind: f64,
+    /// The operating point on the blade's schedule.
+    pub op: OperatingPoint,
+    /// The steady state.
+    pub steady: SteadyState,
+    /// The free decay: its record (steady state subtracted) and RK4 steps.
+    pub run: DecayRun,
+}
+
+/// Steady state and free decay of `simulate --blade` (no printing, no file);
+/// `progress` draws a bar on standard error.
+pub fn decay(
     args: &BladeSimArgs,
     duration: f64,
     dt: f64,
     sample_rate: f64,
-    out: &Path,
-) -> Result<()> {
+    progress: bool,
+) -> Result<BladeDecay> {
     let spec = args.common.blade.as_deref().context("--blade")?;
     let blade = load_blade(spec)?;
     let u = check_wind(args.common.wind)?;
@@ -128,7 +144,7 @@ pub fn simulate(
         amplitude_scale: args.amplitude_scale,
         perturbation: Perturbation::reference(),
     };
-    let bar = std::io::stderr().is_terminal().then(|| {
+    let bar = progress.then(|| {
         let b = indicatif::ProgressBar::new(100);
         b.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed} {msg}")
@@ -150,13 +166,38 @@ pub fn simulate(
     if let Some(b) = bar {
         b.finish_and_clear();
     }
+    Ok(BladeDecay {
+        blade: blade.name,
+        wind: u,
+        op,
+        steady,
+        run,
+    })
+}
+
+/// `rotorsid simulate --blade ...`: steady state, free decay, capture CSV.
+pub fn simulate(
+    args: &BladeSimArgs,
+    duration: f64,
+    dt: f64,
+    sample_rate: f64,
+    out: &Path,
+) -> Result<()> {
+    let d = decay(
+        args,
+        duration,
+        dt,
+        sample_rate,
+        std::io::stderr().is_terminal(),
+    )?;
+    let (op, steady, run, u) = (&d.op, &d.steady, &d.run, d.wind);
     let record = &run.record;
     rotorsid_capture::write_csv(record, out)
         .with_context(|| format!("writing {}", out.display()))?;
     outln!(
         "{}: {u} m/s, {:.2} rpm, pitch {:.2}°, steady state in {} iterations (residual {:.1e} N m); \
          {} RK4 steps, {} samples of {} channels written to {} (steady state subtracted)",
-        blade.name,
+        d.blade,
         rpm(op.rotor_speed),
         op.pitch.to_degrees(),
         steady.iterations,
@@ -212,8 +253,32 @@ struct JsonExact<'a> {
     real_modes: Vec<JsonRealMode>,
 }
 
-/// `rotorsid linearize --blade ...`: steady state and exact modes.
-pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()> {
+/// Everything `linearize --blade` computes, for the table and the JSON.
+pub struct BladeLinearization {
+    /// The blade's name.
+    pub blade: String,
+    /// Wind speed [m/s] (None: no aerodynamics and no `--wind`).
+    pub wind: Option<f64>,
+    /// Rotor speed [rad/s].
+    pub rotor_speed: f64,
+    /// Pitch [rad].
+    pub pitch: f64,
+    /// Aerodynamics coupled.
+    pub aero: bool,
+    /// The wake model.
+    pub wake: Wake,
+    /// The induction layout.
+    pub induction: InductionLayout,
+    /// The state names: hinge angles, hinge rates, inflow states.
+    pub states: Vec<String>,
+    /// The steady state.
+    pub steady: SteadyState,
+    /// The exact linearization at the steady state.
+    pub lin: rotorsid_aeroelastic::linear::Linearization,
+}
+
+/// The steady state and exact modes of `linearize --blade` (no printing).
+pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
     let spec = args.common.blade.as_deref().context("--blade")?;
     let blade = load_blade(spec)?;
     let aero = args.aero == AeroArg::On;
@@ -249,14 +314,80 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
     let mut states: Vec<String> = (0..n).map(hinge_angle_channel).collect();
     states.extend((0..n).map(hinge_rate_channel));
     states.extend((0..model.n_inflow_state()).map(|i| format!("w{}", i + 1)));
+    Ok(BladeLinearization {
+        blade: blade.name,
+        wind: u,
+        rotor_speed: omega,
+        pitch,
+        aero,
+        wake: args.common.wake,
+        induction: args.common.induction,
+        states,
+        steady,
+        lin,
+    })
+}
+
+/// The modal JSON document of `linearize --blade --json`.
+pub fn exact_document(x: &BladeLinearization) -> impl Serialize + '_ {
+    let steady = &x.steady;
+    let lin = &x.lin;
+    JsonExact {
+        kind: "exact-linearization",
+        blade: &x.blade,
+        wind_speed_m_s: x.wind,
+        rotor_speed_rpm: rpm(x.rotor_speed),
+        pitch_deg: x.pitch.to_degrees(),
+        wake: x.wake,
+        induction: x.induction,
+        aerodynamics: x.aero,
+        states: x.states.clone(),
+        steady_state: JsonSteady {
+            q: &steady.q,
+            induction: &steady.induction,
+            force_residual: steady.force_residual,
+            induction_residual: steady.induction_residual,
+            iterations: steady.iterations,
+            rotor_thrust_n: steady.rotor_thrust,
+            rotor_power_w: steady.rotor_power,
+        },
+        modes: lin
+            .modes
+            .iter()
+            .filter(|m| m.eigenvalue.1 != 0.0)
+            .map(|m| JsonExactMode {
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+                eigenvalue: [m.eigenvalue.0, m.eigenvalue.1],
+                label: m.label.clone(),
+                shape: m.shape.iter().map(|c| [c.0, c.1]).collect(),
+                participation: m.participation,
+            })
+            .collect(),
+        real_modes: lin
+            .modes
+            .iter()
+            .filter(|m| m.eigenvalue.1 == 0.0)
+            .map(|m| JsonRealMode {
+                eigenvalue: m.eigenvalue.0,
+                label: m.label.clone(),
+            })
+            .collect(),
+    }
+}
+
+/// `rotorsid linearize --blade ...`: steady state and exact modes.
+pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()> {
+    let x = exact(args)?;
+    let (steady, lin, u) = (&x.steady, &x.lin, x.wind);
     outln!(
         "{}: {} rpm, pitch {:.2}°, wind {}, aerodynamics {}; steady state: {} iterations, residual {:.1e} N m",
-        blade.name,
-        format_args!("{:.2}", rpm(omega)),
-        pitch.to_degrees(),
+        x.blade,
+        format_args!("{:.2}", rpm(x.rotor_speed)),
+        x.pitch.to_degrees(),
         u.map(|u| format!("{u} m/s"))
             .unwrap_or_else(|| "none".into()),
-        if aero { "on" } else { "off" },
+        if x.aero { "on" } else { "off" },
         steady.iterations,
         steady.force_residual
     );
@@ -275,49 +406,7 @@ pub fn linearize_blade(args: &BladeLinArgs, json: Option<&PathBuf>) -> Result<()
         outln!("real eigenvalue {:.4} 1/s ({})", m.eigenvalue.0, m.label);
     }
     if let Some(path) = json {
-        let doc = JsonExact {
-            kind: "exact-linearization",
-            blade: &blade.name,
-            wind_speed_m_s: u,
-            rotor_speed_rpm: rpm(omega),
-            pitch_deg: pitch.to_degrees(),
-            wake: args.common.wake,
-            induction: args.common.induction,
-            aerodynamics: aero,
-            states,
-            steady_state: JsonSteady {
-                q: &steady.q,
-                induction: &steady.induction,
-                force_residual: steady.force_residual,
-                induction_residual: steady.induction_residual,
-                iterations: steady.iterations,
-                rotor_thrust_n: steady.rotor_thrust,
-                rotor_power_w: steady.rotor_power,
-            },
-            modes: lin
-                .modes
-                .iter()
-                .filter(|m| m.eigenvalue.1 != 0.0)
-                .map(|m| JsonExactMode {
-                    frequency_hz: m.frequency_hz,
-                    damping_ratio: m.damping_ratio,
-                    eigenvalue: [m.eigenvalue.0, m.eigenvalue.1],
-                    label: m.label.clone(),
-                    shape: m.shape.iter().map(|c| [c.0, c.1]).collect(),
-                    participation: m.participation,
-                })
-                .collect(),
-            real_modes: lin
-                .modes
-                .iter()
-                .filter(|m| m.eigenvalue.1 == 0.0)
-                .map(|m| JsonRealMode {
-                    eigenvalue: m.eigenvalue.0,
-                    label: m.label.clone(),
-                })
-                .collect(),
-        };
-        crate::json::write_json(path, &doc)?;
+        crate::json::write_json(path, &exact_document(&x))?;
         outln!("modes written to {}", path.display());
     }
     Ok(())

@@ -103,7 +103,8 @@ pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
+/// The Floquet analysis (no printing): the `--json` document and the tables.
+pub fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
     if let Some(b) = &args.blade {
         return analyse_blade(args, b);
     }

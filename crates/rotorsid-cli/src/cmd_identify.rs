@@ -209,8 +209,14 @@ pub fn read_records(args: &IdentifyArgs) -> anyhow::Result<Vec<Record>> {
 
 /// Read the records and identify (no printing).
 pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
-    let records = read_records(args)?;
-    let first = &records[0];
+    compute_records(args, read_records(args)?)
+}
+
+/// Identify from records already read (no printing); `args.files` is not read.
+pub fn compute_records(args: &IdentifyArgs, records: Vec<Record>) -> anyhow::Result<Outcome> {
+    let Some(first) = records.first() else {
+        bail!("no records");
+    };
     let states: Vec<String> = if args.states.is_empty() {
         first
             .channel_names()
@@ -510,6 +516,18 @@ pub fn to_table(outcome: &Outcome) -> String {
     s
 }
 
+/// With `--method state`: the options of the output-only methods are an error.
+pub fn refuse_output_only_options(args: &IdentifyArgs) -> anyhow::Result<()> {
+    let given = args.oma.given();
+    if !given.is_empty() {
+        bail!(
+            "{} belong to the output-only methods: add --method era or --method ssi-cov",
+            given.join(", ")
+        );
+    }
+    Ok(())
+}
+
 /// Run `rotorsid identify`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
     if let Some(json) = &args.json {
@@ -522,13 +540,7 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
     if args.oma.is_output_only() {
         return crate::cmd_identify_oma::run(args);
     }
-    let given = args.oma.given();
-    if !given.is_empty() {
-        bail!(
-            "{} belong to the output-only methods: add --method era or --method ssi-cov",
-            given.join(", ")
-        );
-    }
+    refuse_output_only_options(args)?;
     if args.periodic.is_periodic() {
         return crate::cmd_identify_periodic::run_from(args);
     }

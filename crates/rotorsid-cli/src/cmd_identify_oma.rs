@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{Experiments, write_atomic};
+use rotorsid_capture::{Experiments, Record, write_atomic};
 use rotorsid_oma::{OmaParams, OmaResult, Selection, Stability, Verdict, era, ssi_cov};
 use serde::Serialize;
 
@@ -291,6 +291,12 @@ fn write_diagram(result: &OmaResult, out: &Path) -> anyhow::Result<()> {
 
 /// Read the records and run the output-only method (no printing).
 pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
+    refuse_state_options(args)?;
+    compute_records(args, crate::cmd_identify::read_records(args)?)
+}
+
+/// The options of `--method state` given to an output-only method are an error.
+fn refuse_state_options(args: &IdentifyArgs) -> anyhow::Result<()> {
     let o = &args.oma;
     let mut wrong: Vec<&str> = Vec::new();
     for (on, name) in [
@@ -314,9 +320,22 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<(OmaResult, usize)> {
     if o.method == IdentifyMethod::Era && !o.references.is_empty() {
         bail!("--references belong to --method ssi-cov (ERA uses every record as a reference)");
     }
-    let records = crate::cmd_identify::read_records(args)?;
+    Ok(())
+}
+
+/// Run the output-only method on records already read (no printing);
+/// `args.files` is not read.
+pub fn compute_records(
+    args: &IdentifyArgs,
+    records: Vec<Record>,
+) -> anyhow::Result<(OmaResult, usize)> {
+    refuse_state_options(args)?;
+    let o = &args.oma;
+    let Some(first) = records.first() else {
+        bail!("no records");
+    };
     let channels: Vec<String> = if o.channels.is_empty() {
-        records[0]
+        first
             .channel_names()
             .into_iter()
             .map(str::to_string)

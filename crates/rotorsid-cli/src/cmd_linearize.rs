@@ -1,7 +1,7 @@
 //! `rotorsid linearize`: static equilibrium of a multibody model file in the
 //! rotating frame and its exact modes, as modal JSON.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::Args;
@@ -48,7 +48,7 @@ struct EquilibriumJson {
 }
 
 #[derive(Debug, Serialize)]
-struct LinearizeJson {
+pub(crate) struct LinearizeJson {
     source: String,
     method: &'static str,
     states: Vec<String>,
@@ -58,30 +58,10 @@ struct LinearizeJson {
     modes: Vec<ModeJson>,
 }
 
-/// Run `rotorsid linearize`.
-pub fn run(args: LinearizeArgs) -> Result<()> {
-    if let Some(json) = &args.json {
-        crate::args::refuse_output_that_is_an_input(
-            "--json",
-            json,
-            args.model
-                .as_deref()
-                .into_iter()
-                .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
-        )?;
-    }
-    if args.blade.common.blade.is_some() {
-        return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
-    }
-    let model_path = args
-        .model
-        .clone()
-        .context("--model or --blade is required")?;
-    let json_path = args
-        .json
-        .clone()
-        .context("--json OUT.json is required with --model")?;
-    let file = rotorsid_multibody::read_model_file(&model_path)?;
+/// The static equilibrium and exact modes of a model file: the document of
+/// `linearize --model --json` (no printing, no writing).
+pub(crate) fn model_document(args: &LinearizeArgs, model_path: &Path) -> Result<LinearizeJson> {
+    let file = rotorsid_multibody::read_model_file(model_path)?;
     let model = &file.model;
     let n = model.n_dof();
     let mut data = Data::new(model);
@@ -113,7 +93,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
     let ms = modes(&a, 2 * n, n).context("modal analysis")?;
     let mut states: Vec<String> = model.bodies().iter().map(|b| b.name.clone()).collect();
     states.extend(model.bodies().iter().map(|b| format!("{}_dot", b.name)));
-    let out = LinearizeJson {
+    Ok(LinearizeJson {
         source: model_path.display().to_string(),
         method: "multibody linearization (central differences, Richardson) at the static equilibrium",
         states,
@@ -132,14 +112,40 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
                 shape: m.shape.iter().map(|z| [z.0, z.1]).collect(),
             })
             .collect(),
-    };
+    })
+}
+
+/// Run `rotorsid linearize`.
+pub fn run(args: LinearizeArgs) -> Result<()> {
+    if let Some(json) = &args.json {
+        crate::args::refuse_output_that_is_an_input(
+            "--json",
+            json,
+            args.model
+                .as_deref()
+                .into_iter()
+                .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+        )?;
+    }
+    if args.blade.common.blade.is_some() {
+        return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
+    }
+    let model_path = args
+        .model
+        .clone()
+        .context("--model or --blade is required")?;
+    let json_path = args
+        .json
+        .clone()
+        .context("--json OUT.json is required with --model")?;
+    let out = model_document(&args, &model_path)?;
     let text = serde_json::to_string_pretty(&out)?;
     write_atomic(&json_path, text.as_bytes())?;
     eprintln!(
         "equilibrium residual {:.2e} N m after {} iterations; {} modes written to {}",
-        eq.residual,
-        eq.iterations,
-        ms.len(),
+        out.equilibrium.residual,
+        out.equilibrium.iterations,
+        out.modes.len(),
         json_path.display()
     );
     Ok(())

@@ -37,6 +37,7 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
+pub mod api;
 pub mod args;
 pub mod cmd_analyze;
 pub mod cmd_bem;
