@@ -7,9 +7,10 @@
 //! no file is written.
 
 use anyhow::{Result, bail};
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches, Parser};
 use rotorsid_capture::Record;
 
+use crate::cmd_analyze::AnalyzeArgs;
 use crate::cmd_bem::BemArgs;
 use crate::cmd_floquet::FloquetArgs;
 use crate::cmd_identify::IdentifyArgs;
@@ -56,17 +57,28 @@ struct SimulateCommand {
     args: SimulateArgs,
 }
 
+/// `rotorsid analyze` options.
+#[derive(Debug, Parser)]
+#[command(name = "analyze", no_binary_name = true)]
+struct AnalyzeCommand {
+    #[command(flatten)]
+    args: AnalyzeArgs,
+}
+
 /// Parse options, a clap error becoming one line without clap's usage text.
 fn parse<P: Parser>(command: &str, options: &[String]) -> Result<P> {
-    P::try_parse_from(options).map_err(|e| {
-        let text = e.to_string();
-        let first = text
-            .lines()
-            .next()
-            .unwrap_or("")
-            .trim_start_matches("error: ");
-        anyhow::anyhow!("rotorsid {command}: {first}")
-    })
+    P::try_parse_from(options).map_err(|e| clap_error(command, &e))
+}
+
+/// A clap error as one line naming the command.
+fn clap_error(command: &str, e: &clap::Error) -> anyhow::Error {
+    let text = e.to_string();
+    let first = text
+        .lines()
+        .next()
+        .unwrap_or("")
+        .trim_start_matches("error: ");
+    anyhow::anyhow!("rotorsid {command}: {first}")
 }
 
 /// Options that write files have no place here: the caller gets the document.
@@ -168,6 +180,34 @@ pub fn simulate(options: &[String]) -> Result<Record> {
     }
     let d = crate::cmd_blade::decay(&args.blade, args.duration, args.dt, args.sample_rate, false)?;
     Ok(d.run.record)
+}
+
+/// `rotorsid analyze OPTIONS`: the study's `summary.json` document. Nothing
+/// is written (`--out`, `--no-records`, `--no-plots`, `--json` are refused)
+/// and nothing printed (`--quiet` always); `--strict` is an error listing
+/// the modes of interest that are not `good`, as in the CLI.
+pub fn analyze(options: &[String]) -> Result<String> {
+    let matches = AnalyzeCommand::command()
+        .try_get_matches_from(options)
+        .map_err(|e| clap_error("analyze", &e))?;
+    let given = |id: &str| matches.value_source(id) == Some(clap::parser::ValueSource::CommandLine);
+    refuse_file_outputs(
+        "analyze",
+        &[
+            (given("out"), "--out"),
+            (given("no_records"), "--no-records"),
+            (given("no_plots"), "--no-plots"),
+            (given("json"), "--json"),
+        ],
+    )?;
+    let AnalyzeCommand { mut args } =
+        AnalyzeCommand::from_arg_matches(&matches).map_err(|e| clap_error("analyze", &e))?;
+    args.quiet = true;
+    let (_, summary) = crate::cmd_analyze::compute(&args)?;
+    if args.strict {
+        crate::cmd_analyze::refuse_not_good(&summary, args.modes)?;
+    }
+    crate::json::to_text(&summary)
 }
 
 #[cfg(test)]

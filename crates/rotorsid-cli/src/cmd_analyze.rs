@@ -786,14 +786,10 @@ pub fn draw_flaplag(out: &Path) -> Result<Vec<PathBuf>> {
     Ok(written)
 }
 
-/// Run `rotorsid analyze`.
-pub fn run(args: AnalyzeArgs) -> Result<()> {
-    if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
-        bail!("--winds {:?}: need wind speeds > 0", args.winds);
-    }
-    // checked before the computation: an --out that cannot be one is refused now
-    let staging = Staging::new(&args.out)?;
-    let out = staging.tmp.clone();
+/// The study and its summary (no files; progress and timings on standard
+/// error unless `--quiet`): what `run` writes and prints.
+pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
+    check_winds(args)?;
     let blade = load_blade(&args.blade)?;
     let options = study_options(
         args.wake,
@@ -828,6 +824,16 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         );
     }
     let summary = summarize(&study, &blade.name, args.wake, args.induction, &options);
+    Ok((study, summary))
+}
+
+/// Run `rotorsid analyze`.
+pub fn run(args: AnalyzeArgs) -> Result<()> {
+    check_winds(&args)?;
+    // checked before the computation: an --out that cannot be one is refused now
+    let staging = Staging::new(&args.out)?;
+    let out = staging.tmp.clone();
+    let (study, summary) = compute(&args)?;
     write_json(&out.join("summary.json"), &summary)?;
     write_campbell(&out.join("campbell.csv"), &[&summary])?;
     if !args.no_records {
@@ -860,14 +866,28 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         }
     }
     if args.strict {
-        let bad = not_good(&summary, args.modes);
-        if !bad.is_empty() {
-            bail!(
-                "--strict: {} mode(s) of interest not good: {}",
-                bad.len(),
-                bad.join("; ")
-            );
-        }
+        refuse_not_good(&summary, args.modes)?;
+    }
+    Ok(())
+}
+
+/// `--winds`: at least one, each > 0.
+fn check_winds(args: &AnalyzeArgs) -> Result<()> {
+    if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
+        bail!("--winds {:?}: need wind speeds > 0", args.winds);
+    }
+    Ok(())
+}
+
+/// `--strict`: an error listing the modes of interest that are not `good`.
+pub fn refuse_not_good(summary: &Summary, n_modes: usize) -> Result<()> {
+    let bad = not_good(summary, n_modes);
+    if !bad.is_empty() {
+        bail!(
+            "--strict: {} mode(s) of interest not good: {}",
+            bad.len(),
+            bad.join("; ")
+        );
     }
     Ok(())
 }
