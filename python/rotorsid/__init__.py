@@ -28,7 +28,7 @@ import numpy as np
 
 from . import _rotorsid
 
-__all__ = ["identify", "linearize", "bem", "floquet", "simulate", "read_record", "to_dataframe", "__version__"]
+__all__ = ["identify", "linearize", "bem", "floquet", "simulate", "analyze", "read_record", "to_dataframe", "__version__"]
 
 __version__: str = _rotorsid.__version__
 
@@ -364,3 +364,41 @@ def simulate(
         {"blade": blade, "wind": wind, "duration": duration, "dt": dt, "sample_rate": sample_rate, **options}
     )
     return _record_dict(*_rotorsid.simulate(argv))
+
+
+def analyze(
+    blade: Optional[str] = None,
+    winds: Optional[Sequence[float]] = None,
+    wake: Optional[str] = None,
+    induction: Optional[str] = None,
+    *,
+    duration: Optional[float] = None,
+    threads: Optional[int] = None,
+    **options: Any,
+) -> Dict[str, Any]:
+    """The reference study: ``rotorsid analyze`` (CLI defaults: ``nm80`` at
+    7, 10, 13, 16, 19 m/s, dynamic wake, uniform induction, 40 s decays).
+
+    Per wind speed [m/s] the steady state, the exact linearization, the free
+    decays of the ``excitation`` (``"modes"`` or ``"reference"``), their
+    identification, the verdict on every mode and the pairing with the exact
+    modes; modes tracked across wind speeds. ``threads``: worker threads
+    (default: the available cores; the result is the same for any number).
+    ``strict=True`` raises ``ValueError`` when a mode of interest (the first
+    ``modes`` tracks) is not ``good``. No file is written: records and
+    figures are the CLI's (``rotorsid analyze --out DIR``).
+
+    Returns the dict of the CLI's ``summary.json``.
+    """
+    argv = _options(
+        {
+            "blade": blade,
+            "winds": None if winds is None else [float(w) for w in winds],
+            "wake": wake,
+            "induction": induction,
+            "duration": duration,
+            "threads": threads,
+            **options,
+        }
+    )
+    return _load(_rotorsid.analyze_json(argv))

@@ -31,6 +31,9 @@ def bem_json(options: Sequence[str]) -> str:
 def floquet_json(options: Sequence[str]) -> str:
     """``rotorsid floquet OPTIONS``."""
 
+def analyze_json(options: Sequence[str]) -> str:
+    """``rotorsid analyze OPTIONS``: the text of its summary.json."""
+
 RecordOut = Tuple[
     List[str],
     List[Optional[str]],

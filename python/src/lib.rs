@@ -123,6 +123,13 @@ fn floquet_json(py: Python<'_>, options: Vec<String>) -> PyResult<String> {
         .map_err(to_py_err)
 }
 
+/// `rotorsid analyze OPTIONS`: the text of its `summary.json`.
+#[pyfunction]
+fn analyze_json(py: Python<'_>, options: Vec<String>) -> PyResult<String> {
+    py.detach(|| rotorsid_cli::api::analyze(&options))
+        .map_err(to_py_err)
+}
+
 /// A record for Python: channel names, units, dt [s], t0 [s], the
 /// `n_samples × n_channels` samples (a numpy array owning the Rust buffer),
 /// the metadata as JSON text and the source path.
@@ -174,6 +181,7 @@ fn _rotorsid(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(linearize_json, m)?)?;
     m.add_function(wrap_pyfunction!(bem_json, m)?)?;
     m.add_function(wrap_pyfunction!(floquet_json, m)?)?;
+    m.add_function(wrap_pyfunction!(analyze_json, m)?)?;
     m.add_function(wrap_pyfunction!(read_record, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -213,3 +213,17 @@ def test_simulate_record_equals_the_cli_csv_and_sidecar(cli, tmp_path):
     sidecar = json.loads(out.with_suffix(".json").read_text())
     assert got["metadata"] == sidecar["metadata"]
     assert not got["samples"].flags.owndata  # numpy holds the Rust buffer
+
+
+def test_analyze_summary_equals_the_cli_summary_json_for_any_thread_count(cli, tmp_path):
+    out = tmp_path / "results"
+    r = cli(
+        "analyze", "--winds", "8,12", "--duration", "2", "--wake", "frozen", "--no-records",
+        "--no-plots", "--quiet", "--out", str(out), "--threads", "2",
+    )
+    assert r.returncode == 0, r.stderr
+    expected = json.loads((out / "summary.json").read_text())
+    got = rotorsid.analyze(winds=[8.0, 12.0], duration=2.0, wake="frozen", threads=1)
+    assert got == expected
+    with pytest.raises(ValueError, match="--out would write a file"):
+        rotorsid.analyze(winds=[8.0], duration=2.0, out=str(tmp_path / "x"))
