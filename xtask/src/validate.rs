@@ -8,11 +8,12 @@
 //! published number, an analytic answer or an independent algorithm), what we
 //! measured, the tolerance and the verdict. The command exits non-zero when any
 //! check fails. `--quick` uses shorter records and fewer operating points so
-//! that it runs in CI.
+//! that it runs in CI; it writes its page and figures under
+//! `target/validation/quick/`, never over the committed `docs/` ([`page_dir`]).
 
 use std::fmt::Write as _;
 use std::fs;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use rotorsid_capture::write_atomic;
@@ -22,6 +23,8 @@ use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
 mod aero_checks;
 pub mod figures;
+mod identified;
+mod sensitivity;
 mod study_checks;
 
 use figures::Figure;
@@ -107,6 +110,10 @@ pub struct Report {
     /// The figures (written to `docs/validation/`, not to report.json).
     #[serde(skip)]
     pub figures: Vec<Figure>,
+    /// Further Markdown sections of docs/validation.md (tables of the
+    /// reference's numbers beside ours), in run order.
+    #[serde(skip)]
+    pub tables: Vec<String>,
 }
 
 /// Options of a validation run.
@@ -119,15 +126,21 @@ pub struct Options {
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
     let mut figures = Vec::new();
+    let mut tables = Vec::new();
     let mut checks = vec![rk4_order()];
     checks.extend(beam_checks());
     checks.extend(flaplag_checks(&mut figures));
     checks.extend(aero_checks::aero_checks());
-    checks.extend(study_checks::study_checks(opts.quick, &mut figures));
+    checks.extend(study_checks::study_checks(
+        opts.quick,
+        &mut figures,
+        &mut tables,
+    ));
     Report {
         quick: opts.quick,
         checks,
         figures,
+        tables,
     }
 }
 
@@ -176,7 +189,7 @@ fn beam_checks() -> Vec<Check> {
     use rotorsid_multibody::superelement::{
         SuperelementParams, superelement_beam, uniform_stations,
     };
-    use rotorsid_multibody::{Data, Hub, LinearizeParams, StateForm, linearize, modes};
+    use rotorsid_multibody::{Data, Hub, LinearizeParams, linearize, modes};
 
     // Uniform unit beam (m = EI = GJ = L = 1), clamped at the hub centre; its
     // flap frequencies [rad/s], from the flap block of the linearization
@@ -200,10 +213,7 @@ fn beam_checks() -> Vec<Check> {
             &mut data,
             0.0,
             &vec![0.0; 2 * n],
-            &LinearizeParams {
-                form: StateForm::SecondOrder,
-                q_step: 1e-3,
-            },
+            &LinearizeParams::second_order(1e-3),
             |_, _| {},
         );
         let ix: Vec<usize> = layout
@@ -344,20 +354,33 @@ fn flaplag_checks(figures: &mut Vec<Figure>) -> Vec<Check> {
     out
 }
 
-/// The figures' directory, relative to `docs/`.
+/// The figures' directory, relative to the Markdown page's directory.
 pub const FIGURE_DIR: &str = "validation";
 
-/// Write `report.json` atomically, the figures as `docs/validation/*.svg`
-/// (removing SVGs there that this run did not draw) and regenerate
-/// `docs/validation.md`.
-pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
+/// Where a run's Markdown page (`validation.md`) and its figures' directory
+/// go: `docs/` for the full run, which regenerates the committed page, and
+/// `target/validation/quick/` for `--quick` (CI and the tests), so that a
+/// quick run never rewrites what is committed.
+pub fn page_dir(root: &Path, quick: bool) -> PathBuf {
+    if quick {
+        root.join("target/validation/quick")
+    } else {
+        root.join("docs")
+    }
+}
+
+/// Write `report.json` atomically to `target/validation/`, and the page
+/// `validation.md` with its figures (`validation/*.svg`, removing SVGs there
+/// that this run did not draw) to [`page_dir`]. Returns the page's path.
+pub fn write_outputs(root: &Path, report: &Report) -> Result<PathBuf> {
     let dir = root.join("target/validation");
     fs::create_dir_all(&dir).with_context(|| dir.display().to_string())?;
     write_atomic(
         &dir.join("report.json"),
         serde_json::to_string_pretty(report)?.as_bytes(),
     )?;
-    let figs = root.join("docs").join(FIGURE_DIR);
+    let page = page_dir(root, report.quick);
+    let figs = page.join(FIGURE_DIR);
     fs::create_dir_all(&figs).with_context(|| figs.display().to_string())?;
     for f in &report.figures {
         write_atomic(&figs.join(format!("{}.svg", f.stem)), f.svg.as_bytes())?;
@@ -373,11 +396,9 @@ pub fn write_outputs(root: &Path, report: &Report) -> Result<()> {
             fs::remove_file(&path).with_context(|| path.display().to_string())?;
         }
     }
-    write_atomic(
-        &root.join("docs/validation.md"),
-        render_markdown(report).as_bytes(),
-    )?;
-    Ok(())
+    let md = page.join("validation.md");
+    write_atomic(&md, render_markdown(report).as_bytes())?;
+    Ok(md)
 }
 
 /// A number for the table: fixed point in [1e-3, 1e5), scientific otherwise.
@@ -434,6 +455,9 @@ pub fn render_markdown(report: &Report) -> String {
             },
             links.join(", ")
         );
+    }
+    for t in &report.tables {
+        let _ = writeln!(s, "\n{}", t.trim_end());
     }
     let notes: Vec<_> = report
         .checks
@@ -546,7 +570,7 @@ mod tests {
     }
 
     #[test]
-    fn write_outputs_writes_the_figures_and_removes_stale_ones() {
+    fn write_outputs_writes_the_figures_and_a_quick_run_leaves_docs_alone() {
         let root = std::env::temp_dir().join(format!("xtask-validate-{}", std::process::id()));
         let figs = root.join("docs").join(FIGURE_DIR);
         fs::create_dir_all(&figs).unwrap();
@@ -565,8 +589,8 @@ mod tests {
                 color: 0,
             }],
         };
-        let report = Report {
-            quick: true,
+        let mut report = Report {
+            quick: false,
             checks: vec![Check::near("x/y", "c", "r", 1.0, 1.0, 0.1)],
             figures: vec![Figure {
                 stem: "fig8_frequencies".into(),
@@ -576,14 +600,33 @@ mod tests {
                 checks: vec!["x/y".into()],
                 svg: chart.to_svg(&rotorsid_plot::Theme::DOCS).unwrap(),
             }],
+            tables: vec!["## A table\n\n| a |\n|---|\n| 1 |".into()],
         };
-        write_outputs(&root, &report).unwrap();
+        assert_eq!(
+            write_outputs(&root, &report).unwrap(),
+            root.join("docs/validation.md")
+        );
         assert!(figs.join("fig8_frequencies.svg").exists());
         assert!(!figs.join("old.svg").exists());
         assert!(figs.join("keep.txt").exists());
         let md = fs::read_to_string(root.join("docs/validation.md")).unwrap();
         assert!(md.contains("| `x/y` |") && md.contains("[Fig. 8](#fig8_frequencies)"));
+        assert!(md.contains("\n## A table\n\n| a |"));
         assert!(md.contains("![Fig. 8](validation/fig8_frequencies.svg)"));
+        // A quick run leaves docs/ as it was and writes under target/.
+        let before = fs::read(root.join("docs/validation.md")).unwrap();
+        report.quick = true;
+        report.figures[0].stem = "fig9_damping".into();
+        let quick = write_outputs(&root, &report).unwrap();
+        assert_eq!(quick, root.join("target/validation/quick/validation.md"));
+        assert!(fs::read_to_string(&quick).unwrap().contains("--quick"));
+        assert!(
+            root.join("target/validation/quick/validation/fig9_damping.svg")
+                .exists()
+        );
+        assert_eq!(fs::read(root.join("docs/validation.md")).unwrap(), before);
+        assert!(figs.join("fig8_frequencies.svg").exists());
+        assert!(!figs.join("fig9_damping.svg").exists());
         fs::remove_dir_all(&root).unwrap();
     }
 

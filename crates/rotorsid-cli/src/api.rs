@@ -118,8 +118,8 @@ pub fn identify(options: &[String], records: Vec<Record>) -> Result<String> {
         ],
     )?;
     if args.oma.is_output_only() {
-        let (result, _) = crate::cmd_identify_oma::compute_records(&args, records)?;
-        return crate::cmd_identify_oma::to_json(&result);
+        let o = crate::cmd_identify_oma::compute_records(&args, records)?;
+        return crate::cmd_identify_oma::to_json(&o.result, o.multi_blade.as_ref());
     }
     crate::cmd_identify::refuse_output_only_options(&args)?;
     if args.periodic.is_periodic() {
@@ -128,6 +128,8 @@ pub fn identify(options: &[String], records: Vec<Record>) -> Result<String> {
              run `rotorsid identify FILES --period-samples N` on the command line"
         );
     }
+    let mut records = records;
+    crate::cmd_identify::remove_means(&args, &mut records);
     let outcome = crate::cmd_identify::compute_records(&args, records)?;
     crate::cmd_identify::to_json(&outcome)
 }

@@ -31,7 +31,10 @@ pub struct AnalyzeArgs {
     /// Wind speeds [m/s], comma separated.
     #[arg(long, value_delimiter = ',', default_value = "7,10,13,16,19")]
     pub winds: Vec<f64>,
-    /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state, identified with a).
+    /// Wake model (frozen: a fixed; dynamic: Pitt–Peters inflow state,
+    /// identified with a). The default is the reference study's `dynamic`;
+    /// `simulate` and `linearize --blade` default to `frozen`, the structure
+    /// alone.
     #[arg(long, value_parser = wake_parser(), default_value = "dynamic")]
     pub wake: Wake,
     /// Induction layout.
@@ -64,6 +67,11 @@ pub struct AnalyzeArgs {
     /// Do not draw the figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// Also draw the reference study's periodic flap–lag rotor (Figs. 14–15
+    /// and flaplag.json) with a blade other than `nm80`, whose study it
+    /// belongs to (with `nm80` it is always drawn).
+    #[arg(long)]
+    pub flaplag: bool,
     /// Excitation design: `modes` (one record along each of the first five
     /// exact modes, fitted together) or `reference` (the reference study's
     /// single record).
@@ -128,6 +136,9 @@ pub struct PointSummary {
     pub modes: Vec<ModeSummary>,
     /// VAF of each identified state's free response [%].
     pub vaf_percent: BTreeMap<String, f64>,
+    /// Simulated length of each decay record, in the excitation's order [s].
+    #[serde(default)]
+    pub record_durations_s: Vec<f64>,
 }
 
 /// `summary.json`.
@@ -141,7 +152,9 @@ pub struct Summary {
     pub induction: String,
     /// Amplitude scale of the perturbation.
     pub amplitude_scale: f64,
-    /// Decay duration [s].
+    /// The decay parameters' duration [s]: the reference record's length,
+    /// the longest record of the modes excitation (each point's
+    /// `record_durations_s` says what was simulated).
     pub duration_s: f64,
     /// Excitation design (`modes`, `reference`).
     #[serde(default)]
@@ -182,6 +195,11 @@ pub fn point_summary(p: &OperatingPointResult, tracks: &[(usize, String, usize)]
         singular_values: p.singular_values.clone(),
         modes,
         vaf_percent: p.vaf_percent.iter().cloned().collect(),
+        record_durations_s: p
+            .records
+            .iter()
+            .map(|r| r.n_samples() as f64 * r.dt())
+            .collect(),
     }
 }
 
@@ -217,34 +235,41 @@ pub fn summarize(
     }
 }
 
-/// Write `campbell.csv` (one row per wind speed and mode).
+/// Write `campbell.csv` (one row per wind speed and mode): the operating
+/// point (wind speed [m/s], rotor speed [rpm], pitch [deg], as in
+/// summary.json) and the modes, frequencies [Hz] and damping ratios in
+/// percent as in the table; each unit in its column name.
 pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
+    let percent = |z: f64| (100.0 * z).to_string();
     write_atomic_with(path, |w| {
         writeln!(
             w,
-            "blade,wake,induction,amplitude_scale,wind_speed_m_s,mode,label,\
-             f_identified_hz,zeta_identified,f_exact_hz,zeta_exact,mac,verdict"
+            "blade,wake,induction,amplitude_scale,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,\
+             label,f_identified_hz,zeta_identified_percent,f_exact_hz,zeta_exact_percent,mac,\
+             verdict"
         )?;
         for s in summaries {
             for p in &s.operating_points {
                 for m in &p.modes {
                     let (fi, zi) = m.identified.map_or((String::new(), String::new()), |i| {
-                        (i.frequency_hz.to_string(), i.damping_ratio.to_string())
+                        (i.frequency_hz.to_string(), percent(i.damping_ratio))
                     });
                     writeln!(
                         w,
-                        "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                         s.blade,
                         s.wake,
                         s.induction,
                         s.amplitude_scale,
                         p.wind_speed_m_s,
+                        p.rotor_speed_rpm,
+                        p.pitch_deg,
                         m.track,
                         m.label,
                         fi,
                         zi,
                         m.exact.frequency_hz,
-                        m.exact.damping_ratio,
+                        percent(m.exact.damping_ratio),
                         m.mac.map_or(String::new(), |v| v.to_string()),
                         m.verdict().name()
                     )?;
@@ -259,13 +284,28 @@ pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
 /// Print the table: per mode and wind speed, f and ζ identified and exact,
 /// the MAC; then per wind speed the VAF range and condition number.
 pub fn print_table(summary: &Summary, n_modes: usize) {
+    let lengths = summary
+        .operating_points
+        .iter()
+        .flat_map(|p| p.record_durations_s.iter().copied());
+    let (lo, hi) = lengths.fold((f64::INFINITY, 0.0f64), |(a, b), t| (a.min(t), b.max(t)));
+    let n_records = summary
+        .operating_points
+        .first()
+        .map_or(0, |p| p.record_durations_s.len());
+    let records = if lo > hi {
+        format!("{} s records", summary.duration_s)
+    } else if hi - lo < 0.05 {
+        format!("{n_records} record(s) of {hi:.1} s per wind speed")
+    } else {
+        format!("{n_records} records of {lo:.1}–{hi:.1} s per wind speed")
+    };
     outln!(
-        "blade {}, {} wake, {} induction, amplitude scale {}, {} s records, {} excitation",
+        "blade {}, {} wake, {} induction, amplitude scale {}, {} excitation, {records}",
         summary.blade,
         summary.wake,
         summary.induction,
         summary.amplitude_scale,
-        summary.duration_s,
         summary.excitation
     );
     outln!(
@@ -692,6 +732,12 @@ struct SpectralRadius {
     identified: f64,
 }
 
+/// Whether this run draws the flap–lag rotor: the NM80 reference study's
+/// figures, so with `--blade nm80` or when asked (`--flaplag`).
+fn draws_flaplag(args: &AnalyzeArgs) -> bool {
+    args.blade == "nm80" || args.flaplag
+}
+
 /// Figs. 14–15: the periodic flap–lag rotor (Eggleston & Stoddard's typical
 /// parameters): the periodic model identified from four unit-perturbation
 /// records, its reconstruction of a fifth (combined) perturbation against
@@ -799,8 +845,7 @@ pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
         args.excitation,
     )?;
     let threads = match args.threads {
-        Some(0) => bail!("--threads 0: need at least one"),
-        Some(t) => t,
+        Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     let reporter = Reporter::new(&args.winds, args.quiet);
@@ -854,7 +899,9 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
     }
     if !args.no_plots {
         draw_figures(&study, &out, args.modes)?;
-        draw_flaplag(&out)?;
+        if draws_flaplag(&args) {
+            draw_flaplag(&out)?;
+        }
     }
     staging.commit()?;
     if args.json {
@@ -964,6 +1011,13 @@ mod tests {
             assert!(d1.join(f).exists(), "{f}");
         }
         assert!(d2.join("records/decay_7ms_1.csv").exists());
+    }
+
+    #[test]
+    fn the_flaplag_figures_are_the_nm80_studys_unless_asked() {
+        assert!(draws_flaplag(&args(&[])));
+        assert!(!draws_flaplag(&args(&["--blade", "nrel5mw"])));
+        assert!(draws_flaplag(&args(&["--blade", "nrel5mw", "--flaplag"])));
     }
 
     #[test]
