@@ -188,6 +188,11 @@ def test_dataframe_input_equals_dict_input():
     pd = pytest.importorskip("pandas")
     cols = decay_columns()
     assert rotorsid.identify(pd.DataFrame(cols)) == rotorsid.identify(cols)
+    # a record as a DataFrame indexed by time, its columns the record's own
+    rec = rotorsid.read_record(DECAY)
+    df = rotorsid.to_dataframe(rec)
+    assert df.index.name == "time" and list(df.columns) == rec["channels"]
+    assert rotorsid.identify(df.reset_index()) == rotorsid.identify(rec)
 
 
 def test_floquet_flaplag_equals_the_cli_json(cli, tmp_path):
