@@ -196,19 +196,31 @@ pub fn read_records(args: &IdentifyArgs) -> anyhow::Result<Vec<Record>> {
     };
     let mut records = Vec::with_capacity(args.files.len());
     for f in &args.files {
-        let mut r = read_record_with(f, &csv)?;
-        if args.remove_mean {
+        records.push(read_record_with(f, &csv)?);
+    }
+    remove_means(args, &mut records);
+    Ok(records)
+}
+
+/// `--remove-mean`: subtract each record's mean from every channel.
+pub fn remove_means(args: &IdentifyArgs, records: &mut [Record]) {
+    if args.remove_mean {
+        for r in records {
             r.remove_mean();
         }
-        records.push(r);
     }
-    Ok(records)
 }
 
 /// Read the records and identify (no printing).
 pub fn compute(args: &IdentifyArgs) -> anyhow::Result<Outcome> {
-    let records = read_records(args)?;
-    let first = &records[0];
+    compute_records(args, read_records(args)?)
+}
+
+/// Identify from records already read (no printing); `args.files` is not read.
+pub fn compute_records(args: &IdentifyArgs, records: Vec<Record>) -> anyhow::Result<Outcome> {
+    let Some(first) = records.first() else {
+        bail!("no records");
+    };
     let states: Vec<String> = if args.states.is_empty() {
         first
             .channel_names()
@@ -594,6 +606,18 @@ pub fn to_table(outcome: &Outcome) -> String {
     s
 }
 
+/// With `--method state`: the options of the output-only methods are an error.
+pub fn refuse_output_only_options(args: &IdentifyArgs) -> anyhow::Result<()> {
+    let given = args.oma.given();
+    if !given.is_empty() {
+        bail!(
+            "{} belong to the output-only methods: add --method era or --method ssi-cov",
+            given.join(", ")
+        );
+    }
+    Ok(())
+}
+
 /// Run `rotorsid identify`.
 pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
     if let Some(json) = &args.json {
@@ -615,13 +639,7 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
     if args.oma.is_output_only() {
         return crate::cmd_identify_oma::run(args);
     }
-    let given = args.oma.given();
-    if !given.is_empty() {
-        bail!(
-            "{} belong to the output-only methods: add --method era or --method ssi-cov",
-            given.join(", ")
-        );
-    }
+    refuse_output_only_options(args)?;
     if args.periodic.is_periodic() {
         return crate::cmd_identify_periodic::run_from(args);
     }

@@ -498,6 +498,18 @@ fn to_multi_blade(
 /// Read the records (in multi-blade coordinates with `--blades`) and run
 /// the output-only method (no printing).
 pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
+    refuse_state_options(args)?;
+    blade_groups(&args.oma.blades)?;
+    // read as they are: the means (--remove-mean) are removed by compute_records
+    let raw = IdentifyArgs {
+        remove_mean: false,
+        ..args.clone()
+    };
+    compute_records(args, crate::cmd_identify::read_records(&raw)?)
+}
+
+/// The options of `--method state` given to an output-only method are an error.
+fn refuse_state_options(args: &IdentifyArgs) -> anyhow::Result<()> {
     let o = &args.oma;
     let mut wrong: Vec<&str> = Vec::new();
     for (on, name) in [
@@ -521,18 +533,26 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
     if o.method == IdentifyMethod::Era && !o.references.is_empty() {
         bail!("--references belong to --method ssi-cov (ERA uses every record as a reference)");
     }
+    Ok(())
+}
+
+/// Run the output-only method on records as read (no printing; `args.files`
+/// is not read): the multi-blade transform with `--blades`, then
+/// `--remove-mean`, then the method.
+pub fn compute_records(args: &IdentifyArgs, records: Vec<Record>) -> anyhow::Result<OmaOutcome> {
+    refuse_state_options(args)?;
+    let o = &args.oma;
+    if records.is_empty() {
+        bail!("no records");
+    }
     let groups = blade_groups(&o.blades)?;
     let (records, multi_blade) = match &o.azimuth {
         Some(azimuth) if !groups.is_empty() => {
             // The means go after the transform: the azimuth keeps its values.
-            let raw = IdentifyArgs {
-                remove_mean: false,
-                ..args.clone()
-            };
             let mut out = Vec::new();
             let mut applied = (AngleUnit::Rad, "");
-            for r in crate::cmd_identify::read_records(&raw)? {
-                let (mut m, unit, from) = to_multi_blade(&r, &groups, azimuth, o.azimuth_unit)?;
+            for r in &records {
+                let (mut m, unit, from) = to_multi_blade(r, &groups, azimuth, o.azimuth_unit)?;
                 if args.remove_mean {
                     m.remove_mean();
                 }
@@ -554,7 +574,11 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
             };
             (out, Some(info))
         }
-        _ => (crate::cmd_identify::read_records(args)?, None),
+        _ => {
+            let mut records = records;
+            crate::cmd_identify::remove_means(args, &mut records);
+            (records, None)
+        }
     };
     let channels: Vec<String> = if !o.channels.is_empty() {
         o.channels.clone()
