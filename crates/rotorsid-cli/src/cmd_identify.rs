@@ -4,7 +4,9 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
-use rotorsid_capture::{CsvParams, Experiments, Record, read_record_with, write_atomic};
+use rotorsid_capture::{
+    CsvParams, DecimateParams, Detrend, Experiments, Record, read_record_with, write_atomic,
+};
 use rotorsid_ident::{
     BootstrapParams, BootstrapUnit, IdentParams, ModeSpread, OutputModel, PairParams,
     TimeInvariantModel, bootstrap, identify, identify_outputs,
@@ -37,6 +39,18 @@ pub struct IdentifyArgs {
     /// about the steady state).
     #[arg(long)]
     pub remove_mean: bool,
+    /// Remove from every channel of each record its mean (`mean`, the same
+    /// as `--remove-mean`) or its least-squares straight line in time
+    /// (`linear`: a drifting sensor or a slowly changing operating point).
+    #[arg(long, value_enum, value_name = "mean|linear")]
+    pub detrend: Option<DetrendArg>,
+    /// Decimate each record by the factor Q ≥ 2 after a zero-phase
+    /// anti-alias low-pass filter (Kaiser FIR, 70 dB stopband, passband to
+    /// 0.8 of the new Nyquist frequency); with `--blades`, after the
+    /// multi-blade transform. Not with the periodic options (one A_k per
+    /// azimuth step needs the record's own sampling).
+    #[arg(long, value_name = "Q")]
+    pub decimate: Option<usize>,
     /// Fail when the condition number of the state data exceeds this.
     #[arg(long, default_value_t = 1e8, value_name = "X")]
     pub max_condition: f64,
@@ -188,21 +202,52 @@ pub struct Outcome {
     pub n_records: usize,
 }
 
+/// How `--detrend` removes a level or a trend.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DetrendArg {
+    /// The mean of each channel.
+    Mean,
+    /// The least-squares straight line `a + b t` of each channel.
+    Linear,
+}
+
 /// The records of `args.files`, each read by format (`read_record_with`,
-/// with `--time-tolerance`) and with its mean removed on `--remove-mean`.
+/// with `--time-tolerance`) and preprocessed ([`preprocess`]).
 pub fn read_records(args: &IdentifyArgs) -> anyhow::Result<Vec<Record>> {
     let csv = CsvParams {
         time_tolerance: args.time_tolerance,
     };
     let mut records = Vec::with_capacity(args.files.len());
     for f in &args.files {
-        let mut r = read_record_with(f, &csv)?;
-        if args.remove_mean {
-            r.remove_mean();
-        }
-        records.push(r);
+        let r = read_record_with(f, &csv)?;
+        records.push(preprocess(args, r).with_context(|| format!("{}", f.display()))?);
     }
     Ok(records)
+}
+
+/// `--decimate` (anti-alias filter, then every Q-th sample), then
+/// `--detrend` / `--remove-mean`, in that order.
+pub fn preprocess(args: &IdentifyArgs, record: Record) -> anyhow::Result<Record> {
+    let mut r = match args.decimate {
+        Some(q) if q < 2 => bail!("--decimate {q}: the factor must be at least 2"),
+        Some(q) => record
+            .decimate(&DecimateParams::new(q))
+            .with_context(|| format!("--decimate {q}"))?,
+        None => record,
+    };
+    match (args.detrend, args.remove_mean) {
+        (Some(DetrendArg::Linear), true) => {
+            bail!("--remove-mean and --detrend linear: choose one")
+        }
+        (Some(DetrendArg::Linear), false) => {
+            r.detrend(Detrend::Linear);
+        }
+        (Some(DetrendArg::Mean), _) | (None, true) => {
+            r.remove_mean();
+        }
+        (None, false) => {}
+    }
+    Ok(r)
 }
 
 /// Read the records and identify (no printing).
@@ -623,6 +668,11 @@ pub fn run(args: &IdentifyArgs) -> anyhow::Result<()> {
         );
     }
     if args.periodic.is_periodic() {
+        if args.decimate.is_some() || args.detrend == Some(DetrendArg::Linear) {
+            bail!(
+                "--decimate and --detrend linear are not for the periodic options (one A_k per azimuth step needs the record's own sampling and levels)"
+            );
+        }
         return crate::cmd_identify_periodic::run_from(args);
     }
     let outcome = compute(args)?;

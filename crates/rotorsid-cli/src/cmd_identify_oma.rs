@@ -31,8 +31,9 @@ pub struct OmaOptions {
     /// (free decays, impulse responses) or `ssi-cov` (ambient response).
     #[arg(long, value_enum, default_value_t = IdentifyMethod::State)]
     pub method: IdentifyMethod,
-    /// Output channels for `era` / `ssi-cov`, comma separated (default:
-    /// every channel but `time`).
+    /// Output channels for `era` / `ssi-cov`, comma separated, each a name
+    /// or a glob pattern (`'TipD*'`, `'Spn?ALxb1'`; default: every channel
+    /// but `time`).
     #[arg(long, value_delimiter = ',', value_name = "a,b,...")]
     pub channels: Vec<String>,
     /// Reference channels for `ssi-cov` (a subset of the channels; default: all).
@@ -525,19 +526,19 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
     let (records, multi_blade) = match &o.azimuth {
         Some(azimuth) if !groups.is_empty() => {
             // The means go after the transform: the azimuth keeps its values.
+            // So does the decimation: a wrapped azimuth must not be filtered.
             let raw = IdentifyArgs {
                 remove_mean: false,
+                detrend: None,
+                decimate: None,
                 ..args.clone()
             };
             let mut out = Vec::new();
             let mut applied = (AngleUnit::Rad, "");
             for r in crate::cmd_identify::read_records(&raw)? {
-                let (mut m, unit, from) = to_multi_blade(&r, &groups, azimuth, o.azimuth_unit)?;
-                if args.remove_mean {
-                    m.remove_mean();
-                }
+                let (m, unit, from) = to_multi_blade(&r, &groups, azimuth, o.azimuth_unit)?;
                 applied = (unit, from);
-                out.push(m);
+                out.push(crate::cmd_identify::preprocess(args, m)?);
             }
             let info = MultiBlade {
                 groups: groups
@@ -567,11 +568,18 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
             .map(str::to_string)
             .collect()
     };
-    let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
+    // Names or glob patterns (`--channels 'TipD*'`), resolved on each record.
+    let patterns: Vec<&str> = channels.iter().map(String::as_str).collect();
     let records = records
         .iter()
-        .map(|r| r.select(&refs))
+        .map(|r| r.select_matching(&patterns))
         .collect::<Result<Vec<_>, _>>()?;
+    let channels: Vec<String> = records[0]
+        .channel_names()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
     let n_records = records.len();
     let experiments = Experiments::new(records)?;
     let references: Vec<&str> = o.references.iter().map(String::as_str).collect();

@@ -151,32 +151,92 @@ fn mixed_method_options_are_refused() {
 /// bounds the tolerances: f within 1e-3, ζ within 1 % (relative).
 #[test]
 fn era_reads_an_openfast_out_file_and_finds_its_analytic_pole() {
-    let file = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../rotorsid-capture/tests/data/nrel5mw_decay.out"
-    );
+    // as written, and again with the channels as a glob pattern and the
+    // record decimated by 2 (160 → 80 Hz; the 0.7 Hz pole is deep in the
+    // filter's passband, ripple 3e-4, so the same tolerances hold)
+    for extra in [
+        &["--channels", "TipDxc1,TipDyc1"][..],
+        &["--channels", "TipD?c1", "--decimate", "2"][..],
+    ] {
+        let v = era_on_openfast_sample(extra);
+        let channels: Vec<&str> = v["channels"]
+            .as_array()
+            .map(|a| a.iter().filter_map(|c| c.as_str()).collect())
+            .unwrap_or_default();
+        assert_eq!(channels, ["TipDxc1", "TipDyc1"], "{extra:?}: {v}");
+        let modes = v["modes"].as_array().unwrap();
+        assert_eq!(modes.len(), 1, "{v}");
+        let (zeta, f0) = (0.05_f64, 0.7_f64);
+        let f_exact = f0 * (1.0 + zeta * zeta).sqrt();
+        let zeta_exact = zeta / (1.0 + zeta * zeta).sqrt();
+        let f = modes[0]["frequency_hz"].as_f64().unwrap();
+        let z = modes[0]["damping_ratio"].as_f64().unwrap();
+        assert!(
+            (f / f_exact - 1.0).abs() < 1e-3,
+            "{extra:?}: f {f} against {f_exact}"
+        );
+        assert!(
+            (z / zeta_exact - 1.0).abs() < 1e-2,
+            "{extra:?}: ζ {z} against {zeta_exact}"
+        );
+    }
+}
+
+const OPENFAST_SAMPLE: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../rotorsid-capture/tests/data/nrel5mw_decay.out"
+);
+
+/// `identify` of the OpenFAST sample by ERA at order 2 with `extra`
+/// options: its JSON document.
+fn era_on_openfast_sample(extra: &[&str]) -> serde_json::Value {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("of.json");
     let o = Command::new(BIN)
-        .args(["identify", file, "--method", "era"])
-        .args(["--channels", "TipDxc1,TipDyc1", "--order", "2", "--json"])
+        .args([
+            "identify",
+            OPENFAST_SAMPLE,
+            "--method",
+            "era",
+            "--order",
+            "2",
+        ])
+        .args(extra)
+        .arg("--json")
         .arg(&json)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
-    let modes = v["modes"].as_array().unwrap();
-    assert_eq!(modes.len(), 1, "{v}");
-    let (zeta, f0) = (0.05_f64, 0.7_f64);
-    let f_exact = f0 * (1.0 + zeta * zeta).sqrt();
-    let zeta_exact = zeta / (1.0 + zeta * zeta).sqrt();
-    let f = modes[0]["frequency_hz"].as_f64().unwrap();
-    let z = modes[0]["damping_ratio"].as_f64().unwrap();
-    assert!((f / f_exact - 1.0).abs() < 1e-3, "f {f} against {f_exact}");
-    assert!(
-        (z / zeta_exact - 1.0).abs() < 1e-2,
-        "ζ {z} against {zeta_exact}"
-    );
+    serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap()
+}
+
+/// Preprocessing options that contradict each other or cannot apply are
+/// refused with the option named.
+#[test]
+fn bad_preprocessing_options_are_refused() {
+    for (extra, needle) in [
+        (&["--decimate", "1"][..], "--decimate 1"),
+        (&["--remove-mean", "--detrend", "linear"][..], "choose one"),
+        (&["--channels", "NoSuch*"][..], "NoSuch*"),
+    ] {
+        let o = Command::new(BIN)
+            .args([
+                "identify",
+                OPENFAST_SAMPLE,
+                "--method",
+                "era",
+                "--order",
+                "2",
+            ])
+            .args(extra)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains(needle),
+            "{extra:?}: {err}"
+        );
+    }
 }
 
 /// An isotropic 3-blade rotor, one flap DOF per blade (rotating frame
