@@ -128,8 +128,7 @@ pub fn identify(options: &[String], records: Vec<Record>) -> Result<String> {
              run `rotorsid identify FILES --period-samples N` on the command line"
         );
     }
-    let mut records = records;
-    crate::cmd_identify::remove_means(&args, &mut records);
+    let records = crate::cmd_identify::preprocess_records(&args, records)?;
     let outcome = crate::cmd_identify::compute_records(&args, records)?;
     crate::cmd_identify::to_json(&outcome)
 }
