@@ -185,6 +185,12 @@ fn sample_record() -> Record {
     .unwrap();
     r.metadata
         .insert("wind_speed_m_s".into(), serde_json::json!(7.0));
+    // numbers whose shortest representation serde_json's default parser
+    // reads back 1 ulp off (the workspace turns on `float_roundtrip`)
+    r.metadata.insert(
+        "seventeen_digits".into(),
+        serde_json::json!([21.291890726713458, 47.961756426982596, 9.243132512813593]),
+    );
     r
 }
 
@@ -199,7 +205,7 @@ fn csv_and_json_round_trip_bit_for_bit() {
     assert_eq!(back.channels(), r.channels());
     assert_eq!(back.as_slice(), r.as_slice(), "samples differ");
     assert_eq!(back.t0(), r.t0());
-    assert!((back.dt() - r.dt()).abs() < 1e-15);
+    assert_eq!(back.dt().to_bits(), r.dt().to_bits());
     assert_eq!(back.metadata, r.metadata);
     // No temporary files left behind.
     let names: Vec<_> = std::fs::read_dir(dir.path())
