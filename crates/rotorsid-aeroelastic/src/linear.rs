@@ -197,18 +197,14 @@ pub fn structural_modes(
     let (model, layout) = structure_model(table, root_radius, &params, hub, &[])?;
     let n = model.n_dof();
     let mut data = rotorsid_multibody::Data::new(&model);
-    let (_, a) = linearize_at_equilibrium(
-        &model,
-        &mut data,
-        0.0,
-        &vec![0.0; n],
-        &EquilibriumParams {
-            tolerance: 1e-6,
-            max_iterations: 50,
-            fd_step: 1e-7,
-        },
-        1e-5,
-    )?;
+    // Newton to 1e-6 N m from the straight blade; 1e-5 rad Jacobian steps
+    let equilibrium = EquilibriumParams {
+        tolerance: 1e-6,
+        max_iterations: 50,
+        fd_step: 1e-7,
+    };
+    let q0 = vec![0.0; n];
+    let (_, a) = linearize_at_equilibrium(&model, &mut data, 0.0, &q0, &equilibrium, 1e-5)?;
     let raw = isolated(|| mb_modes(&a, 2 * n, n))?;
     Ok(label_modes(
         &raw,

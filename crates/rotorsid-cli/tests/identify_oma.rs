@@ -187,21 +187,27 @@ const OPENFAST_SAMPLE: &str = concat!(
     "/../rotorsid-capture/tests/data/nrel5mw_decay.out"
 );
 
+/// `rotorsid identify` of the OpenFAST sample by ERA at order 2 with `extra`.
+fn era_command(extra: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.args([
+        "identify",
+        OPENFAST_SAMPLE,
+        "--method",
+        "era",
+        "--order",
+        "2",
+    ])
+    .args(extra);
+    c
+}
+
 /// `identify` of the OpenFAST sample by ERA at order 2 with `extra`
 /// options: its JSON document.
 fn era_on_openfast_sample(extra: &[&str]) -> serde_json::Value {
     let dir = tempfile::tempdir().unwrap();
     let json = dir.path().join("of.json");
-    let o = Command::new(BIN)
-        .args([
-            "identify",
-            OPENFAST_SAMPLE,
-            "--method",
-            "era",
-            "--order",
-            "2",
-        ])
-        .args(extra)
+    let o = era_command(extra)
         .arg("--json")
         .arg(&json)
         .output()
@@ -219,18 +225,7 @@ fn bad_preprocessing_options_are_refused() {
         (&["--remove-mean", "--detrend", "linear"][..], "choose one"),
         (&["--channels", "NoSuch*"][..], "NoSuch*"),
     ] {
-        let o = Command::new(BIN)
-            .args([
-                "identify",
-                OPENFAST_SAMPLE,
-                "--method",
-                "era",
-                "--order",
-                "2",
-            ])
-            .args(extra)
-            .output()
-            .unwrap();
+        let o = era_command(extra).output().unwrap();
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(
             !o.status.success() && err.contains(needle),

@@ -213,19 +213,14 @@ fn spinning_15_dof_blade_drift_is_rk4_dissipation() {
     let n = model.n_dof();
     assert_eq!(n, 15);
     let mut data = Data::new(&model);
-    let (eq, a) = linearize_at_equilibrium(
-        &model,
-        &mut data,
-        0.0,
-        &vec![0.0; n],
-        &EquilibriumParams {
-            tolerance: 1e-6,
-            max_iterations: 20,
-            fd_step: 1e-6,
-        },
-        1e-3,
-    )
-    .unwrap();
+    let newton = EquilibriumParams {
+        tolerance: 1e-6,
+        max_iterations: 20,
+        fd_step: 1e-6,
+    };
+    let straight = vec![0.0; n];
+    let (eq, a) =
+        linearize_at_equilibrium(&model, &mut data, 0.0, &straight, &newton, 1e-3).unwrap();
     let mut x_eq = eq.q.clone();
     x_eq.extend(vec![0.0; n]);
     let ms = modes(&a, 2 * n, 2 * n).unwrap();
