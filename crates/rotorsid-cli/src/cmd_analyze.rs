@@ -10,8 +10,9 @@ use std::sync::Mutex;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use rotorsid_aero::{InductionLayout, Wake};
-use rotorsid_aeroelastic::study::{Progress, Stage, run_study};
+use rotorsid_aeroelastic::study::{Progress, Stage, Study, run_study};
 
+use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{
     ExcitationArg, RecordsArg, induction_parser, load_blade, study_options, wake_parser,
 };
@@ -167,14 +168,10 @@ fn draws_flaplag(args: &AnalyzeArgs) -> bool {
     args.blade == "nm80" || args.flaplag
 }
 
-/// Run `rotorsid analyze`.
-pub fn run(args: AnalyzeArgs) -> Result<()> {
-    if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
-        bail!("--winds {:?}: need wind speeds > 0", args.winds);
-    }
-    // checked before the computation: an --out that cannot be one is refused now
-    let staging = Staging::new(&args.out)?;
-    let out = staging.tmp.clone();
+/// The study and its summary (no files; progress and timings on standard
+/// error unless `--quiet`): what `run` writes and prints.
+pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
+    check_winds(args)?;
     let blade = load_blade(&args.blade)?;
     let options = study_options(
         args.wake,
@@ -208,6 +205,16 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         );
     }
     let summary = summarize(&study, &blade.name, args.wake, args.induction, &options);
+    Ok((study, summary))
+}
+
+/// Run `rotorsid analyze`.
+pub fn run(args: AnalyzeArgs) -> Result<()> {
+    check_winds(&args)?;
+    // checked before the computation: an --out that cannot be one is refused now
+    let staging = Staging::new(&args.out)?;
+    let out = staging.tmp.clone();
+    let (study, summary) = compute(&args)?;
     write_json(&out.join("summary.json"), &summary)?;
     write_campbell(&out.join("campbell.csv"), &[&summary])?;
     if !args.no_records {
@@ -225,12 +232,15 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
                 jobs.push((dir.join(name), rec));
             }
         }
+        let threads = args
+            .threads
+            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
         rotorsid_capture::write_records(&jobs, threads)?;
     }
     if !args.no_plots {
         crate::cmd_analyze_figures::draw_figures(&study, &out, args.modes)?;
         if draws_flaplag(&args) {
-            crate::cmd_analyze_figures::draw_flaplag(&out)?;
+            draw_flaplag(&out)?;
         }
     }
     staging.commit()?;
@@ -243,14 +253,28 @@ pub fn run(args: AnalyzeArgs) -> Result<()> {
         }
     }
     if args.strict {
-        let bad = not_good(&summary, args.modes);
-        if !bad.is_empty() {
-            bail!(
-                "--strict: {} mode(s) of interest not good: {}",
-                bad.len(),
-                bad.join("; ")
-            );
-        }
+        refuse_not_good(&summary, args.modes)?;
+    }
+    Ok(())
+}
+
+/// `--winds`: at least one, each > 0.
+fn check_winds(args: &AnalyzeArgs) -> Result<()> {
+    if args.winds.is_empty() || args.winds.iter().any(|w| !(*w > 0.0 && w.is_finite())) {
+        bail!("--winds {:?}: need wind speeds > 0", args.winds);
+    }
+    Ok(())
+}
+
+/// `--strict`: an error listing the modes of interest that are not `good`.
+pub fn refuse_not_good(summary: &Summary, n_modes: usize) -> Result<()> {
+    let bad = not_good(summary, n_modes);
+    if !bad.is_empty() {
+        bail!(
+            "--strict: {} mode(s) of interest not good: {}",
+            bad.len(),
+            bad.join("; ")
+        );
     }
     Ok(())
 }
@@ -317,6 +341,14 @@ mod tests {
         assert_eq!(s.operating_points.len(), 2);
         assert_eq!(s.operating_points[0].modes[0].label, "1st flap");
         assert!(s.operating_points[0].vaf_percent.contains_key("a"));
+        // what was simulated: five mode records of the 2 s asked (to a sample)
+        for p in &s.operating_points {
+            let t = &p.record_durations_s;
+            assert!(
+                t.len() == 5 && t.iter().all(|t| (t - 2.0).abs() <= 1e-3),
+                "{t:?}"
+            );
+        }
         for f in [
             "fig8_frequencies.png",
             "fig9_damping.svg",

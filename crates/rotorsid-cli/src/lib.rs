@@ -37,6 +37,8 @@ macro_rules! outln {
     ($($arg:tt)*) => { $crate::write_stdout(format_args!("{}\n", format_args!($($arg)*))) };
 }
 
+pub mod analyze_flaplag;
+pub mod api;
 pub mod args;
 pub mod cmd_analyze;
 pub mod cmd_analyze_figures;
