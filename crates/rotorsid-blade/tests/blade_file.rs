@@ -235,7 +235,9 @@ fn every_malformed_field_is_located() {
         }
         assert!(line >= 1 && e.to_string().starts_with("test.toml:"), "{e}");
         // a syntax error names no field (`field `toml`` before)
-        let names_field = e.to_string().starts_with(&format!("test.toml:{line}: field `"));
+        let names_field = e
+            .to_string()
+            .starts_with(&format!("test.toml:{line}: field `"));
         assert_eq!(names_field, !field.is_empty(), "{e}");
     }
 }
