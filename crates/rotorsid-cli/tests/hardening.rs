@@ -119,6 +119,13 @@ fn analyze_output_is_one_complete_run() {
     assert_eq!(names(d), ["f", "r"]);
 }
 
+/// `simulate --model flaplag.toml --out x.csv` with `extra` in `dir`.
+fn simulate_flaplag(dir: &Path, extra: &[&str]) -> Output {
+    let mut args = vec!["simulate", "--model", "flaplag.toml", "--out", "x.csv"];
+    args.extend_from_slice(extra);
+    run(dir, &args)
+}
+
 /// `simulate --duration 1e8` and `analyze --duration 1e12` are refused with
 /// the memory estimate, not aborted by the allocator (exit 134).
 #[test]
@@ -126,20 +133,8 @@ fn a_record_too_large_for_memory_is_refused_with_its_estimate() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     copy_example(d, "flaplag.toml");
-    let simulate = [
-        "simulate",
-        "--model",
-        "flaplag.toml",
-        "--duration",
-        "1e8",
-        "--dt",
-        "0.001",
-        "--sample-rate",
-        "200",
-        "--out",
-        "x.csv",
-    ];
-    for o in [run(d, &simulate), analyze(d, "7", "1e12", "r")] {
+    let simulate = ["--duration", "1e8", "--dt", "0.001", "--sample-rate", "200"];
+    for o in [simulate_flaplag(d, &simulate), analyze(d, "7", "1e12", "r")] {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{err}");
         assert!(err.contains("bytes") && err.contains("limit"), "{err}");
@@ -330,16 +325,8 @@ fn durations_threads_and_bootstrap_have_one_bound_each() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     copy_example(d, "flaplag.toml");
-    let simulate = [
-        "simulate",
-        "--model",
-        "flaplag.toml",
-        "--duration",
-        "5.00001",
-        "--out",
-        "x.csv",
-    ];
-    for o in [run(d, &simulate), analyze(d, "7", "5.00001", "r")] {
+    let simulate = simulate_flaplag(d, &["--duration", "5.00001"]);
+    for o in [simulate, analyze(d, "7", "5.00001", "r")] {
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{err}");
         assert!(
@@ -347,6 +334,13 @@ fn durations_threads_and_bootstrap_have_one_bound_each() {
             "{err}"
         );
     }
+    // a number in a message in its shortest form, not 300 digits
+    let o = simulate_flaplag(d, &["--sample-rate", "1e-300"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("--sample-rate 1e-300 Hz is not") && err.len() < 200,
+        "{err}"
+    );
     let threads = [
         "analyze",
         "--winds",
