@@ -23,6 +23,8 @@ use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
 mod aero_checks;
 pub mod figures;
+mod identified;
+mod sensitivity;
 mod study_checks;
 
 use figures::Figure;
@@ -108,6 +110,10 @@ pub struct Report {
     /// The figures (written to `docs/validation/`, not to report.json).
     #[serde(skip)]
     pub figures: Vec<Figure>,
+    /// Further Markdown sections of docs/validation.md (tables of the
+    /// reference's numbers beside ours), in run order.
+    #[serde(skip)]
+    pub tables: Vec<String>,
 }
 
 /// Options of a validation run.
@@ -120,15 +126,21 @@ pub struct Options {
 /// Run every check.
 pub fn run_checks(opts: Options) -> Report {
     let mut figures = Vec::new();
+    let mut tables = Vec::new();
     let mut checks = vec![rk4_order()];
     checks.extend(beam_checks());
     checks.extend(flaplag_checks(&mut figures));
     checks.extend(aero_checks::aero_checks());
-    checks.extend(study_checks::study_checks(opts.quick, &mut figures));
+    checks.extend(study_checks::study_checks(
+        opts.quick,
+        &mut figures,
+        &mut tables,
+    ));
     Report {
         quick: opts.quick,
         checks,
         figures,
+        tables,
     }
 }
 
@@ -177,7 +189,7 @@ fn beam_checks() -> Vec<Check> {
     use rotorsid_multibody::superelement::{
         SuperelementParams, superelement_beam, uniform_stations,
     };
-    use rotorsid_multibody::{Data, Hub, LinearizeParams, StateForm, linearize, modes};
+    use rotorsid_multibody::{Data, Hub, LinearizeParams, linearize, modes};
 
     // Uniform unit beam (m = EI = GJ = L = 1), clamped at the hub centre; its
     // flap frequencies [rad/s], from the flap block of the linearization
@@ -201,10 +213,7 @@ fn beam_checks() -> Vec<Check> {
             &mut data,
             0.0,
             &vec![0.0; 2 * n],
-            &LinearizeParams {
-                form: StateForm::SecondOrder,
-                q_step: 1e-3,
-            },
+            &LinearizeParams::second_order(1e-3),
             |_, _| {},
         );
         let ix: Vec<usize> = layout
@@ -447,6 +456,9 @@ pub fn render_markdown(report: &Report) -> String {
             links.join(", ")
         );
     }
+    for t in &report.tables {
+        let _ = writeln!(s, "\n{}", t.trim_end());
+    }
     let notes: Vec<_> = report
         .checks
         .iter()
@@ -588,6 +600,7 @@ mod tests {
                 checks: vec!["x/y".into()],
                 svg: chart.to_svg(&rotorsid_plot::Theme::DOCS).unwrap(),
             }],
+            tables: vec!["## A table\n\n| a |\n|---|\n| 1 |".into()],
         };
         assert_eq!(
             write_outputs(&root, &report).unwrap(),
@@ -598,6 +611,7 @@ mod tests {
         assert!(figs.join("keep.txt").exists());
         let md = fs::read_to_string(root.join("docs/validation.md")).unwrap();
         assert!(md.contains("| `x/y` |") && md.contains("[Fig. 8](#fig8_frequencies)"));
+        assert!(md.contains("\n## A table\n\n| a |"));
         assert!(md.contains("![Fig. 8](validation/fig8_frequencies.svg)"));
         // A quick run leaves docs/ as it was and writes under target/.
         let before = fs::read(root.join("docs/validation.md")).unwrap();

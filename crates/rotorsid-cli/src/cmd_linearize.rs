@@ -5,9 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use rotorsid_multibody::{
-    Data, EquilibriumParams, LinearizeParams, StateForm, linearize, modes, static_equilibrium,
-};
+use rotorsid_multibody::{Data, EquilibriumParams, linearize_at_equilibrium, modes};
 use serde::Serialize;
 
 /// Arguments of `rotorsid linearize`.
@@ -139,7 +137,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
         );
     }
     let mut data = Data::new(model);
-    let eq = static_equilibrium(
+    let (eq, a) = linearize_at_equilibrium(
         model,
         &mut data,
         args.time,
@@ -149,21 +147,8 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             max_iterations: 50,
             fd_step: 1e-6,
         },
-        |_, _| {},
+        1e-3,
     )?;
-    let mut x = eq.q.clone();
-    x.extend(std::iter::repeat_n(0.0, n));
-    let a = linearize(
-        model,
-        &mut data,
-        args.time,
-        &x,
-        &LinearizeParams {
-            form: StateForm::SecondOrder,
-            q_step: 1e-3,
-        },
-        |_, _| {},
-    );
     let ms = modes(&a, 2 * n, n).context("modal analysis")?;
     let mut states: Vec<String> = model.bodies().iter().map(|b| b.name.clone()).collect();
     states.extend(model.bodies().iter().map(|b| format!("{}_dot", b.name)));

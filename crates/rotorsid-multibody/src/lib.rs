@@ -101,9 +101,11 @@ pub mod superelement;
 
 pub use analysis::{
     EigenError, Equilibrium, EquilibriumParams, LinearizeParams, Mode, StateForm, linearize,
-    lu_solve, modes, static_equilibrium, static_residual,
+    linearize_at_equilibrium, lu_solve, modes, static_equilibrium, static_residual,
 };
 pub use data::{Data, LoadFrame};
 pub use dynamics::*;
 pub use file::{ModelFile, parse_model, read_model_file};
-pub use model::{AXIS_UNIT_TOL, Body, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point};
+pub use model::{
+    AXIS_UNIT_TOL, Body, BodyOf, BodySpec, Error, Hub, Joint, Model, ModelBuilder, Point,
+};
