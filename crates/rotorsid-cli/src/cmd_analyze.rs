@@ -14,7 +14,6 @@ use rotorsid_aero::{InductionLayout, Wake};
 use rotorsid_aeroelastic::study::{
     OperatingPointResult, Progress, Stage, Study, StudyOptions, mode_deflection, run_study,
 };
-use rotorsid_capture::write_atomic_with;
 use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
 use serde::{Deserialize, Serialize};
 
@@ -235,51 +234,7 @@ pub fn summarize(
     }
 }
 
-/// Write `campbell.csv` (one row per wind speed and mode): the operating
-/// point (wind speed [m/s], rotor speed [rpm], pitch [deg], as in
-/// summary.json) and the modes, frequencies [Hz] and damping ratios in
-/// percent as in the table; each unit in its column name.
-pub fn write_campbell(path: &Path, summaries: &[&Summary]) -> Result<()> {
-    let percent = |z: f64| (100.0 * z).to_string();
-    write_atomic_with(path, |w| {
-        writeln!(
-            w,
-            "blade,wake,induction,amplitude_scale,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,\
-             label,f_identified_hz,zeta_identified_percent,f_exact_hz,zeta_exact_percent,mac,\
-             verdict"
-        )?;
-        for s in summaries {
-            for p in &s.operating_points {
-                for m in &p.modes {
-                    let (fi, zi) = m.identified.map_or((String::new(), String::new()), |i| {
-                        (i.frequency_hz.to_string(), percent(i.damping_ratio))
-                    });
-                    writeln!(
-                        w,
-                        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                        s.blade,
-                        s.wake,
-                        s.induction,
-                        s.amplitude_scale,
-                        p.wind_speed_m_s,
-                        p.rotor_speed_rpm,
-                        p.pitch_deg,
-                        m.track,
-                        m.label,
-                        fi,
-                        zi,
-                        m.exact.frequency_hz,
-                        percent(m.exact.damping_ratio),
-                        m.mac.map_or(String::new(), |v| v.to_string()),
-                        m.verdict().name()
-                    )?;
-                }
-            }
-        }
-        Ok(())
-    })?;
-    Ok(())
-}
+pub use crate::campbell::write_campbell;
 
 /// Print the table: per mode and wind speed, f and ζ identified and exact,
 /// the MAC; then per wind speed the VAF range and condition number.

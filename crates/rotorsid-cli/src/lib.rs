@@ -38,6 +38,7 @@ macro_rules! outln {
 }
 
 pub mod args;
+pub mod campbell;
 pub mod cmd_analyze;
 pub mod cmd_bem;
 pub mod cmd_blade;
