@@ -48,15 +48,15 @@ const TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-15..=1e3;
 /// Above this many DOF the cost is said on stderr before the work starts.
 const ANNOUNCE_DOF: usize = 100;
 
-/// The most DOF `linearize --model` takes (estimated about 3 minutes; a
-/// chain of 500 bodies would take about half an hour).
+/// The most DOF `linearize --model` takes (estimated about a minute; a
+/// chain of 500 bodies would take about two).
 const MAX_DOF: usize = 400;
 
 /// The estimated time [s] of equilibrium and linearization of `n` DOF:
 /// measured on two cores (dev profile) for a chain of hinged bodies,
-/// 2.15 s at 100 DOF and 21.0 s at 200, so ∝ n^3.3.
+/// 0.78 s at 100 DOF and 6.46 s at 200, so ∝ n^3.05.
 fn estimated_seconds(n: usize) -> f64 {
-    2.15 * (n as f64 / 100.0).powf(3.3)
+    0.78 * (n as f64 / 100.0).powf(3.05)
 }
 
 #[derive(Debug, Serialize)]
@@ -123,7 +123,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
     let n = model.n_dof();
     if n > MAX_DOF {
         bail!(
-            "{}: {n} DOF: linearize takes at most {MAX_DOF} (the cost grows as n^3.3: about {:.0} s \
+            "{}: {n} DOF: linearize takes at most {MAX_DOF} (the cost grows as n^3: about {:.0} s \
              here, {:.0} s at {MAX_DOF})",
             model_path.display(),
             estimated_seconds(n),
@@ -132,7 +132,7 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
     }
     if n > ANNOUNCE_DOF {
         eprintln!(
-            "note: {n} DOF: equilibrium and linearization take about {:.0} s (∝ n^3.3)",
+            "note: {n} DOF: equilibrium and linearization take about {:.0} s (∝ n^3)",
             estimated_seconds(n)
         );
     }

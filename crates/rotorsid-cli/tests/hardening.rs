@@ -292,7 +292,7 @@ fn linearize_prints_its_table_and_refuses_what_it_would_ignore() {
         ],
     );
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("cannot be used"));
-    // a 500-body chain (over 60 s, ∝ n^3.3) is refused up front with its cost
+    // a 500-body chain (minutes, ∝ n^3) is refused up front with its cost
     let mut chain = String::from("gravity = [0.0, 0.0, 0.0]\n[hub]\nspeed_rpm = 20.0\n");
     for i in 0..500 {
         let parent = if i == 0 {
