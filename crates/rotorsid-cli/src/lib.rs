@@ -38,7 +38,6 @@ macro_rules! outln {
 }
 
 pub mod args;
-pub mod campbell;
 pub mod cmd_analyze;
 pub mod cmd_bem;
 pub mod cmd_blade;
@@ -52,4 +51,5 @@ pub mod cmd_simulate;
 pub mod cmd_sweep;
 pub mod json;
 pub mod staging;
+pub mod summary;
 pub mod sweep;
