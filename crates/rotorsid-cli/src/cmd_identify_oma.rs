@@ -31,8 +31,9 @@ pub struct OmaOptions {
     /// (free decays, impulse responses) or `ssi-cov` (ambient response).
     #[arg(long, value_enum, default_value_t = IdentifyMethod::State)]
     pub method: IdentifyMethod,
-    /// Output channels for `era` / `ssi-cov`, comma separated (default:
-    /// every channel but `time`).
+    /// Output channels for `era` / `ssi-cov`, comma separated, each a name
+    /// or a glob pattern (`'TipD*'`, `'Spn?ALxb1'`; default: every channel
+    /// but `time`).
     #[arg(long, value_delimiter = ',', value_name = "a,b,...")]
     pub channels: Vec<String>,
     /// Reference channels for `ssi-cov` (a subset of the channels; default: all).
@@ -498,6 +499,21 @@ fn to_multi_blade(
 /// Read the records (in multi-blade coordinates with `--blades`) and run
 /// the output-only method (no printing).
 pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
+    refuse_state_options(args)?;
+    blade_groups(&args.oma.blades)?;
+    // read as they are: compute_records preprocesses (--decimate, --detrend,
+    // --remove-mean), after the multi-blade transform with --blades
+    let raw = IdentifyArgs {
+        remove_mean: false,
+        detrend: None,
+        decimate: None,
+        ..args.clone()
+    };
+    compute_records(args, crate::cmd_identify::read_records(&raw)?)
+}
+
+/// The options of `--method state` given to an output-only method are an error.
+fn refuse_state_options(args: &IdentifyArgs) -> anyhow::Result<()> {
     let o = &args.oma;
     let mut wrong: Vec<&str> = Vec::new();
     for (on, name) in [
@@ -521,23 +537,29 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
     if o.method == IdentifyMethod::Era && !o.references.is_empty() {
         bail!("--references belong to --method ssi-cov (ERA uses every record as a reference)");
     }
+    Ok(())
+}
+
+/// Run the output-only method on records as read (no printing; `args.files`
+/// is not read): the multi-blade transform with `--blades`, then the
+/// preprocessing (`--decimate`, `--detrend`, `--remove-mean`), then the method.
+pub fn compute_records(args: &IdentifyArgs, records: Vec<Record>) -> anyhow::Result<OmaOutcome> {
+    refuse_state_options(args)?;
+    let o = &args.oma;
+    if records.is_empty() {
+        bail!("no records");
+    }
     let groups = blade_groups(&o.blades)?;
     let (records, multi_blade) = match &o.azimuth {
         Some(azimuth) if !groups.is_empty() => {
             // The means go after the transform: the azimuth keeps its values.
-            let raw = IdentifyArgs {
-                remove_mean: false,
-                ..args.clone()
-            };
+            // So does the decimation: a wrapped azimuth must not be filtered.
             let mut out = Vec::new();
             let mut applied = (AngleUnit::Rad, "");
-            for r in crate::cmd_identify::read_records(&raw)? {
-                let (mut m, unit, from) = to_multi_blade(&r, &groups, azimuth, o.azimuth_unit)?;
-                if args.remove_mean {
-                    m.remove_mean();
-                }
+            for r in &records {
+                let (m, unit, from) = to_multi_blade(r, &groups, azimuth, o.azimuth_unit)?;
                 applied = (unit, from);
-                out.push(m);
+                out.push(crate::cmd_identify::preprocess(args, m)?);
             }
             let info = MultiBlade {
                 groups: groups
@@ -554,7 +576,10 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
             };
             (out, Some(info))
         }
-        _ => (crate::cmd_identify::read_records(args)?, None),
+        _ => (
+            crate::cmd_identify::preprocess_records(args, records)?,
+            None,
+        ),
     };
     let channels: Vec<String> = if !o.channels.is_empty() {
         o.channels.clone()
@@ -567,11 +592,18 @@ pub fn compute(args: &IdentifyArgs) -> anyhow::Result<OmaOutcome> {
             .map(str::to_string)
             .collect()
     };
-    let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
+    // Names or glob patterns (`--channels 'TipD*'`), resolved on each record.
+    let patterns: Vec<&str> = channels.iter().map(String::as_str).collect();
     let records = records
         .iter()
-        .map(|r| r.select(&refs))
+        .map(|r| r.select_matching(&patterns))
         .collect::<Result<Vec<_>, _>>()?;
+    let channels: Vec<String> = records[0]
+        .channel_names()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    let refs: Vec<&str> = channels.iter().map(String::as_str).collect();
     let n_records = records.len();
     let experiments = Experiments::new(records)?;
     let references: Vec<&str> = o.references.iter().map(String::as_str).collect();

@@ -38,6 +38,7 @@ macro_rules! outln {
 }
 
 pub mod analyze_flaplag;
+pub mod api;
 pub mod args;
 pub mod cmd_analyze;
 pub mod cmd_bem;
