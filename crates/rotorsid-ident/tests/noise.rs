@@ -3,21 +3,9 @@
 mod common;
 
 use common::*;
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 use rotorsid_ident::{
     BootstrapParams, BootstrapUnit, IdentParams, PairParams, bootstrap, identify,
 };
-
-fn two_mode_system() -> TrueSystem {
-    let mut rng = ChaCha8Rng::seed_from_u64(42);
-    build(
-        vec![(1.2, 0.02), (7.0, 0.05)],
-        vec![],
-        similarity(&mut rng, 4),
-        5e-4,
-    )
-}
 
 fn errors(sys: &TrueSystem, noise: f64, seed: u64) -> (f64, f64) {
     let rec = decay(sys, &[1.0, -0.5, 0.3, 0.8], 20_000, 0.0, noise, seed);

@@ -11,16 +11,6 @@ use rand_chacha::ChaCha8Rng;
 use rotorsid_capture::{Channel, Recorder};
 use rotorsid_ident::{IdentParams, QualityParams, Verdict, assess_modes, identify};
 
-fn two_mode_system() -> TrueSystem {
-    let mut rng = ChaCha8Rng::seed_from_u64(42);
-    build(
-        vec![(1.2, 0.02), (7.0, 0.05)],
-        vec![],
-        similarity(&mut rng, 4),
-        5e-4,
-    )
-}
-
 fn names4() -> Vec<String> {
     state_names(4)
 }

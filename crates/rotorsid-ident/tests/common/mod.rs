@@ -201,3 +201,16 @@ pub fn sorted_modes(sys: &TrueSystem) -> Vec<(f64, f64)> {
     m.sort_by(|a, b| a.0.total_cmp(&b.0));
     m
 }
+
+/// Two well-separated modes (1.2 Hz, ζ 2 %; 7 Hz, ζ 5 %) in four states
+/// mixed by a seeded similarity, sampled at 2 kHz: the noise and quality
+/// tests' system.
+pub fn two_mode_system() -> TrueSystem {
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    build(
+        vec![(1.2, 0.02), (7.0, 0.05)],
+        vec![],
+        similarity(&mut rng, 4),
+        5e-4,
+    )
+}
