@@ -177,10 +177,10 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
     assert!(campbell.lines().count() > modes.len().min(3), "{campbell}");
     // the operating point as in summary.json, ζ in percent as in the table
     let row: Vec<&str> = campbell.lines().nth(1).unwrap().split(',').collect();
-    // (to the last bits: serde_json's default float parser is not
-    // correctly rounded, one ulp off at times)
+    // to the last bit (both written shortest round-trip, read back exactly:
+    // the workspace's serde_json parses with `float_roundtrip`)
     let field = |i: usize| row[i].parse::<f64>().unwrap();
-    let same = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs();
+    let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
     assert!(
         same(field(5), p["rotor_speed_rpm"].as_f64().unwrap()),
         "{row:?}"
