@@ -4,9 +4,10 @@
 //! along the span so that higher modes are excited too), times an amplitude
 //! scale; the blade is released at rest (q̇ = 0, inflow state at its steady
 //! value) and integrated with RK4; every sample records q, q̇, a, a′ (at the
-//! section nearest 75 % R), rotor thrust and power, and the x, y, z of every
-//! hinge point (and the tip) in the hub frame, each minus its steady value,
-//! straight into a capture [`Recorder`] from the integrator's observer.
+//! section nearest 75 % R), rotor thrust and power, and on request
+//! ([`DecayParams::hinge_points`]) the x, y, z of every hinge point (and the
+//! tip) in the hub frame, each minus its steady value, straight into a
+//! capture [`Recorder`] from the integrator's observer.
 //!
 //! The channel names have one definition here ([`hinge_angle_channel`],
 //! [`hinge_rate_channel`], [`INDUCTION_CHANNEL`], [`decay_channels`],
@@ -59,10 +60,16 @@ pub struct DecayParams {
     pub amplitude_scale: f64,
     /// Perturbation fractions.
     pub perturbation: Perturbation,
+    /// Whether the record also carries the hub-frame x, y, z [m] of every
+    /// hinge point and the tip (`<hinge point>_x|_y|_z`, 38 of the 64
+    /// channels of the NM80 blade's record: a deterministic function of
+    /// `q`, for output-only identification from positions).
+    pub hinge_points: bool,
 }
 
 impl DecayParams {
-    /// 40 s, 0.5 ms, 2 kHz, the reference perturbation times `amplitude_scale`.
+    /// 40 s, 0.5 ms, 2 kHz, the reference perturbation times
+    /// `amplitude_scale`, no hinge-point positions in the record.
     pub fn reference(amplitude_scale: f64) -> Self {
         Self {
             duration: 40.0,
@@ -70,6 +77,7 @@ impl DecayParams {
             sample_rate: 2000.0,
             amplitude_scale,
             perturbation: Perturbation::reference(),
+            hinge_points: false,
         }
     }
 
@@ -151,9 +159,9 @@ pub fn identified_states(model: &AeroelasticModel, inflow_state: bool) -> Vec<St
 
 /// Channel list of a model's decay record: `q1..qn [rad]`, then with a
 /// dynamic wake `a [-]` and `qd1..qdn [rad/s]`, otherwise `qd1..qdn` and
-/// `a`; then `a_prime [-]`, `thrust [N]`, `power [W]` and
-/// `<hinge point>_x|_y|_z [m]`.
-pub fn decay_channels(model: &AeroelasticModel) -> Vec<Channel> {
+/// `a`; then `a_prime [-]`, `thrust [N]`, `power [W]` and, with
+/// `hinge_points`, `<hinge point>_x|_y|_z [m]`.
+pub fn decay_channels(model: &AeroelasticModel, hinge_points: bool) -> Vec<Channel> {
     let n = model.n_dof();
     let mut ch: Vec<Channel> = (0..n)
         .map(|i| Channel::new(hinge_angle_channel(i), "rad"))
@@ -169,7 +177,12 @@ pub fn decay_channels(model: &AeroelasticModel) -> Vec<Channel> {
     ch.push(Channel::new("a_prime", "-"));
     ch.push(Channel::new("thrust", "N"));
     ch.push(Channel::new("power", "W"));
-    for name in &model.layout.hinge_points {
+    let names = if hinge_points {
+        &model.layout.hinge_points[..]
+    } else {
+        &[]
+    };
+    for name in names {
         for c in ["x", "y", "z"] {
             ch.push(Channel::new(format!("{name}_{c}"), "m"));
         }
@@ -177,7 +190,8 @@ pub fn decay_channels(model: &AeroelasticModel) -> Vec<Channel> {
     ch
 }
 
-/// Evaluate the system at (t, x) and write one sample of the channels.
+/// Evaluate the system at (t, x) and write one sample of the channels
+/// (the hinge-point positions when `out` has room for them).
 fn sample(
     sys: &mut AeroelasticSystem<'_>,
     t: f64,
@@ -191,7 +205,9 @@ fn sample(
 }
 
 /// Write one sample of the channels at the state `x` the system was last
-/// evaluated at (its scratch holds the loads and kinematics of `x`).
+/// evaluated at (its scratch holds the loads and kinematics of `x`); the
+/// hinge-point positions only when `out` has room for them
+/// ([`decay_channels`] with `hinge_points`).
 fn sample_evaluated(sys: &AeroelasticSystem<'_>, x: &[f64], i75: usize, out: &mut [f64]) {
     let m = sys.model();
     let n = m.n_dof();
@@ -218,6 +234,9 @@ fn sample_evaluated(sys: &AeroelasticSystem<'_>, x: &[f64], i75: usize, out: &mu
     out[2 * n + 2] = b * sys.totals.thrust;
     out[2 * n + 3] = b * sys.totals.power;
     let mut c = 2 * n + 4;
+    if out.len() == c {
+        return;
+    }
     for &k in &m.hinge_points {
         let p = sys.mb.point_position_hub(k);
         out[c..c + 3].copy_from_slice(&[p.x, p.y, p.z]);
@@ -292,7 +311,7 @@ pub fn free_decay_from(
     );
     let rk4 = params.rk4_params()?;
     let every = rk4.observe_every;
-    let channels = decay_channels(model);
+    let channels = decay_channels(model, params.hinge_points);
     let nc = channels.len();
     let i75 = model.section_near(0.75);
     let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
@@ -380,8 +399,30 @@ mod tests {
             let mut p = DecayParams::reference(1.0);
             p.duration = 0.02;
             p.sample_rate = 500.0; // every 4th step
+            p.hinge_points = true;
             let run = free_decay(&m, &st, &p).unwrap();
             assert_eq!(run.record.n_samples(), 11);
+            // without the hinge points: the same leading channels, to the bit
+            let short = free_decay(
+                &m,
+                &st,
+                &DecayParams {
+                    hinge_points: false,
+                    ..p.clone()
+                },
+            )
+            .unwrap()
+            .record;
+            let (ns, nl) = (short.n_channels(), run.record.n_channels());
+            assert_eq!(nl - ns, 3 * m.hinge_points.len());
+            assert_eq!(short.channels(), &run.record.channels()[..ns]);
+            for k in 0..11 {
+                let (a, b) = (
+                    &short.as_slice()[k * ns..][..ns],
+                    &run.record.as_slice()[k * nl..][..ns],
+                );
+                assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()));
+            }
             // the user's spelling (`--wake dynamic`), not a Rust debug name
             assert_eq!(run.record.metadata["wake"], wake.name());
             assert_eq!(

@@ -34,6 +34,7 @@ fn era_on_hinge_point_positions_gives_the_exact_linearization_modes() {
     let mut o = StudyOptions::standard(Wake::Frozen);
     o.decay.sample_rate = 100.0;
     o.decay.amplitude_scale = 0.05;
+    o.decay.hinge_points = true;
     let Excitation::ModeShapes(p) = &mut o.excitation else {
         unreachable!("the standard excitation is the mode shapes")
     };

@@ -61,6 +61,11 @@ pub struct AnalyzeArgs {
     /// Do not write the decay records.
     #[arg(long)]
     pub no_records: bool,
+    /// Also record the hub-frame x, y, z [m] of every hinge point and the
+    /// tip (38 more channels on the NM80 blade, about 2.5 times the record
+    /// size; a function of q, for output-only identification from positions).
+    #[arg(long)]
+    pub hinge_points: bool,
     /// File format of the decay records: `parquet` (lossless, about 4 times
     /// smaller than CSV and faster to write) or `csv`.
     #[arg(long, value_enum, default_value = "parquet")]
@@ -173,13 +178,14 @@ fn draws_flaplag(args: &AnalyzeArgs) -> bool {
 pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
     check_winds(args)?;
     let blade = load_blade(&args.blade)?;
-    let options = study_options(
+    let mut options = study_options(
         args.wake,
         args.induction,
         args.duration,
         args.amplitude_scale,
         args.excitation,
     )?;
+    options.decay.hinge_points = args.hinge_points;
     let threads = match args.threads {
         Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),

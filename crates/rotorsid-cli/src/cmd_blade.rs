@@ -144,6 +144,7 @@ pub fn decay(
         sample_rate,
         amplitude_scale: args.amplitude_scale,
         perturbation: Perturbation::reference(),
+        hinge_points: true,
     };
     let bar = progress.then(|| {
         let b = indicatif::ProgressBar::new(100);

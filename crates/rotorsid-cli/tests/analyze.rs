@@ -34,25 +34,31 @@ fn tiny_analyze(duration: &str) -> Command {
 
 /// The default records (Parquet) hold the same bits as `--records csv`,
 /// both read back by capture's one reader (the route `identify` takes), and
-/// are several times smaller.
+/// are several times smaller. Without `--hinge-points` the records hold
+/// the same leading channels (q, q̇, a, a′, thrust, power) to the bit and
+/// none of the hinge-point positions.
 #[test]
 fn parquet_records_hold_the_csv_records_bits() {
     let dir = tempfile::tempdir().unwrap();
-    let run = |format: Option<&str>, out: &Path| {
+    let run = |args: &[&str], out: &Path| {
         let mut cmd = tiny_analyze("1");
         cmd.args(["--threads", "1", "--quiet"])
             .arg("--no-plots")
+            .args(args)
             .arg("--out")
             .arg(out);
-        if let Some(f) = format {
-            cmd.args(["--records", f]);
-        }
         let r = cmd.output().unwrap();
         assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     };
-    let (a, b) = (dir.path().join("pq"), dir.path().join("csv"));
-    run(None, &a);
-    run(Some("csv"), &b);
+    let (a, b, c) = (
+        dir.path().join("pq"),
+        dir.path().join("csv"),
+        dir.path().join("default"),
+    );
+    run(&["--hinge-points"], &a);
+    run(&["--hinge-points", "--records", "csv"], &b);
+    run(&[], &c);
+    let short = rotorsid_capture::read_record(&c.join("records/decay_7ms.parquet")).unwrap();
     let pq_path = a.join("records/decay_7ms.parquet");
     let csv_path = b.join("records/decay_7ms.csv");
     let pq = rotorsid_capture::read_record(&pq_path).unwrap();
@@ -64,6 +70,24 @@ fn parquet_records_hold_the_csv_records_bits() {
         r.as_slice().iter().map(|v| v.to_bits()).collect()
     };
     assert_eq!(bits(&pq), bits(&csv));
+    // the default record: the leading channels of the full one, no positions
+    let (ns, nl) = (short.n_channels(), pq.n_channels());
+    assert_eq!(ns, 2 * 15 + 4, "{:?}", short.channels());
+    assert_eq!(short.channels(), &pq.channels()[..ns]);
+    assert!(
+        pq.channels()[ns..]
+            .iter()
+            .all(|c| c.unit.as_deref() == Some("m"))
+    );
+    assert_eq!(short.n_samples(), pq.n_samples());
+    for (k, row) in short.as_slice().chunks(ns).enumerate() {
+        let full = &pq.as_slice()[k * nl..][..ns];
+        assert!(
+            row.iter()
+                .zip(full)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
+    }
     let size = |p: &Path| std::fs::metadata(p).unwrap().len();
     assert!(
         3 * size(&pq_path) < size(&csv_path),
@@ -100,8 +124,9 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
     );
     let n_dof = 15;
 
-    // the record: time, q1..q15, qd1..qd15, a, a_prime, thrust, power, then
-    // x, y, z of every hinge point; 2 s at 2 kHz; every value finite
+    // the record: time, q1..q15, qd1..qd15, a, a_prime, thrust, power (no
+    // hinge-point positions without `--hinge-points`); 2 s at 2 kHz; every
+    // value finite
     let csv = read(&out.join("records/decay_7ms.csv"));
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
@@ -118,9 +143,8 @@ fn analyze_writes_records_summary_and_the_periodic_rotor_figures() {
         assert!(names.contains(&c), "{c} missing: {header:?}");
     }
     assert!(header.contains(&"q1 [rad]") && header.contains(&"thrust [N]"));
-    let hinge_xyz = names.iter().filter(|n| n.ends_with("_x")).count();
-    assert!(hinge_xyz >= 3, "{header:?}");
-    assert_eq!(header.len(), 1 + 2 * n_dof + 4 + 3 * hinge_xyz);
+    assert!(!names.iter().any(|n| n.ends_with("_x")), "{header:?}");
+    assert_eq!(header.len(), 1 + 2 * n_dof + 4);
     let rows: Vec<Vec<f64>> = lines
         .map(|l| {
             l.split(',')
