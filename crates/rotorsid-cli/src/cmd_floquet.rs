@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use crate::cmd_identify_periodic::{ExactBlock, PeriodicDocument, VacuumFrequencies, pair};
 use anyhow::{Context, bail};
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::multiplier_distance;
@@ -11,7 +12,6 @@ use rotorsid_periodic::{
     ExperimentParams, FLOQUET_PARAMS, PeriodicRotor, STATE_NAMES, exact_monodromy, identify_rotor,
     unit_perturbations,
 };
-use serde_json::{Value, json};
 
 use crate::args::load_blade;
 
@@ -104,7 +104,7 @@ pub fn run(args: &FloquetArgs) -> anyhow::Result<()> {
 }
 
 /// The Floquet analysis (no printing): the `--json` document and the tables.
-pub fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
+pub fn analyse(args: &FloquetArgs) -> anyhow::Result<(PeriodicDocument, String)> {
     if let Some(b) = &args.blade {
         return analyse_blade(args, b);
     }
@@ -130,9 +130,9 @@ pub fn analyse(args: &FloquetArgs) -> anyhow::Result<(Value, String)> {
         max_halvings: 8,
     };
     let (mut doc, text) = analyse_rotor(&p, args, &exact, "flap-lag rotor: ".into())?;
-    doc["time"] = json!("azimuth psi [rad]: dt in rad, frequency_hz in cycles per radian");
-    doc["case"] = json!("flaplag");
-    doc["params"] = serde_json::to_value(&p)?;
+    doc.time = Some("azimuth psi [rad]: dt in rad, frequency_hz in cycles per radian");
+    doc.case = Some("flaplag");
+    doc.params = Some(serde_json::to_value(&p)?);
     Ok((doc, text))
 }
 
@@ -152,7 +152,7 @@ fn analyse_rotor<R: PeriodicRotor>(
     args: &FloquetArgs,
     settings: &ExactSettings,
     header: String,
-) -> anyhow::Result<(Value, String)> {
+) -> anyhow::Result<(PeriodicDocument, String)> {
     use std::fmt::Write;
     let deltas = unit_perturbations(rotor, args.perturbation);
     let ex = ExperimentParams {
@@ -238,17 +238,15 @@ fn analyse_rotor<R: PeriodicRotor>(
         &id.vaf_percent,
         period / args.samples_per_rev as f64,
     );
-    if let Some(modes) = doc["floquet"]["modes"].as_array_mut() {
-        for (m, fm) in modes.iter_mut().zip(&id.floquet.modes) {
-            m["frequency_per_rev"] = json!(fm.frequency_hz * period);
-        }
+    for m in &mut doc.floquet.modes {
+        m.frequency_per_rev = Some(m.frequency_hz * period);
     }
-    doc["steady_state"] = serde_json::to_value(&id.steady)?;
-    doc["exact"] = json!({
-        "multipliers": exact_mu.iter().map(|c| json!([c.re, c.im])).collect::<Vec<_>>(),
-        "spectral_radius": exact_rho,
-        "steps_per_revolution": exact.steps_per_revolution,
-        "error_estimate": exact.error_estimate,
+    doc.steady_state = Some(serde_json::to_value(&id.steady)?);
+    doc.exact = Some(ExactBlock {
+        error_estimate: exact.error_estimate,
+        multipliers: exact_mu.iter().map(|c| pair(*c)).collect(),
+        spectral_radius: exact_rho,
+        steps_per_revolution: exact.steps_per_revolution,
     });
     Ok((doc, text))
 }
@@ -269,7 +267,7 @@ fn numbers(flag: &str, text: &str, min: usize, max: usize) -> anyhow::Result<Vec
 }
 
 /// `--blade`: the blade made rigid, identified and exact.
-fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, String)> {
+fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(PeriodicDocument, String)> {
     if !args.params.is_empty() {
         bail!("--param belongs to --case flaplag, not to --blade");
     }
@@ -333,13 +331,13 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(Value, Strin
         max_halvings: 3,
     };
     let (mut doc, text) = analyse_rotor(&model, args, &exact, header)?;
-    doc["time"] = json!("t [s]: dt in s, frequency_hz in Hz");
-    doc["case"] = json!("rigid_blade");
-    doc["blade"] = json!(model.name);
-    doc["operation"] = serde_json::to_value(op)?;
-    doc["rigid_blade"] = serde_json::to_value(&model.blade)?;
-    doc["vacuum_per_rev_squared"] = json!({"K": k, "K2": k2});
-    doc["reference_parameters"] = serde_json::to_value(model.to_flaplag())?;
+    doc.time = Some("t [s]: dt in s, frequency_hz in Hz");
+    doc.case = Some("rigid_blade");
+    doc.blade = Some(model.name.clone());
+    doc.operation = Some(serde_json::to_value(op)?);
+    doc.rigid_blade = Some(serde_json::to_value(&model.blade)?);
+    doc.vacuum_per_rev_squared = Some(VacuumFrequencies { K: k, K2: k2 });
+    doc.reference_parameters = Some(serde_json::to_value(model.to_flaplag())?);
     Ok((doc, text))
 }
 
@@ -375,6 +373,7 @@ const MAX_STEPS_PER_RECORD: usize = 100_000_000;
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::Value;
 
     fn args(params: Vec<String>, json: Option<PathBuf>) -> FloquetArgs {
         FloquetArgs {

@@ -18,7 +18,10 @@ use rotorsid_ident::{
     LsqParams, PeriodSource, PeriodicModel, PeriodicParams, identify_periodic, prepare_periodic,
     reconstruction_vaf,
 };
-use serde_json::{Value, json};
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use serde_json::Value;
 
 /// The options of the periodic path of `rotorsid identify`.
 #[derive(Debug, Clone, clap::Args)]
@@ -131,7 +134,7 @@ pub fn run(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<()> {
 }
 
 /// The JSON document and the printed table.
-fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(Value, String)> {
+fn analyse(inputs: &Inputs, opts: &PeriodicOptions) -> anyhow::Result<(PeriodicDocument, String)> {
     if inputs.files.is_empty() {
         bail!("no input files");
     }
@@ -244,76 +247,233 @@ fn samples_from_frequency(f: f64, dt: f64) -> anyhow::Result<usize> {
     Ok(r as usize)
 }
 
-fn pair(c: rotorsid_floquet::faer::c64) -> Value {
-    json!([c.re, c.im])
+/// A complex number as `[re, im]`.
+pub fn pair(c: rotorsid_floquet::faer::c64) -> [f64; 2] {
+    [c.re, c.im]
 }
 
-/// The `"kind": "periodic"` JSON document.
+/// The `"kind": "periodic"` document of `identify --period-samples` and,
+/// with its `Option` fields set, of `floquet --json`.
+///
+/// The fields are declared in alphabetical order, the order the document
+/// had when it was a `serde_json::Value` map (both commands' files stay byte
+/// for byte what they were); the `floquet`-only fields are left out when
+/// `None`. The foreign structs `floquet` adds (`params`, `steady_state`,
+/// `operation`, ...) are kept as [`serde_json::Value`] maps, whose keys are
+/// sorted, for the same reason.
+#[derive(Debug, Serialize)]
+pub struct PeriodicDocument {
+    /// Per azimuth step, the least-squares diagnostics of its `A_k`.
+    pub azimuth_steps: AzimuthSteps,
+    /// `floquet --blade`: the blade's name.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub blade: Option<String>,
+    /// `floquet`: `flaplag` or `rigid_blade`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub case: Option<&'static str>,
+    /// Sample interval (the records' time unit: s, or rad of azimuth).
+    pub dt: f64,
+    /// `floquet`: the exact monodromy's multipliers.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub exact: Option<ExactBlock>,
+    /// The Floquet analysis of the identified monodromy.
+    pub floquet: FloquetBlock,
+    /// Always `periodic`.
+    pub kind: &'static str,
+    /// The worst condition number over the azimuth steps.
+    pub max_condition_number: f64,
+    /// `floquet --blade`: the operating point (sorted map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub operation: Option<Value>,
+    /// `floquet --case flaplag`: the rotor's parameters (sorted map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub params: Option<Value>,
+    /// Samples per revolution N.
+    pub period_samples: usize,
+    /// `floquet --blade`: the equivalent reference flap–lag parameters
+    /// (sorted map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference_parameters: Option<Value>,
+    /// `floquet --blade`: the rigid blade (sorted map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rigid_blade: Option<Value>,
+    /// Rotor frequency, 1/(N dt) [1/time unit].
+    pub rotor_frequency_hz: f64,
+    /// The identified states, in the model's order.
+    pub states: Vec<String>,
+    /// `floquet`: the periodic steady state by shooting (sorted map).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub steady_state: Option<Value>,
+    /// `floquet`: the time unit of `dt` and `frequency_hz`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time: Option<&'static str>,
+    /// `floquet --blade`: the rotating flap and lag frequencies² in vacuum
+    /// [per rev²].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vacuum_per_rev_squared: Option<VacuumFrequencies>,
+    /// Reconstruction VAF of each state [%].
+    pub vaf_percent: BTreeMap<String, f64>,
+}
+
+/// The least-squares diagnostics of each azimuth step's `A_k`.
+#[derive(Debug, Serialize)]
+pub struct AzimuthSteps {
+    /// Columns of the data `X̄_k` used.
+    pub columns: Vec<usize>,
+    /// Condition number of `X̄_k`.
+    pub condition_numbers: Vec<f64>,
+    /// Smallest singular value of `X̄_k`.
+    pub min_singular_values: Vec<f64>,
+    /// Solve route (`Qr`, ...).
+    pub routes: Vec<String>,
+}
+
+/// The Floquet analysis of the identified monodromy.
+#[derive(Debug, Serialize)]
+pub struct FloquetBlock {
+    /// Stability margin 1 − ρ.
+    pub margin: f64,
+    /// The modes, as in the table.
+    pub modes: Vec<FloquetModeDoc>,
+    /// Multipliers `[re, im]`.
+    pub multipliers: Vec<[f64; 2]>,
+    /// Largest multiplier modulus ρ.
+    pub spectral_radius: f64,
+    /// Whether ρ < 1.
+    pub stable: bool,
+    /// The stability verdict.
+    pub verdict: rotorsid_floquet::Verdict,
+}
+
+/// One Floquet mode.
+#[derive(Debug, Serialize)]
+pub struct FloquetModeDoc {
+    /// Damping ratio (a fraction).
+    pub damping_ratio: f64,
+    /// The harmonic with the largest participation.
+    pub dominant_harmonic: i64,
+    /// Floquet exponent `[re, im]` [1/time unit].
+    pub exponent: [f64; 2],
+    /// Principal frequency [1/time unit].
+    pub frequency_hz: f64,
+    /// `floquet`: the frequency per revolution.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub frequency_per_rev: Option<f64>,
+    /// Participation of each listed harmonic.
+    pub harmonic_participation: Vec<f64>,
+    /// The listed harmonics −H..H.
+    pub harmonics: Vec<i64>,
+    /// Whether the mode is one of a complex pair.
+    pub is_pair: bool,
+    /// Multiplier `[re, im]`.
+    pub multiplier: [f64; 2],
+    /// Its modulus.
+    pub multiplier_modulus: f64,
+    /// `--periodic-shapes`: p(k) for k = 0..N, one row of `[re, im]` per
+    /// state.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub periodic_shape: Option<Vec<Vec<[f64; 2]>>>,
+    /// Principal exponent `[re, im]` [1/time unit].
+    pub principal_exponent: [f64; 2],
+    /// Monodromy eigenvector `[re, im]` per state.
+    pub shape: Vec<[f64; 2]>,
+}
+
+/// The exact monodromy of `floquet`.
+#[derive(Debug, Serialize)]
+pub struct ExactBlock {
+    /// The error estimate of the converged monodromy.
+    pub error_estimate: f64,
+    /// Multipliers `[re, im]`.
+    pub multipliers: Vec<[f64; 2]>,
+    /// Largest multiplier modulus.
+    pub spectral_radius: f64,
+    /// RK4 steps per revolution it converged at.
+    pub steps_per_revolution: usize,
+}
+
+/// The rotating flap and lag frequencies² in vacuum [per rev²].
+#[derive(Debug, Serialize)]
+#[allow(non_snake_case)]
+pub struct VacuumFrequencies {
+    /// Flap, K.
+    pub K: f64,
+    /// Lag, K2.
+    pub K2: f64,
+}
+
+/// The `"kind": "periodic"` JSON document ([`PeriodicDocument`] with none
+/// of the `floquet` fields).
 ///
 /// Besides the Floquet results it carries the time-invariant fields that make
 /// sense per azimuth step: for each `A_k` the condition number and smallest
 /// singular value of its data `X̄_k`, the number of columns used and the
 /// solve route, and their worst case (`max_condition_number`).
-pub(crate) fn document(fl: &FloquetAnalysis, model: &PeriodicModel, vaf: &[f64], dt: f64) -> Value {
+pub fn document(
+    fl: &FloquetAnalysis,
+    model: &PeriodicModel,
+    vaf: &[f64],
+    dt: f64,
+) -> PeriodicDocument {
     let states = &model.states;
     let n_states = model.states.len();
-    let modes: Vec<Value> = fl
+    let modes = fl
         .modes
         .iter()
-        .map(|m| {
-            let mut mode = json!({
-                "frequency_hz": m.frequency_hz,
-                "damping_ratio": m.damping_ratio,
-                "multiplier": pair(m.multiplier),
-                "multiplier_modulus": m.multiplier.norm(),
-                "exponent": pair(m.exponent),
-                "principal_exponent": pair(m.principal_exponent),
-                "dominant_harmonic": m.dominant_harmonic,
-                "harmonics": m.harmonics,
-                "harmonic_participation": m.harmonic_participation,
-                "is_pair": m.is_pair,
-                "shape": m.eigenvector.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
-            });
-            if !m.periodic_shape.is_empty() {
-                // p(k) for k = 0..N, one row of [re, im] per state.
-                mode["periodic_shape"] = m
-                    .periodic_shape
+        .map(|m| FloquetModeDoc {
+            damping_ratio: m.damping_ratio,
+            dominant_harmonic: m.dominant_harmonic,
+            exponent: pair(m.exponent),
+            frequency_hz: m.frequency_hz,
+            frequency_per_rev: None,
+            harmonic_participation: m.harmonic_participation.clone(),
+            harmonics: m.harmonics.clone(),
+            is_pair: m.is_pair,
+            multiplier: pair(m.multiplier),
+            multiplier_modulus: m.multiplier.norm(),
+            periodic_shape: (!m.periodic_shape.is_empty()).then(|| {
+                m.periodic_shape
                     .chunks(n_states)
-                    .map(|row| row.iter().map(|c| pair(*c)).collect::<Vec<_>>())
-                    .collect::<Vec<_>>()
-                    .into();
-            }
-            mode
+                    .map(|row| row.iter().map(|c| pair(*c)).collect())
+                    .collect()
+            }),
+            principal_exponent: pair(m.principal_exponent),
+            shape: m.eigenvector.iter().map(|c| pair(*c)).collect(),
         })
         .collect();
-    let vaf_map: serde_json::Map<String, Value> = states
-        .iter()
-        .zip(vaf)
-        .map(|(s, v)| (s.clone(), json!(v)))
-        .collect();
-    json!({
-        "kind": "periodic",
-        "period_samples": fl.period_samples,
-        "dt": dt,
-        "rotor_frequency_hz": 1.0 / fl.period,
-        "states": states,
-        "max_condition_number": model.max_condition_number(),
-        "azimuth_steps": {
-            "condition_numbers": model.condition_numbers,
-            "min_singular_values": model.min_singular_values,
-            "columns": model.columns,
-            "routes": model.routes.iter().map(|r| format!("{r:?}")).collect::<Vec<_>>(),
+    PeriodicDocument {
+        azimuth_steps: AzimuthSteps {
+            columns: model.columns.clone(),
+            condition_numbers: model.condition_numbers.clone(),
+            min_singular_values: model.min_singular_values.clone(),
+            routes: model.routes.iter().map(|r| format!("{r:?}")).collect(),
         },
-        "floquet": {
-            "multipliers": fl.multipliers.iter().map(|c| pair(*c)).collect::<Vec<_>>(),
-            "spectral_radius": fl.spectral_radius,
-            "margin": fl.margin,
-            "stable": fl.stable,
-            "verdict": fl.verdict,
-            "modes": modes,
+        blade: None,
+        case: None,
+        dt,
+        exact: None,
+        floquet: FloquetBlock {
+            margin: fl.margin,
+            modes,
+            multipliers: fl.multipliers.iter().map(|c| pair(*c)).collect(),
+            spectral_radius: fl.spectral_radius,
+            stable: fl.stable,
+            verdict: fl.verdict,
         },
-        "vaf_percent": vaf_map,
-    })
+        kind: "periodic",
+        max_condition_number: model.max_condition_number(),
+        operation: None,
+        params: None,
+        period_samples: fl.period_samples,
+        reference_parameters: None,
+        rigid_blade: None,
+        rotor_frequency_hz: 1.0 / fl.period,
+        states: states.clone(),
+        steady_state: None,
+        time: None,
+        vacuum_per_rev_squared: None,
+        vaf_percent: states.iter().cloned().zip(vaf.iter().copied()).collect(),
+    }
 }
 
 /// The per-mode column of the Floquet table, with the verdict's tolerance.
@@ -378,6 +538,7 @@ mod tests {
     use rotorsid_capture::{Channel, write_csv};
     use rotorsid_floquet::{PeriodicLinearSystem, discretize_periodic, monodromy_discrete};
     use rotorsid_ident::{SolveRoute, simulate_periodic};
+    use serde_json::json;
     use std::path::Path;
 
     /// Damped Mathieu, T = 1 s (Ω = 2π rad/s): q̈ + c q̇ + (δ + ε cos Ωt) q = 0.
@@ -444,6 +605,48 @@ mod tests {
             json,
             time_tolerance: 1e-3,
         }
+    }
+
+    /// The typed document keeps the key order of the `serde_json::Value`
+    /// map it replaced (alphabetical, so existing files stay byte for
+    /// byte), leaves out the `floquet`-only fields, and a non-finite number
+    /// in it is refused naming its path instead of being written as `null`
+    /// (what `json!` did).
+    #[test]
+    fn the_periodic_document_is_typed_ordered_and_finite() {
+        let dir = tempfile::tempdir().unwrap();
+        let (files, _) = write_records(dir.path(), 50, false);
+        let opts = PeriodicOptions {
+            period_samples: Some(50),
+            periodic_shapes: true,
+            ..Default::default()
+        };
+        let (mut doc, _) = analyse(&inputs(files, None), &opts).unwrap();
+        let text = crate::json::to_text(&doc).unwrap();
+        let top: Vec<&str> = text
+            .lines()
+            .filter_map(|l| l.strip_prefix("  \"")?.split('"').next())
+            .collect();
+        assert_eq!(
+            top,
+            [
+                "azimuth_steps",
+                "dt",
+                "floquet",
+                "kind",
+                "max_condition_number",
+                "period_samples",
+                "rotor_frequency_hz",
+                "states",
+                "vaf_percent"
+            ]
+        );
+        let v: Value = serde_json::from_str(&text).unwrap();
+        let mode = v["floquet"]["modes"][0].as_object().unwrap();
+        assert!(mode.contains_key("periodic_shape") && !mode.contains_key("frequency_per_rev"));
+        doc.vaf_percent.insert("q".into(), f64::NAN);
+        let err = crate::json::to_text(&doc).unwrap_err().to_string();
+        assert!(err.contains("`vaf_percent.q`"), "{err}");
     }
 
     #[test]
