@@ -170,6 +170,24 @@ pub struct OperatingPointResult {
 }
 
 impl OperatingPointResult {
+    /// The deflection ([`mode_deflection`]) of exact mode `e` and, when it
+    /// has an identified partner, the partner's (its shape over the hinge
+    /// angles) with their MAC: what Figs. 6–7 draw.
+    pub fn deflections_of_exact(
+        &self,
+        e: usize,
+    ) -> (ModeDeflection, Option<(ModeDeflection, f64)>) {
+        let n = self.model.n_dof();
+        let exact = mode_deflection(&self.model, &self.steady, &self.exact_modes[e].shape);
+        let identified = self.identified_for_exact(e).map(|(m, mac)| {
+            (
+                mode_deflection(&self.model, &self.steady, &m.shape[..n]),
+                mac,
+            )
+        });
+        (exact, identified)
+    }
+
     /// The identified partner of exact mode `e`, if any.
     pub fn identified_for_exact(&self, e: usize) -> Option<(&Mode, f64)> {
         self.pairs

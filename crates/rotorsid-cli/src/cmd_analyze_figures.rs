@@ -6,8 +6,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use rotorsid_aeroelastic::study::{Study, mode_deflection};
-use rotorsid_plot::{Chart, Figure, Legend, Series, Style, Theme, thinned};
+use rotorsid_aeroelastic::study::{ModeDeflection, Study};
+use rotorsid_plot::{
+    Chart, Deflection, Figure, Legend, Response, Series, Style, Theme, mode_shape_chart,
+    singular_values_chart, thinned,
+};
 
 /// The zoomed window of Fig. 4 [s].
 const FIG4_ZOOM_S: f64 = 2.0;
@@ -96,30 +99,15 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         });
     }
     // Fig. 3: singular values of the data matrix
-    let series = study
+    let sets = study
         .points
         .iter()
-        .enumerate()
-        .map(|(c, p)| Series {
-            name: format!("{} m/s (cond {:.2e})", p.wind_speed, p.condition_number),
-            points: p
-                .singular_values
-                .iter()
-                .enumerate()
-                .map(|(i, &s)| ((i + 1) as f64, s))
-                .collect(),
-            style: Style::LineMarkers,
-            color: c,
+        .map(|p| {
+            let name = format!("{} m/s (cond {:.2e})", p.wind_speed, p.condition_number);
+            (name, &p.singular_values[..])
         })
         .collect();
-    let chart = Chart {
-        title: "Singular values of the data matrix".into(),
-        x_label: "index [-]".into(),
-        y_label: "singular value [-]".into(),
-        log_y: true,
-        legend: Legend::Outside,
-        series,
-    };
+    let chart = singular_values_chart(sets, Legend::Outside);
     written.extend(chart.write(&Theme::REPORT, &out.join("fig3_singular_values"))?);
     for p in &study.points {
         let u = p.wind_speed;
@@ -149,27 +137,20 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             let vaf = p.vaf_percent[i].1;
             let hinge = p.model.layout.dof_name(i);
             let y_label = "hinge angle − steady [rad]";
-            let zoom = Chart {
+            let zoom = Response {
                 title: format!("first {:.1} s", rec.time(k_zoom - 1) - rec.t0()),
                 x_label: "time [s]".into(),
                 y_label: y_label.into(),
-                log_y: false,
                 legend: Legend::Outside,
-                series: vec![
-                    Series {
-                        name: "original (simulation)".into(),
-                        points: thinned(&t[..k_zoom], &orig[..k_zoom], 4000),
-                        style: Style::Line,
-                        color: 0,
-                    },
-                    Series {
-                        name: "identified model".into(),
-                        points: thinned(&t[..k_zoom], &idv[..k_zoom], 4000),
-                        style: Style::Dashed,
-                        color: 1,
-                    },
-                ],
-            };
+                x: &t[..k_zoom],
+                original_name: "original (simulation)".into(),
+                original: &orig[..k_zoom],
+                model_name: "identified model".into(),
+                model: &idv[..k_zoom],
+                model_style: Style::Dashed,
+                max_points: 4000,
+            }
+            .chart();
             let rest = Chart {
                 title: format!("residual, first {:.1} s", rec.time(k_end - 1) - rec.t0()),
                 x_label: "time [s]".into(),
@@ -196,34 +177,26 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
         if let Some(ia) = p.states.iter().position(|s| s == "a") {
             let orig: Vec<f64> = rec.channel("a")?.to_vec();
             let vaf = p.vaf_percent[ia].1;
-            let chart = Chart {
+            let chart = Response {
                 title: format!("Axial induction factor at {u} m/s"),
                 x_label: "time [s]".into(),
                 y_label: "a − steady a [-]".into(),
-                log_y: false,
                 legend: Legend::Outside,
-                series: vec![
-                    Series {
-                        name: "original".into(),
-                        points: thinned(&t, &orig, 4000),
-                        style: Style::Line,
-                        color: 0,
-                    },
-                    Series {
-                        name: format!("identified (VAF {vaf:.1} %)"),
-                        points: thinned(&t, &col(ia), 4000),
-                        style: Style::Dashed,
-                        color: 1,
-                    },
-                ],
-            };
+                x: &t,
+                original_name: "original".into(),
+                original: &orig,
+                model_name: format!("identified (VAF {vaf:.1} %)"),
+                model: &col(ia),
+                model_style: Style::Dashed,
+                max_points: 4000,
+            }
+            .chart();
             written
                 .extend(chart.write(&Theme::REPORT, &out.join(format!("fig5_induction_{u}ms")))?);
         }
     }
     // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
     if let Some(p) = study.points.first() {
-        let n = p.model.n_dof();
         for (fig, want) in [
             ("fig6_first_flap", "1st flap"),
             ("fig7_first_lag", "1st lag"),
@@ -231,70 +204,19 @@ pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<Pat
             let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
                 continue;
             };
-            let ex = mode_deflection(&p.model, &p.steady, &p.exact_modes[e].shape);
-            let mut series = vec![
-                Series {
-                    name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
-                    points: ex
-                        .radius
-                        .iter()
-                        .copied()
-                        .zip(ex.flap.iter().copied())
-                        .collect(),
-                    style: Style::Dashed,
-                    color: 0,
-                },
-                Series {
-                    name: "exact lagwise".into(),
-                    points: ex
-                        .radius
-                        .iter()
-                        .copied()
-                        .zip(ex.lag.iter().copied())
-                        .collect(),
-                    style: Style::Dashed,
-                    color: 1,
-                },
-            ];
-            if let Some((m, mac)) = p.identified_for_exact(e) {
-                let id = mode_deflection(&p.model, &p.steady, &m.shape[..n]);
-                series.push(Series {
-                    name: format!(
-                        "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
-                        id.coupling_percent
-                    ),
-                    points: id
-                        .radius
-                        .iter()
-                        .copied()
-                        .zip(id.flap.iter().copied())
-                        .collect(),
-                    style: Style::LineMarkers,
-                    color: 0,
-                });
-                series.push(Series {
-                    name: "identified lagwise".into(),
-                    points: id
-                        .radius
-                        .iter()
-                        .copied()
-                        .zip(id.lag.iter().copied())
-                        .collect(),
-                    style: Style::LineMarkers,
-                    color: 1,
-                });
+            fn deflection(d: &ModeDeflection) -> Deflection<'_> {
+                Deflection::new(&d.radius, &d.flap, &d.lag, d.coupling_percent)
             }
-            let chart = Chart {
-                title: format!(
+            let (ex, id) = p.deflections_of_exact(e);
+            let chart = mode_shape_chart(
+                format!(
                     "{want} mode at {} m/s ({:.3} Hz), tip deflection 1 m",
                     p.wind_speed, p.exact_modes[e].frequency_hz
                 ),
-                x_label: "radius [m]".into(),
-                y_label: "deflection [m]".into(),
-                log_y: false,
-                legend: Legend::Outside,
-                series,
-            };
+                Legend::Outside,
+                deflection(&ex),
+                id.as_ref().map(|(d, mac)| (deflection(d), *mac)),
+            );
             written.extend(chart.write(&Theme::REPORT, &out.join(fig))?);
         }
     }

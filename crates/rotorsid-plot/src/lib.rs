@@ -24,6 +24,11 @@
 //!   over the data. Dashed series are dashed in the legend too; tick labels
 //!   switch to scientific notation below 0.01 and from 1e5 on; an x axis of
 //!   whole numbers only (indices) is labelled with whole numbers only.
+//! - The charts of a study from plain numbers, one builder each for
+//!   `rotorsid analyze` and `cargo xtask validate`:
+//!   [`singular_values_chart`] (Fig. 3), [`Response`] (a record against a
+//!   model's response: Figs. 4, 5, 14–15), [`mode_shape_chart`] with
+//!   [`Deflection`] (Figs. 6–7).
 //! - [`thinned`]: at most n evenly strided points of a long time series (for
 //!   drawing only).
 //!
@@ -63,7 +68,9 @@
 //! - `thiserror`: the typed [`Error`].
 
 mod chart;
+mod charts;
 mod figure;
 
 pub use chart::{Chart, Error, Legend, PALETTE, Series, Style, Theme, thinned};
+pub use charts::{Deflection, Response, mode_shape_chart, singular_values_chart};
 pub use figure::{Figure, Layout, Rect, overlaps};

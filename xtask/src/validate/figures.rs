@@ -11,8 +11,11 @@
 //! the full record).
 
 use anyhow::{Result, bail};
-use rotorsid_aeroelastic::study::{OperatingPointResult, Study, mode_deflection};
-use rotorsid_plot::{Chart, Legend, Series, Style, Theme};
+use rotorsid_aeroelastic::study::{ModeDeflection, OperatingPointResult, Study};
+use rotorsid_plot::{
+    Chart, Deflection, Legend, Response, Series, Style, Theme, mode_shape_chart,
+    singular_values_chart,
+};
 
 /// At most this many points per drawn series.
 pub const MAX_POINTS: usize = 1000;
@@ -40,11 +43,6 @@ pub struct Figure {
     pub checks: Vec<String>,
     /// The SVG document.
     pub svg: String,
-}
-
-/// At most [`MAX_POINTS`] evenly strided points of `(t, y)`.
-fn thinned(t: &[f64], y: &[f64]) -> Vec<(f64, f64)> {
-    rotorsid_plot::thinned(t, y, MAX_POINTS)
 }
 
 fn figure(
@@ -171,33 +169,18 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
         )?);
     }
     // Fig. 3
-    let series = base
+    let sets = base
         .points
         .iter()
-        .enumerate()
-        .map(|(c, p)| Series {
-            name: format!(
+        .map(|p| {
+            let name = format!(
                 "{} m/s (condition {:.2e})",
                 p.wind_speed, p.condition_number
-            ),
-            points: p
-                .singular_values
-                .iter()
-                .enumerate()
-                .map(|(i, &s)| ((i + 1) as f64, s))
-                .collect(),
-            style: Style::LineMarkers,
-            color: c,
+            );
+            (name, &p.singular_values[..])
         })
         .collect();
-    let chart = Chart {
-        title: "Singular values of the data matrix".into(),
-        x_label: "index [-]".into(),
-        y_label: "singular value [-]".into(),
-        log_y: true,
-        legend: Legend::UpperRight,
-        series,
-    };
+    let chart = singular_values_chart(sets, Legend::UpperRight);
     out.push(figure(
         "fig3_singular_values",
         "Fig. 3",
@@ -229,27 +212,20 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
         let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + i].to_degrees()).collect();
         let vaf = p.vaf_percent[i].1;
         let hinge = p.model.layout.dof_name(i);
-        let chart = Chart {
+        let chart = Response {
             title: format!("{name} ({hinge} hinge) at {u} m/s: VAF {vaf:.2} %"),
             x_label: "time [s]".into(),
             y_label: "hinge angle − steady [deg]".into(),
-            log_y: false,
             legend: Legend::UpperRight,
-            series: vec![
-                Series {
-                    name: "original (simulation)".into(),
-                    points: thinned(&t[..k_end], &orig[..k_end]),
-                    style: Style::Line,
-                    color: 0,
-                },
-                Series {
-                    name: "identified model".into(),
-                    points: thinned(&t[..k_end], &idv[..k_end]),
-                    style: Style::Thin,
-                    color: 1,
-                },
-            ],
-        };
+            x: &t[..k_end],
+            original_name: "original (simulation)".into(),
+            original: &orig[..k_end],
+            model_name: "identified model".into(),
+            model: &idv[..k_end],
+            model_style: Style::Thin,
+            max_points: MAX_POINTS,
+        }
+        .chart();
         out.push(figure(
             &format!("fig4_response_{name}"),
             "Fig. 4",
@@ -265,7 +241,6 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
         )?);
     }
     // Figs. 6–7: first flap and first lag mode shapes at the first wind speed
-    let n = p.model.n_dof();
     for (stem, fig, want) in [
         ("fig6_first_flap", "Fig. 6", "1st flap"),
         ("fig7_first_lag", "Fig. 7", "1st lag"),
@@ -273,53 +248,24 @@ pub fn study_figures(base: &Study, n_modes: usize) -> Result<Vec<Figure>> {
         let Some(e) = p.exact_labels.iter().position(|l| l == want) else {
             bail!("no exact `{want}` mode at {u} m/s");
         };
-        let along = |d: &[f64], r: &[f64]| r.iter().copied().zip(d.iter().copied()).collect();
-        let ex = mode_deflection(&p.model, &p.steady, &p.exact_modes[e].shape);
-        let mut series = vec![
-            Series {
-                name: format!("exact flapwise (coupling {:.1} %)", ex.coupling_percent),
-                points: along(&ex.flap, &ex.radius),
-                style: Style::Dashed,
-                color: 0,
-            },
-            Series {
-                name: "exact lagwise".into(),
-                points: along(&ex.lag, &ex.radius),
-                style: Style::Dashed,
-                color: 1,
-            },
-        ];
-        let mut mac_text = String::from("no identified partner");
-        if let Some((m, mac)) = p.identified_for_exact(e) {
-            let id = mode_deflection(&p.model, &p.steady, &m.shape[..n]);
-            mac_text = format!("MAC {mac:.4}");
-            series.push(Series {
-                name: format!(
-                    "identified flapwise (coupling {:.1} %, MAC {mac:.3})",
-                    id.coupling_percent
-                ),
-                points: along(&id.flap, &id.radius),
-                style: Style::LineMarkers,
-                color: 0,
-            });
-            series.push(Series {
-                name: "identified lagwise".into(),
-                points: along(&id.lag, &id.radius),
-                style: Style::LineMarkers,
-                color: 1,
-            });
+        fn deflection(d: &ModeDeflection) -> Deflection<'_> {
+            Deflection::new(&d.radius, &d.flap, &d.lag, d.coupling_percent)
         }
-        let chart = Chart {
-            title: format!(
+        let (ex, id) = p.deflections_of_exact(e);
+        let mac_text = id
+            .as_ref()
+            .map_or("no identified partner".into(), |(_, mac)| {
+                format!("MAC {mac:.4}")
+            });
+        let chart = mode_shape_chart(
+            format!(
                 "{want} mode at {u} m/s ({:.3} Hz), tip deflection 1 m",
                 p.exact_modes[e].frequency_hz
             ),
-            x_label: "radius [m]".into(),
-            y_label: "deflection [m]".into(),
-            log_y: false,
-            legend: Legend::UpperLeft,
-            series,
-        };
+            Legend::UpperLeft,
+            deflection(&ex),
+            id.as_ref().map(|(d, mac)| (deflection(d), *mac)),
+        );
         out.push(figure(
             stem,
             fig,
@@ -347,27 +293,20 @@ pub fn induction_figure(p: &OperatingPointResult) -> Result<Figure> {
     let idv: Vec<f64> = (0..t.len()).map(|k| sim[k * ns + ia]).collect();
     let vaf = p.vaf_percent[ia].1;
     let u = p.wind_speed;
-    let chart = Chart {
+    let chart = Response {
         title: format!("Axial induction factor at {u} m/s (dynamic inflow)"),
         x_label: "time [s]".into(),
         y_label: "a − steady a [-]".into(),
-        log_y: false,
         legend: Legend::UpperRight,
-        series: vec![
-            Series {
-                name: "original (simulation)".into(),
-                points: thinned(&t, &orig),
-                style: Style::Line,
-                color: 0,
-            },
-            Series {
-                name: format!("identified (VAF {vaf:.1} %)"),
-                points: thinned(&t, &idv),
-                style: Style::Thin,
-                color: 1,
-            },
-        ],
-    };
+        x: &t,
+        original_name: "original (simulation)".into(),
+        original: &orig,
+        model_name: format!("identified (VAF {vaf:.1} %)"),
+        model: &idv,
+        model_style: Style::Thin,
+        max_points: MAX_POINTS,
+    }
+    .chart();
     figure(
         "fig5_induction",
         "Fig. 5",
@@ -404,27 +343,20 @@ pub fn flaplag_figures(
         let a: Vec<f64> = (0..n).map(|k| sim[4 * k + i]).collect();
         let b: Vec<f64> = (0..n).map(|k| rec[4 * k + i]).collect();
         let vaf = rotorsid_ident::vaf_percent(&a, &b);
-        let chart = Chart {
+        let chart = Response {
             title: format!("Periodic flap–lag rotor: {name}, reconstructed (VAF {vaf:.4} %)"),
             x_label: "azimuth ψ / 2π [revolutions]".into(),
             y_label: format!("{name} − periodic steady state [per unit perturbation]"),
-            log_y: false,
             legend: Legend::MiddleRight,
-            series: vec![
-                Series {
-                    name: "simulated (RK4)".into(),
-                    points: thinned(&psi, &a),
-                    style: Style::Line,
-                    color: 0,
-                },
-                Series {
-                    name: "reconstructed (identified periodic model)".into(),
-                    points: thinned(&psi, &b),
-                    style: Style::Thin,
-                    color: 1,
-                },
-            ],
-        };
+            x: &psi,
+            original_name: "simulated (RK4)".into(),
+            original: &a,
+            model_name: "reconstructed (identified periodic model)".into(),
+            model: &b,
+            model_style: Style::Thin,
+            max_points: MAX_POINTS,
+        }
+        .chart();
         out.push(figure(
             stem,
             fig,
@@ -476,6 +408,6 @@ mod tests {
         .to_svg(&Theme::DOCS)
         .unwrap_err();
         assert!(e.to_string().contains("no finite points"), "{e}");
-        assert!(thinned(&[0.0; 5000], &[1.0; 5000]).len() <= MAX_POINTS);
+        assert!(rotorsid_plot::thinned(&[0.0; 5000], &[1.0; 5000], MAX_POINTS).len() <= MAX_POINTS);
     }
 }
