@@ -7,7 +7,7 @@ use anyhow::{Context, bail};
 use rotorsid_capture::write_atomic;
 use rotorsid_floquet::multiplier_distance;
 use rotorsid_periodic::flaplag::FlapLagParams;
-use rotorsid_periodic::rigid_rotor::{InductionChoice, RigidOperation, RigidRotorModel, Springs};
+use rotorsid_periodic::rigid_rotor::{FrozenInduction, RigidOperation, RigidRotorModel, Springs};
 use rotorsid_periodic::{
     ExperimentParams, FLOQUET_PARAMS, PeriodicRotor, STATE_NAMES, exact_monodromy, identify_rotor,
     unit_perturbations,
@@ -308,7 +308,7 @@ fn analyse_blade(args: &FloquetArgs, spec: &str) -> anyhow::Result<(PeriodicDocu
         &blade,
         springs,
         op,
-        InductionChoice::SteadyBem,
+        FrozenInduction::SteadyBem,
         args.hub_height,
     )?;
     let (k, k2) = model.blade.rotating_frequencies_squared(op.rotor_speed);

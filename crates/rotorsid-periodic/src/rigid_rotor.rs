@@ -23,7 +23,7 @@
 //!   actual position (so shear sees the actual height, cross-flow and yaw are
 //!   projected on the flapped and lagged blade), minus a frozen induced
 //!   velocity (axial `a V cos γ` along the shaft, swirl `a′ Ω r`; from a steady
-//!   annular BEM at the axial wind, or a stated uniform `a`, [`InductionChoice`]).
+//!   annular BEM at the axial wind, or a stated uniform `a`, [`FrozenInduction`]).
 //!   `rotorsid_aero::blade_loads` then gives the section loads from that
 //!   relative flow: it is called with a still-air, non-rotating operating
 //!   point and the relative flow passed as the section motion, because its own
@@ -341,9 +341,18 @@ impl RigidOperation {
     }
 }
 
-/// Where the frozen induction comes from.
+/// Where the rigid rotor's frozen induction (a, a′ per section) comes from.
+///
+/// Not a second spelling of [`InductionLayout`] (uniform or annular) or of
+/// the wake model ([`rotorsid_aero::Wake`]): the rigid rotor's wake is
+/// always frozen, and this choice is the *source of the frozen values*. The
+/// BEM source always solves per annulus (its layout is fixed,
+/// [`InductionLayout::Annular`]); the other is a value the caller states,
+/// which no layout can express (a layout says how a is solved, not what it
+/// is). Hence its own name, `FrozenInduction`, rather than one more
+/// uniform/annular type.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum InductionChoice {
+pub enum FrozenInduction {
     /// A steady annular BEM (tip and hub loss) of the rigid, undeflected rotor
     /// at the axial wind V cos γ: a and a′ per section.
     SteadyBem,
@@ -409,7 +418,7 @@ impl RigidRotorModel {
         blade: RigidBlade,
         aero: &AeroModel,
         op: RigidOperation,
-        induction: InductionChoice,
+        induction: FrozenInduction,
         hub_height: Option<f64>,
     ) -> Result<Self, Error> {
         blade.validate()?;
@@ -494,7 +503,7 @@ impl RigidRotorModel {
             .collect();
         let n = aero.n_sections();
         let (induction, a_prime) = match induction {
-            InductionChoice::Uniform(a) => {
+            FrozenInduction::Uniform(a) => {
                 check(
                     "induction",
                     a,
@@ -503,7 +512,7 @@ impl RigidRotorModel {
                 )?;
                 (vec![a; n], vec![0.0; n])
             }
-            InductionChoice::SteadyBem => {
+            FrozenInduction::SteadyBem => {
                 let mut d = rotorsid_aero::Data::new(&aero);
                 let axial =
                     OperatingPoint::axial(op.wind_speed * op.yaw.cos(), op.rotor_speed, op.pitch);
@@ -542,7 +551,7 @@ impl RigidRotorModel {
         blade: &Blade,
         springs: Option<Springs>,
         op: RigidOperation,
-        induction: InductionChoice,
+        induction: FrozenInduction,
         hub_height: Option<f64>,
     ) -> Result<Self, Error> {
         let rigid = RigidBlade::from_table(&blade.structure, blade.root_radius());

@@ -34,7 +34,7 @@ fn nm80(configure: impl Fn(&mut RigidOperation)) -> RigidRotorModel {
     let s = b.schedule.at(&b.aero, 8.0).unwrap();
     let mut op = RigidOperation::axial(8.0, s.point.rotor_speed, s.point.pitch);
     configure(&mut op);
-    RigidRotorModel::from_blade(&b, None, op, InductionChoice::SteadyBem, Some(57.0)).unwrap()
+    RigidRotorModel::from_blade(&b, None, op, FrozenInduction::SteadyBem, Some(57.0)).unwrap()
 }
 
 /// A uniform 20 m blade (hinge at 0.5 m, 80 kg/m, chord 1 m, cl = 2πα,
@@ -55,7 +55,7 @@ fn simple(op: RigidOperation, k2: f64) -> RigidRotorModel {
         b,
         &aero,
         op,
-        InductionChoice::Uniform(1.0 / 3.0),
+        FrozenInduction::Uniform(1.0 / 3.0),
         None,
     )
     .unwrap()
@@ -197,7 +197,7 @@ fn hinge_springs_reproduce_the_blade_frequencies_in_vacuum() {
         let mut op = RigidOperation::axial(0.0, omega, 0.0);
         op.aerodynamics = false;
         let m =
-            RigidRotorModel::from_blade(&b, None, op, InductionChoice::Uniform(0.0), None).unwrap();
+            RigidRotorModel::from_blade(&b, None, op, FrozenInduction::Uniform(0.0), None).unwrap();
         let (k, k2) = m.blade.rotating_frequencies_squared(omega);
         let mut w: Vec<f64> = eigenvalues(&jacobian(&m, 0.0, &[0.0; 4]))
             .iter()
