@@ -284,6 +284,17 @@ pub fn check_record_memory(what: &str, n_samples: f64, n_channels: usize) -> Res
     Ok(())
 }
 
+/// The input files of a command that takes `--model FILE` or `--blade B`
+/// (`simulate`, `linearize`): the model file and the blade, which is a file
+/// unless it is a built-in name (a name that is no file never matches an
+/// output in [`refuse_output_that_is_an_input`]).
+pub fn model_and_blade_inputs<'a>(
+    model: Option<&'a Path>,
+    blade: Option<&'a str>,
+) -> impl Iterator<Item = &'a Path> {
+    model.into_iter().chain(blade.map(Path::new))
+}
+
 /// Refuse an output path that names one of the inputs (the same file by
 /// device and inode, so a link or a `./` spelling is caught too): writing it
 /// would destroy the input. `flag` names the output option in the message.

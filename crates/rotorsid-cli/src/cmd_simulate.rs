@@ -105,10 +105,10 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     crate::args::refuse_output_that_is_an_input(
         "--out",
         &args.out,
-        args.model
-            .as_deref()
-            .into_iter()
-            .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+        crate::args::model_and_blade_inputs(
+            args.model.as_deref(),
+            args.blade.common.blade.as_deref(),
+        ),
     )?;
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::simulate(
