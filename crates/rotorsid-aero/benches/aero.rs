@@ -61,6 +61,7 @@ fn bench(c: &mut Criterion) {
     let params = LoadParams {
         tip_loss: true,
         hub_loss: true,
+        drag_in_induction: true,
         frame: LoadFrame::Chord,
     };
     c.bench_function("aero/section_loads/n_sections=20", |b| {

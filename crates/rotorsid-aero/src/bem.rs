@@ -64,6 +64,13 @@ pub struct SolveParams {
     /// Blade azimuths averaged for rotor totals when the inflow is not
     /// axisymmetric (shear, yaw, cross-flow or tilt); ≥ 1. Axisymmetric inflow uses 1.
     pub n_azimuth: usize,
+    /// Drag in the momentum balance of the induction (AeroDyn's `AIDrag` and
+    /// `TIDrag` together): true puts c_n = c_l cos φ + c_d sin φ and
+    /// c_t = c_l sin φ − c_d cos φ into a and a′ (Ning 2014, rotorsid's
+    /// default); false uses the lift alone, c_l cos φ and c_l sin φ, as
+    /// AeroDyn's defaults (`AIDrag = TIDrag = False`) do. The loads carry
+    /// the drag either way.
+    pub drag_in_induction: bool,
 }
 
 impl SolveParams {
@@ -79,6 +86,16 @@ impl SolveParams {
             max_iterations: 100,
             bracket_points: 10,
             n_azimuth: 8,
+            drag_in_induction: true,
+        }
+    }
+
+    /// The same knobs with drag in the induction on or off
+    /// ([`SolveParams::drag_in_induction`]).
+    pub fn with_drag_in_induction(self, drag_in_induction: bool) -> Self {
+        Self {
+            drag_in_induction,
+            ..self
         }
     }
 }
@@ -191,6 +208,8 @@ struct Ctx<'a> {
     vy: f64,
     tip: bool,
     hub: bool,
+    /// Drag in the induction's force coefficients.
+    drag: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -203,6 +222,11 @@ struct Eval {
 impl Ctx<'_> {
     fn coef(&self, phi: f64) -> Coefficients {
         self.polar.eval(phi - self.theta, self.interp)
+    }
+
+    /// The drag coefficient the induction sees (0 with drag left out).
+    fn induction_cd(&self, coef: &Coefficients) -> f64 {
+        if self.drag { coef.cd } else { 0.0 }
     }
 
     fn loss(&self, sphi: f64) -> f64 {
@@ -223,8 +247,9 @@ impl Ctx<'_> {
     fn ning(&self, phi: f64) -> Eval {
         let (sphi, cphi) = phi.sin_cos();
         let coef = self.coef(phi);
-        let cn = coef.cl * cphi + coef.cd * sphi;
-        let ct = coef.cl * sphi - coef.cd * cphi;
+        let cd = self.induction_cd(&coef);
+        let cn = coef.cl * cphi + cd * sphi;
+        let ct = coef.cl * sphi - cd * cphi;
         let f = self.loss(sphi);
         let mut k = cn * self.sigma_p / (4.0 * f * sphi * sphi);
         let kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
@@ -282,7 +307,7 @@ impl Ctx<'_> {
     fn fixed_a(&self, a: f64, phi: f64) -> Eval {
         let (sphi, cphi) = phi.sin_cos();
         let coef = self.coef(phi);
-        let ct = coef.cl * sphi - coef.cd * cphi;
+        let ct = coef.cl * sphi - self.induction_cd(&coef) * cphi;
         let f = self.loss(sphi);
         let kp = ct * self.sigma_p / (4.0 * f * sphi * cphi);
         let (kp, ap) = self.tangential(kp);
@@ -510,6 +535,7 @@ fn rigid_blade(
             vy,
             tip: params.tip_loss,
             hub: params.hub_loss,
+            drag: params.drag_in_induction,
         };
         let st = &mut data.sections[i];
         // induction (a, a′) and inflow angle

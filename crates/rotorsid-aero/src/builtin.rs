@@ -85,8 +85,9 @@ const FFA_AIRFOILS: [(&str, f64, &str); 7] = [
 /// NREL 5-MW: 3 blades, hub radius 1.5 m, tip radius 63 m, ρ = 1.225 kg/m³,
 /// hub height 90 m (Jonkman et al. 2009); the 19 AeroDyn v15 nodes (radius =
 /// 1.5 m + span) with their twist, chord and airfoil; aerodynamic centre and
-/// load point at the quarter chord. No cone or tilt (the report's 2.5° precone
-/// and 5° tilt can be set through the returned spec by rebuilding).
+/// load point at the quarter chord. No cone or tilt: the axisymmetric
+/// idealisation (the turbine's 2.5° precone and 5° tilt are in
+/// [`nrel5mw_published_spec`]).
 pub fn nrel5mw_spec() -> RotorSpec {
     RotorSpec {
         n_blades: 3,
@@ -97,6 +98,33 @@ pub fn nrel5mw_spec() -> RotorSpec {
         air_density: 1.225,
         hub_height: Some(90.0),
     }
+}
+
+/// The NREL 5-MW precone, 2.5° upwind (Jonkman et al. 2009, Table 1-1;
+/// ElastoDyn `PreCone = -2.5`) as rotorsid's cone β (positive downwind) [deg].
+pub const NREL5MW_CONE_DEG: f64 = -2.5;
+
+/// The NREL 5-MW shaft tilt, 5° raising the upwind end (Table 1-1;
+/// ElastoDyn `ShftTilt = -5`) as rotorsid's tilt τ [deg].
+pub const NREL5MW_TILT_DEG: f64 = 5.0;
+
+/// [`nrel5mw_spec`] with the turbine's published precone and shaft tilt
+/// ([`NREL5MW_CONE_DEG`], [`NREL5MW_TILT_DEG`]): the geometry OpenFAST
+/// computes, for like-for-like steady values (tilt makes the inflow skewed:
+/// [`crate::bem_solve`] averages the rotor totals over azimuth). The section
+/// radii stay measured along the coned blade axis, as AeroDyn's `BlSpn`.
+pub fn nrel5mw_published_spec() -> RotorSpec {
+    RotorSpec {
+        cone: NREL5MW_CONE_DEG.to_radians(),
+        tilt: NREL5MW_TILT_DEG.to_radians(),
+        ..nrel5mw_spec()
+    }
+}
+
+/// The NREL 5-MW rigid rotor with its published precone and tilt
+/// ([`nrel5mw_published_spec`]).
+pub fn nrel5mw_published(interpolation: Interpolation) -> Result<Model, Error> {
+    nrel5mw_with(nrel5mw_published_spec(), interpolation)
 }
 
 /// The NREL 5-MW polars (AeroDyn v15 files), in `airfoil_id` order.

@@ -95,6 +95,22 @@ pub struct Section {
     pub span_weight: f64,
 }
 
+impl Section {
+    /// The description this section is built from, with its polar as
+    /// [`SectionAirfoil::Index`] into [`Model::polars`] (to rebuild a rotor
+    /// from a model's polars and sections).
+    pub fn spec(&self) -> SectionSpec {
+        SectionSpec {
+            radius: self.radius,
+            chord: self.chord,
+            twist: self.twist,
+            airfoil: SectionAirfoil::Index(self.polar),
+            aero_centre: self.aero_centre,
+            load_point: self.load_point,
+        }
+    }
+}
+
 /// Validating builder of a [`Model`].
 #[derive(Debug, Clone)]
 pub struct RotorBuilder {

@@ -102,6 +102,7 @@ fn blade_frame_params(losses: bool) -> LoadParams {
     LoadParams {
         tip_loss: losses,
         hub_loss: losses,
+        drag_in_induction: true,
         frame: LoadFrame::Blade,
     }
 }
@@ -186,22 +187,32 @@ fn ideal_rotor_optimum_over_pitch_is_at_a_one_third() {
 
 #[test]
 fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade_loads() {
+    // with drag in the induction (Ning's c_n, c_t) and without it (AeroDyn's
+    // AIDrag = TIDrag = False): the steady solve and the coupling's
+    // quasi-steady induction use the same momentum balance either way
     let model = builtin::nrel5mw(Interpolation::Linear).unwrap();
     let mut data = Data::new(&model);
     let mut check = Data::new(&model);
-    for (wind, tsr, pitch) in [
-        (8.0, 7.55, 0.0),
-        (11.4, 7.0, 0.0),
-        (5.0, 11.0, -2.0),
-        (18.0, 4.2, 14.0),
+    for (wind, tsr, pitch, drag) in [
+        (8.0, 7.55, 0.0, true),
+        (11.4, 7.0, 0.0, true),
+        (5.0, 11.0, -2.0, true),
+        (18.0, 4.2, 14.0, true),
+        (8.0, 7.55, 0.0, false),
+        (18.0, 4.2, 14.0, false),
     ] {
         let op = op_tsr(&model, wind, tsr, f64::to_radians(pitch));
-        let s = solve(&model, &mut data, &op, InductionLayout::Annular, true);
+        let solve_params =
+            SolveParams::tight(InductionLayout::Annular, true, true).with_drag_in_induction(drag);
+        let s = bem_solve(&model, &mut data, &op, &solve_params).unwrap();
         assert_eq!(s.sections_without_root, 0);
         let a: Vec<f64> = data.sections.iter().map(|x| x.a).collect();
         let ap: Vec<f64> = data.sections.iter().map(|x| x.a_prime).collect();
         let input = BladeInput::new(&model, 0.0);
-        let params = blade_frame_params(true);
+        let params = LoadParams {
+            drag_in_induction: drag,
+            ..blade_frame_params(true)
+        };
         let t = blade_loads(
             &model,
             &mut check,
@@ -219,7 +230,7 @@ fn every_annular_solution_satisfies_momentum_and_reproduces_itself_through_blade
             }
             assert!(
                 (ck.a_qs - st.a).abs() < 1e-7,
-                "case {wind}/{tsr}/{pitch}, section {i}: a_qs {} vs a {}",
+                "case {wind}/{tsr}/{pitch}/{drag}, section {i}: a_qs {} vs a {}",
                 ck.a_qs,
                 st.a
             );
@@ -555,6 +566,7 @@ fn zero_wind_and_zero_rotation_give_finite_results() {
         let params = LoadParams {
             tip_loss: true,
             hub_loss: true,
+            drag_in_induction: true,
             frame: LoadFrame::Chord,
         };
         let t = blade_loads(
@@ -758,4 +770,106 @@ fn selected_section_induction_leaves_the_loads_unchanged_bit_for_bit() {
             assert!(a.a_qs.is_finite() && a.a_prime_qs.is_finite());
         }
     }
+}
+
+/// OpenFAST's steady operating points of the NREL 5-MW from one of the CSV
+/// files in `data/nrel5mw/` (each names its source and settings):
+/// (wind [m/s], rotor speed [rpm], pitch [deg], thrust [N], torque [N m]).
+fn openfast_points(text: &str) -> Vec<[f64; 5]> {
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .skip(1)
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[3] * 1e3, v[4] * 1e3]
+        })
+        .collect()
+}
+
+/// Our steady C_P and C_T of the NREL 5-MW against OpenFAST's at its operating
+/// points, both normalized alike (½ρπR²V³, ½ρπR²V², R = 63 m, V the hub-height
+/// wind): (wind, C_P ours, C_P OpenFAST, C_T ours, C_T OpenFAST).
+fn against_openfast(model: &Model, params: &SolveParams, text: &str) -> Vec<[f64; 5]> {
+    let mut data = Data::new(model);
+    let q_area = 0.5 * model.spec().air_density * model.rotor_area();
+    openfast_points(text)
+        .into_iter()
+        .map(|[v, rpm, pitch, thrust, torque]| {
+            let omega = rpm * PI / 30.0;
+            let op = OperatingPoint::axial(v, omega, pitch.to_radians());
+            let s = bem_solve(model, &mut data, &op, params).unwrap();
+            let cp_of = torque * omega / (q_area * v * v * v);
+            let ct_of = thrust / (q_area * v * v);
+            [v, s.cp, cp_of, s.ct, ct_of]
+        })
+        .collect()
+}
+
+/// Issue 16's like-for-like target: with OpenFAST's settings (the published
+/// 2.5° upwind precone and 5° tilt, azimuth-averaged; annular BEM with tip
+/// loss, no hub loss, drag out of the induction as `AIDrag = TIDrag = False`;
+/// steady cubic polars) C_P and C_T within 3 % of OpenFAST's steady operating
+/// points below rated (6, 8, 10 m/s) and within 6 % above (14, 18 m/s, at
+/// OpenFAST's rotor speed and pitch). Measured: C_P +1.3 … +2.4 %, C_T +1.0 …
+/// +4.4 % (docs/validation.md has the table and the causes of what remains).
+#[test]
+fn nrel5mw_like_for_like_steady_bem_meets_openfasts_operating_points() {
+    let model = builtin::nrel5mw_published(Interpolation::Smooth).unwrap();
+    let params =
+        SolveParams::tight(InductionLayout::Annular, true, false).with_drag_in_induction(false);
+    let text = include_str!("../../../data/nrel5mw/openfast_operating_points.csv");
+    let rows = against_openfast(&model, &params, text);
+    assert_eq!(rows.len(), 5);
+    for [v, cp, cp_of, ct, ct_of] in rows {
+        let target = if v < 11.4 { 0.03 } else { 0.06 };
+        let (dp, dt) = (cp / cp_of - 1.0, ct / ct_of - 1.0);
+        eprintln!(
+            "{v:4.1} m/s: C_P {cp:.4} / {cp_of:.4} ({:+.2} %), C_T {ct:.4} / {ct_of:.4} ({:+.2} %)",
+            100.0 * dp,
+            100.0 * dt
+        );
+        assert!(
+            dp.abs() < target && dt.abs() < target,
+            "{v} m/s: C_P {cp} against {cp_of}, C_T {ct} against {ct_of} (target {target})"
+        );
+    }
+}
+
+/// Leaving drag out of the induction changes nothing for a drag-free polar
+/// (bit for bit: the same expressions with c_d = 0) and moves the solution
+/// of a real one: it is a switch of the momentum balance, not of the loads.
+#[test]
+fn drag_in_induction_only_acts_through_the_drag() {
+    let base = builtin::nrel5mw(Interpolation::Linear).unwrap();
+    let op = op_tsr(&base, 8.0, 7.55, 0.0);
+    let on = SolveParams::tight(InductionLayout::Annular, true, true);
+    let off = on.with_drag_in_induction(false);
+    let mut data = Data::new(&base);
+    let real_on = bem_solve(&base, &mut data, &op, &on).unwrap();
+    let real_off = bem_solve(&base, &mut data, &op, &off).unwrap();
+    assert!(
+        (real_on.thrust / real_off.thrust - 1.0).abs() > 1e-4,
+        "{real_on:?} {real_off:?}"
+    );
+    // the same rotor with every polar's drag set to 0
+    let mut b = RotorBuilder::new(*base.spec(), Interpolation::Linear);
+    for p in builtin::nrel5mw_polars().unwrap() {
+        let zero = vec![0.0; p.alpha().len()];
+        let polar = Polar::new(
+            p.name(),
+            p.alpha().to_vec(),
+            p.cl().to_vec(),
+            zero,
+            p.cm().to_vec(),
+        );
+        b = b.airfoil(polar.unwrap());
+    }
+    for sec in base.sections() {
+        b = b.section(sec.spec());
+    }
+    let no_drag = b.build().unwrap();
+    let mut data = Data::new(&no_drag);
+    let a = bem_solve(&no_drag, &mut data, &op, &on).unwrap();
+    let b = bem_solve(&no_drag, &mut data, &op, &off).unwrap();
+    assert_eq!(a, b);
 }

@@ -163,6 +163,7 @@ impl Rotor<'_> {
         let p = LoadParams {
             tip_loss: false,
             hub_loss: false,
+            drag_in_induction: true,
             frame: LoadFrame::Blade,
         };
         blade_loads(

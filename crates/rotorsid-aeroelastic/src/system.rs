@@ -51,11 +51,14 @@ pub struct CouplingParams {
     pub hub_loss: bool,
     /// Aerodynamic loads on (false: the structure alone).
     pub aerodynamics: bool,
+    /// Drag in the quasi-steady induction
+    /// ([`rotorsid_aero::LoadParams::drag_in_induction`]).
+    pub drag_in_induction: bool,
 }
 
 impl CouplingParams {
     /// The reference study's case: uniform induction, tip and hub loss,
-    /// aerodynamics on, with the given wake.
+    /// aerodynamics on, drag in the induction, with the given wake.
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
@@ -63,6 +66,7 @@ impl CouplingParams {
             tip_loss: true,
             hub_loss: true,
             aerodynamics: true,
+            drag_in_induction: true,
         }
     }
 }
@@ -422,6 +426,7 @@ impl<'m> AeroelasticSystem<'m> {
         let params = LoadParams {
             tip_loss: m.coupling.tip_loss,
             hub_loss: m.coupling.hub_loss,
+            drag_in_induction: m.coupling.drag_in_induction,
             frame: AeroFrame::Blade,
         };
         let totals = rotorsid_aero::blade_loads_selected(

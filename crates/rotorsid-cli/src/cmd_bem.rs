@@ -1,5 +1,9 @@
 //! `rotorsid bem`: steady BEM of a rigid rotor (built-in NREL 5-MW or NM80, or a rotor TOML file).
 //!
+//! The built-in `nrel5mw` is the turbine as published, with its 2.5° upwind
+//! precone and 5° shaft tilt (`rotorsid_aero::builtin::nrel5mw_published`;
+//! the totals are averaged over 8 azimuths, since tilt skews the inflow).
+//!
 //! Rotor file format (TOML; polar paths relative to the file; `.dat` = AeroDyn v15,
 //! anything else = CSV `alpha_deg,cl,cd,cm`):
 //!
@@ -55,6 +59,12 @@ pub struct BemArgs {
     /// Switch Prandtl tip and hub losses off (they are on by default).
     #[arg(long)]
     no_losses: bool,
+    /// Drag in the induction's momentum balance (`on`, Ning 2014's c_n and
+    /// c_t) or lift alone (`off`, AeroDyn's default `AIDrag = TIDrag =
+    /// False`: use it to compare with OpenFAST). The loads carry the drag
+    /// either way.
+    #[arg(long, value_enum, default_value = "on")]
+    drag_in_induction: crate::args::Switch,
     /// Write the results as JSON to this file (written atomically).
     #[arg(long)]
     pub(crate) json: Option<PathBuf>,
@@ -76,6 +86,12 @@ struct SectionOut {
 pub(crate) struct Output {
     blade: String,
     induction: InductionLayout,
+    /// Drag in the induction's momentum balance.
+    drag_in_induction: bool,
+    /// The rotor's cone, positive downwind [deg].
+    cone_deg: f64,
+    /// The rotor's shaft tilt, positive raising the upwind end [deg].
+    tilt_deg: f64,
     wind_m_s: f64,
     rpm: f64,
     pitch_deg: f64,
@@ -283,7 +299,7 @@ fn toml_error(path: &Path, text: &str, e: &toml::de::Error) -> anyhow::Error {
 /// `bem --json` (no printing).
 pub(crate) fn solve(args: &BemArgs) -> anyhow::Result<Output> {
     let model = match args.blade.as_str() {
-        "nrel5mw" => builtin::nrel5mw(Interpolation::Linear)?,
+        "nrel5mw" => builtin::nrel5mw_published(Interpolation::Linear)?,
         "nm80" => builtin::nm80(Interpolation::Linear)?,
         file => load_rotor_file(Path::new(file))?,
     };
@@ -314,11 +330,15 @@ pub(crate) fn solve(args: &BemArgs) -> anyhow::Result<Output> {
         &model,
         &mut data,
         &op,
-        &SolveParams::tight(args.induction, losses, losses),
+        &SolveParams::tight(args.induction, losses, losses)
+            .with_drag_in_induction(args.drag_in_induction.is_on()),
     )?;
     let out = Output {
         blade: args.blade.clone(),
         induction: args.induction,
+        drag_in_induction: args.drag_in_induction.is_on(),
+        cone_deg: model.spec().cone.to_degrees(),
+        tilt_deg: model.spec().tilt.to_degrees(),
         wind_m_s: args.wind,
         rpm: args.rpm,
         pitch_deg: args.pitch,
@@ -366,7 +386,7 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
     let mut text = String::new();
     writeln!(
         text,
-        "{} at {} m/s, {} rpm, pitch {} deg, {} induction{}",
+        "{} at {} m/s, {} rpm, pitch {} deg, {} induction{}, drag in the induction {}, cone {} deg, tilt {} deg",
         out.blade,
         args.wind,
         args.rpm,
@@ -376,7 +396,10 @@ pub fn run(args: BemArgs) -> anyhow::Result<()> {
             ", Prandtl tip and hub losses"
         } else {
             ""
-        }
+        },
+        if out.drag_in_induction { "on" } else { "off" },
+        crate::args::number(out.cone_deg),
+        crate::args::number(out.tilt_deg)
     )?;
     writeln!(
         text,
@@ -427,6 +450,7 @@ mod tests {
             pitch: 0.0,
             induction,
             no_losses: false,
+            drag_in_induction: crate::args::Switch::On,
             json: None,
         }
     }
@@ -445,6 +469,29 @@ mod tests {
         let cp = v["cp"].as_f64().unwrap();
         assert!(cp > 0.45 && cp < 0.51, "{cp}");
         assert_eq!(v["sections"].as_array().unwrap().len(), 19);
+        // the published geometry, and drag in the induction by default
+        assert_eq!(v["cone_deg"].as_f64(), Some(-2.5));
+        assert!((v["tilt_deg"].as_f64().unwrap() - 5.0).abs() < 1e-12);
+        assert_eq!(v["drag_in_induction"].as_bool(), Some(true));
+        // leaving the drag out of the induction moves the solution (not the
+        // geometry): the same solve as the library's with the switch off
+        let off = solve(&BemArgs {
+            drag_in_induction: crate::args::Switch::Off,
+            ..bem("nrel5mw", 8.0, 9.156, InductionLayout::Annular)
+        })
+        .unwrap();
+        let model = builtin::nrel5mw_published(Interpolation::Linear).unwrap();
+        let op = OperatingPoint::axial(8.0, 9.156 * PI / 30.0, 0.0);
+        let params = SolveParams::tight(InductionLayout::Annular, true, true);
+        let lib = bem_solve(
+            &model,
+            &mut Data::new(&model),
+            &op,
+            &params.with_drag_in_induction(false),
+        )
+        .unwrap();
+        assert_eq!((off.thrust_n, off.power_w), (lib.thrust, lib.power));
+        assert_ne!(off.thrust_n, v["thrust_n"].as_f64().unwrap());
         // a small rotor file with a CSV polar
         std::fs::write(
             dir.path().join("p.csv"),

@@ -386,14 +386,7 @@ fn rebuilt(aero: &AeroModel, hub_height: Option<f64>) -> Result<AeroModel, Error
     }
     let mut w = Vec::with_capacity(aero.n_sections());
     for s in aero.sections() {
-        b = b.section(SectionSpec {
-            radius: s.radius,
-            chord: s.chord,
-            twist: s.twist,
-            airfoil: SectionAirfoil::Index(s.polar),
-            aero_centre: s.aero_centre,
-            load_point: s.load_point,
-        });
+        b = b.section(s.spec());
         w.push(s.span_weight);
     }
     b.span_weights(w).build().map_err(Error::Aero)
@@ -783,6 +776,7 @@ fn multibody_derivative(
         &LoadParams {
             tip_loss: false,
             hub_loss: false,
+            drag_in_induction: true,
             frame: AeroFrame::Blade,
         },
     );

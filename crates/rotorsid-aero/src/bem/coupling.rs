@@ -63,6 +63,11 @@ pub struct LoadParams {
     pub tip_loss: bool,
     /// Prandtl hub loss in the quasi-steady induction on/off.
     pub hub_loss: bool,
+    /// Drag in the quasi-steady induction (a_qs, a′_qs and the uniform
+    /// a_qs): true takes the section's whole normal and in-plane force,
+    /// false their lift parts alone (AeroDyn's `AIDrag = TIDrag = False`);
+    /// see [`SolveParams::drag_in_induction`]. The loads carry the drag either way.
+    pub drag_in_induction: bool,
     /// Frame of the returned section force and moment.
     pub frame: LoadFrame,
 }
@@ -175,6 +180,8 @@ pub fn blade_loads_selected(
     let b = spec.n_blades as f64;
     let (sb, cb) = spec.cone.sin_cos();
     let mut thrust = 0.0;
+    // the thrust the uniform quasi-steady induction sees (lift alone without drag)
+    let mut thrust_induction = 0.0;
     let mut torque = 0.0;
     // Without shear the free stream is the same at every radius.
     let uniform_stream =
@@ -209,8 +216,17 @@ pub fn blade_loads_selected(
                 .section_polar(i)
                 .eval_hinted_wrapped(alpha, model.interpolation(), &mut hints[i]);
         let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
+        // the forces the momentum balance sees: without drag, lift alone
+        // (½ρW²c·cl along (sin φ, cos φ) in (y_B, z_B))
+        let (fy_ind, fz_ind) = if params.drag_in_induction || !(w > 0.0) {
+            (fy, fz)
+        } else {
+            let lift = 0.5 * rho * w * sec.chord * coef.cl;
+            (lift * u_n, lift * u_t)
+        };
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
+        thrust_induction += ws * fz_ind * cb;
         torque += ws * (r * cb * fy + mx * sb);
         let vn = v[2];
         let vt = omega_r - v[1];
@@ -235,10 +251,14 @@ pub fn blade_loads_selected(
             let (a_qs, ap_qs) = if vn.abs() < SMALL_SPEED || r <= 0.0 {
                 (0.0, 0.0)
             } else {
-                let ct_loc = b * fz / (rho * PI * r * vn * vn);
+                let ct_loc = b * fz_ind / (rho * PI * r * vn * vn);
                 let a_qs = induction_from_thrust_coefficient(ct_loc, f);
                 let den = 4.0 * PI * rho * r * f * vn * (1.0 - ai) * vt;
-                let ap_qs = if den.abs() > 1e-12 { b * fy / den } else { 0.0 };
+                let ap_qs = if den.abs() > 1e-12 {
+                    b * fy_ind / den
+                } else {
+                    0.0
+                };
                 (a_qs, ap_qs)
             };
             (f, a_qs, ap_qs)
@@ -273,7 +293,7 @@ pub fn blade_loads_selected(
     let a_qs_uniform = if v_ax.abs() < SMALL_SPEED {
         0.0
     } else {
-        uniform_quasi_steady_induction(model, op, b * thrust)
+        uniform_quasi_steady_induction(model, op, b * thrust_induction)
     };
     BladeTotals {
         thrust,
