@@ -52,6 +52,7 @@
 //!   as its sources (an identification error stays an identification error).
 
 pub mod catalogue;
+pub mod damping;
 pub mod excitation;
 pub mod experiment;
 pub mod linear;

@@ -72,7 +72,8 @@ pub fn rigid_induction(model: &AeroelasticModel) -> Result<(Vec<f64>, Vec<f64>),
         model.coupling.induction,
         model.coupling.tip_loss,
         model.coupling.hub_loss,
-    );
+    )
+    .with_drag_in_induction(model.coupling.drag_in_induction);
     let s = bem_solve(&model.aero, &mut data, &model.op, &params)?;
     let a_prime = data.sections.iter().map(|x| x.a_prime).collect();
     let a = match model.coupling.induction {

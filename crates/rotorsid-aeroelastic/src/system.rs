@@ -159,6 +159,13 @@ pub struct AeroelasticModel {
     pub hinge_points: Vec<usize>,
     /// Aerodynamic blade frame B in multibody hub components: x, y, z.
     pub(crate) frame: [Vector3<f64>; 3],
+    /// Structural damping ratio of every non-rotating mode (the blade's
+    /// [`Blade::structural_damping`]) [-].
+    pub structural_damping_ratio: f64,
+    /// Structural damping matrix C of the hinge rates (n × n, row-major)
+    /// [N m s/rad] ([`crate::damping::structural_damping_matrix`]); empty
+    /// when the ratio is 0.
+    pub structural_damping: Vec<f64>,
 }
 
 impl AeroelasticModel {
@@ -224,8 +231,12 @@ impl AeroelasticModel {
             .map(|n| model.point_index(n).expect("hinge point exists"))
             .collect();
         let (sb, cb) = cone.sin_cos();
+        let structural_damping =
+            crate::damping::structural_damping_matrix(&model, blade.structural_damping)?;
         Ok(Self {
             blade: blade.name.clone(),
+            structural_damping_ratio: blade.structural_damping,
+            structural_damping,
             structure: model,
             layout,
             aero,
@@ -494,6 +505,12 @@ impl<'m> AeroelasticSystem<'m> {
     fn structure_rates(&mut self, t: f64, qp: &[f64], source: Source<'_>, dqp: &mut [f64]) {
         let m = self.model;
         kinematics_second_order(&m.structure, &mut self.mb, t, qp);
+        let n = m.n_dof();
+        crate::damping::add_damping_forces(
+            &m.structural_damping,
+            &qp[n..2 * n],
+            self.mb.generalized_force_mut(),
+        );
         if m.coupling.aerodynamics {
             self.fill_input(t);
             let totals = match source {

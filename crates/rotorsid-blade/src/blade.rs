@@ -175,6 +175,12 @@ pub struct Blade {
     pub aero: AeroModel,
     /// The operating schedule.
     pub schedule: Schedule,
+    /// Structural damping ratio of every mode of the non-rotating blade
+    /// (ElastoDyn's `BldFlDmp`/`BldEdDmp`, as a fraction of critical, not
+    /// in %) [-]; 0 for an undamped structure. Set by
+    /// [`Blade::with_structural_damping`]; the coupled blade turns it into
+    /// the damping matrix C = M Φ diag(2ζωᵢ) Φᵀ M of those modes.
+    pub structural_damping: f64,
 }
 
 impl Blade {
@@ -218,6 +224,25 @@ impl Blade {
             structure,
             aero,
             schedule,
+            structural_damping: 0.0,
+        })
+    }
+
+    /// The same blade with structural damping ratio `ratio` of critical on
+    /// every non-rotating mode ([`Blade::structural_damping`]); `ratio` must
+    /// be finite, ≥ 0 and < 1 (a ratio, not a percentage).
+    pub fn with_structural_damping(self, ratio: f64) -> Result<Self, Error> {
+        if !(ratio.is_finite() && (0.0..1.0).contains(&ratio)) {
+            return Err(Error::Mismatch {
+                blade: self.name,
+                why: format!(
+                    "the structural damping ratio must be finite, >= 0 and < 1 (of critical), got {ratio}"
+                ),
+            });
+        }
+        Ok(Self {
+            structural_damping: ratio,
+            ..self
         })
     }
 

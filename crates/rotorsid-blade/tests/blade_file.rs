@@ -28,7 +28,7 @@ const AIRFOILS: [&str; 8] = [
 /// `data/nrel5mw`).
 fn head() -> String {
     let mut s = String::from(
-        "name = \"nrel5mw-from-files\"\nair_density = 1.225\n\n[rotor]\nblades = 3\nhub_radius = 1.5\ntip_radius = 63.0\ncone_deg = 0.0\n\n[structure]\nelastodyn = \"NRELOffshrBsline5MW_Blade.dat\"\nbeamdyn = \"NRELOffshrBsline5MW_BeamDyn_Blade.dat\"\nmass_factor = 1.0074341\n\n[schedule]\ntip_speed_ratio = 7.55\nrated_rpm = 12.1\nfine_pitch_deg = 0.0\nrated_power_w = 5.29661e6\n",
+        "name = \"nrel5mw-from-files\"\nair_density = 1.225\n\n[rotor]\nblades = 3\nhub_radius = 1.5\ntip_radius = 63.0\ncone_deg = 0.0\n\n[structure]\nelastodyn = \"NRELOffshrBsline5MW_Blade.dat\"\nbeamdyn = \"NRELOffshrBsline5MW_BeamDyn_Blade.dat\"\nmass_factor = 1.0074341\ndamping_percent = 0.477465\n\n[schedule]\ntip_speed_ratio = 7.55\nrated_rpm = 12.1\nfine_pitch_deg = 0.0\nrated_power_w = 5.29661e6\n",
     );
     for a in AIRFOILS {
         s.push_str(&format!(
@@ -109,6 +109,10 @@ fn line_of(text: &str, needle: &str) -> usize {
 fn the_valid_file_parses() {
     let b = parse(&nrel_file()).unwrap();
     assert_eq!(b.name, "nrel5mw-from-files");
+    // ElastoDyn's 0.477465 % as a ratio; absent, the blade is undamped
+    assert_eq!(b.structural_damping, 0.477465 / 100.0);
+    let undamped = parse(&nrel_file().replace("damping_percent = 0.477465\n", "")).unwrap();
+    assert_eq!(undamped.structural_damping, 0.0);
 }
 
 #[test]
@@ -146,6 +150,12 @@ fn every_malformed_field_is_located() {
             "mass_factor = 0.0",
             "structure.mass_factor",
             "mass_factor",
+        ),
+        (
+            "damping_percent = 0.477465",
+            "damping_percent = 100.0",
+            "structure.damping_percent",
+            "damping_percent",
         ),
         (
             "elastodyn = \"NRELOffshrBsline5MW_Blade.dat\"",

@@ -115,6 +115,18 @@ pub struct BladeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Structural damping of the blade: `on` (the blade's own: 0.477465 %
+    /// of critical on every mode for `nrel5mw`, as its ElastoDyn file; none
+    /// for `nm80`; a blade file's `damping_percent`), `off` (undamped, the
+    /// reference study's structure), or a ratio of critical on every
+    /// non-rotating mode (`0.005` = 0.5 %).
+    #[arg(long, value_parser = parse_structural_damping, default_value = "on")]
+    pub structural_damping: StructuralDamping,
+    /// Drag in the quasi-steady induction (`on`) or lift alone (`off`,
+    /// AeroDyn's default `AIDrag = TIDrag = False`); the loads carry the
+    /// drag either way.
+    #[arg(long, value_enum, default_value = "on")]
+    pub drag_in_induction: Switch,
 }
 
 #[cfg(test)]
@@ -126,8 +138,52 @@ impl BladeArgs {
             wind: None,
             wake: Wake::Frozen,
             induction: InductionLayout::Uniform,
+            structural_damping: StructuralDamping::On,
+            drag_in_induction: Switch::On,
         }
     }
+}
+
+/// `--structural-damping`: the blade's own, none, or one ratio of critical.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StructuralDamping {
+    /// The blade's own structural damping ([`Blade::structural_damping`]).
+    On,
+    /// No structural damping.
+    Off,
+    /// This ratio of critical on every non-rotating mode [-].
+    Ratio(f64),
+}
+
+impl StructuralDamping {
+    /// `blade` with this damping (a ratio is checked by
+    /// [`Blade::with_structural_damping`]).
+    pub fn apply(self, blade: Blade) -> Result<Blade> {
+        Ok(match self {
+            StructuralDamping::On => blade,
+            StructuralDamping::Off => blade.with_structural_damping(0.0)?,
+            StructuralDamping::Ratio(r) => blade.with_structural_damping(r)?,
+        })
+    }
+}
+
+/// The parser of `--structural-damping` (`on`, `off` or a ratio in [0, 1)).
+pub fn parse_structural_damping(text: &str) -> std::result::Result<StructuralDamping, String> {
+    match text {
+        "on" => Ok(StructuralDamping::On),
+        "off" => Ok(StructuralDamping::Off),
+        _ => match text.parse::<f64>() {
+            Ok(r) if r.is_finite() && (0.0..1.0).contains(&r) => Ok(StructuralDamping::Ratio(r)),
+            _ => Err(format!(
+                "`{text}` is not `on`, `off` or a ratio of critical in [0, 1) (0.005 = 0.5 %)"
+            )),
+        },
+    }
+}
+
+/// [`load_blade`] with the structural damping `damping`.
+pub fn load_blade_damped(spec: &str, damping: StructuralDamping) -> Result<Blade> {
+    damping.apply(load_blade(spec)?)
 }
 
 /// Load a built-in blade (`nm80`, `nrel5mw`) or a blade file.

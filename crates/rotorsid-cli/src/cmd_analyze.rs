@@ -14,7 +14,7 @@ use rotorsid_aeroelastic::study::{Progress, Stage, Study, run_study};
 
 use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{
-    ExcitationArg, RecordsArg, induction_parser, load_blade, study_options, wake_parser,
+    ExcitationArg, RecordsArg, induction_parser, load_blade_damped, study_options, wake_parser,
 };
 use crate::json::write_json;
 use crate::staging::Staging;
@@ -37,6 +37,10 @@ pub struct AnalyzeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Structural damping of the blade: `on` (the blade's own), `off`, or a
+    /// ratio of critical on every non-rotating mode (as `simulate --blade`).
+    #[arg(long, value_parser = crate::args::parse_structural_damping, default_value = "on")]
+    pub structural_damping: crate::args::StructuralDamping,
     /// Free-decay duration [s].
     #[arg(long, default_value_t = 40.0)]
     pub duration: f64,
@@ -172,7 +176,7 @@ fn draws_flaplag(args: &AnalyzeArgs) -> bool {
 /// error unless `--quiet`): what `run` writes and prints.
 pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
     check_winds(args)?;
-    let blade = load_blade(&args.blade)?;
+    let blade = load_blade_damped(&args.blade, args.structural_damping)?;
     let options = study_options(
         args.wake,
         args.induction,

@@ -17,7 +17,7 @@ use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
 use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams, StructureParams};
 use serde::Serialize;
 
-use crate::args::{BladeArgs, load_blade};
+use crate::args::{BladeArgs, load_blade_damped};
 
 /// Aerodynamics on/off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -80,10 +80,11 @@ impl BladeLinArgs {
     }
 }
 
-fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParams {
-    let mut c = CouplingParams::reference(wake);
-    c.induction = induction;
+fn coupling(args: &BladeArgs, aero: bool) -> CouplingParams {
+    let mut c = CouplingParams::reference(args.wake);
+    c.induction = args.induction;
     c.aerodynamics = aero;
+    c.drag_in_induction = args.drag_in_induction.is_on();
     c
 }
 
@@ -123,7 +124,7 @@ pub fn decay(
     progress: bool,
 ) -> Result<BladeDecay> {
     let spec = args.common.blade.as_deref().context("--blade")?;
-    let blade = load_blade(spec)?;
+    let blade = load_blade_damped(spec, args.common.structural_damping)?;
     let u = check_wind(args.common.wind)?;
     if !args.amplitude_scale.is_finite() {
         bail!("--amplitude-scale must be finite");
@@ -134,7 +135,7 @@ pub fn decay(
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.common.wake, args.common.induction, true),
+        coupling(&args.common, true),
         StructureParams::REFERENCE,
     )?;
     let steady = steady_state(&model, &SteadyParams::TIGHT)?;
@@ -281,7 +282,7 @@ pub struct BladeLinearization {
 /// The steady state and exact modes of `linearize --blade` (no printing).
 pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
     let spec = args.common.blade.as_deref().context("--blade")?;
-    let blade = load_blade(spec)?;
+    let blade = load_blade_damped(spec, args.common.structural_damping)?;
     let aero = args.aero == AeroArg::On;
     let (u, mut omega, mut pitch) = if aero || args.common.wind.is_some() {
         let u = check_wind(args.common.wind)?;
@@ -306,7 +307,7 @@ pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.common.wake, args.common.induction, aero),
+        coupling(&args.common, aero),
         StructureParams::REFERENCE,
     )?;
     let steady: SteadyState = steady_state(&model, &SteadyParams::TIGHT)?;

@@ -4,18 +4,24 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_rotorsid");
 
-#[test]
-fn linearize_nm80_standstill_structure_gives_the_calibrated_first_flap() {
+/// The `--json` document of `linearize` with `args` (which must succeed).
+fn linearize_json(args: &[&str]) -> serde_json::Value {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("modes.json");
     let o = Command::new(BIN)
-        .args(["linearize", "--blade", "nm80", "--aero", "off", "--json"])
+        .arg("linearize")
+        .args(args)
+        .arg("--json")
         .arg(&out)
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap()
+}
+
+#[test]
+fn linearize_nm80_standstill_structure_gives_the_calibrated_first_flap() {
+    let v = linearize_json(&["--blade", "nm80", "--aero", "off"]);
     let m0 = &v["modes"][0];
     assert_eq!(m0["label"], "1st flap");
     // 0.955 Hz by construction of the NM80-class blade
@@ -103,4 +109,46 @@ fn blade_errors_are_one_line() {
         assert!(err.starts_with("error: "), "{args:?}: {err}");
         assert!(!err.contains("panicked"), "{err}");
     }
+}
+
+/// `--structural-damping`: the NREL 5-MW's own 0.477465 % by default, none
+/// with `off`, a given ratio otherwise; at standstill with aerodynamics off
+/// every mode carries exactly that ratio (the damping matrix's identity, to
+/// the linearization's round-off); a bad value is a one-line error.
+#[test]
+fn linearize_structural_damping_on_off_and_a_ratio() {
+    let zeta = |flag: &[&str]| -> Vec<f64> {
+        let args: Vec<&str> = ["--blade", "nrel5mw", "--aero", "off"]
+            .iter()
+            .chain(flag)
+            .copied()
+            .collect();
+        linearize_json(&args)["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| m["damping_ratio"].as_f64().unwrap())
+            .collect()
+    };
+    for (flag, want) in [
+        (&[][..], 0.00477465),
+        (&["--structural-damping", "on"][..], 0.00477465),
+        (&["--structural-damping", "off"][..], 0.0),
+        (&["--structural-damping", "0.02"][..], 0.02),
+    ] {
+        let z = zeta(flag);
+        assert!(z.len() >= 5, "{flag:?}: {z:?}");
+        assert!(
+            z.iter().all(|x| (x - want).abs() < 1e-10),
+            "{flag:?}: {z:?}"
+        );
+    }
+    let o = Command::new(BIN)
+        .args(["linearize", "--blade", "nrel5mw", "--aero", "off"])
+        .args(["--structural-damping", "5"])
+        .output()
+        .unwrap();
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("ratio of critical"), "{err}");
 }

@@ -107,23 +107,38 @@ pub fn nrel5mw_schedule() -> Schedule {
 }
 
 /// The built-in NM80-class blade (structure `data/nm80/structure.csv`,
-/// aerodynamics `rotorsid_aero::builtin::nm80` with smooth polars).
+/// aerodynamics `rotorsid_aero::builtin::nm80` with smooth polars), without
+/// structural damping: its source data give none for the blade
+/// (`data/nm80/facts.md`) and the reference study's blade is undamped.
 pub fn nm80() -> Result<Blade, Error> {
     let aero = builtin::nm80(Interpolation::Smooth)?;
     let schedule = nm80_schedule(&aero)?;
     Ok(Blade::new("nm80", nm80_structure()?, aero, schedule)?)
 }
 
+/// The NREL 5-MW blade's structural damping, 0.477465 % of critical on
+/// every mode (ElastoDyn's `BldFlDmp(1)`, `BldFlDmp(2)`, `BldEdDmp(1)` in
+/// `data/nrel5mw/NRELOffshrBsline5MW_Blade.dat`; Jonkman et al. 2009: a 3 %
+/// logarithmic decrement) [-].
+pub const NREL5MW_STRUCTURAL_DAMPING: f64 = 0.477465e-2;
+
 /// The built-in NREL 5-MW blade (structure from its ElastoDyn + BeamDyn
-/// files, aerodynamics `rotorsid_aero::builtin::nrel5mw` with smooth polars).
+/// files, aerodynamics `rotorsid_aero::builtin::nrel5mw` with smooth polars)
+/// with the turbine's 2.5° upwind precone (`builtin::NREL5MW_CONE_DEG`) and
+/// its structural damping ([`NREL5MW_STRUCTURAL_DAMPING`]). The 5° shaft
+/// tilt is not in the isolated blade: with it the inflow changes with
+/// azimuth and the blade has no steady state to linearize about (the
+/// rigid-rotor BEM, `builtin::nrel5mw_published`, averages it over azimuth).
 pub fn nrel5mw() -> Result<Blade, Error> {
-    let aero = builtin::nrel5mw(Interpolation::Smooth)?;
-    Ok(Blade::new(
-        "nrel5mw",
-        nrel5mw_structure()?,
-        aero,
-        nrel5mw_schedule(),
-    )?)
+    let spec = rotorsid_aero::RotorSpec {
+        cone: builtin::NREL5MW_CONE_DEG.to_radians(),
+        ..builtin::nrel5mw_spec()
+    };
+    let aero = builtin::nrel5mw_with(spec, Interpolation::Smooth)?;
+    Ok(
+        Blade::new("nrel5mw", nrel5mw_structure()?, aero, nrel5mw_schedule())?
+            .with_structural_damping(NREL5MW_STRUCTURAL_DAMPING)?,
+    )
 }
 
 /// A built-in blade by name (`nm80`, `nrel5mw`).

@@ -18,6 +18,7 @@
 //! # elastodyn = "Blade.dat"
 //! # beamdyn = "BeamDyn_Blade.dat"
 //! # mass_factor = 1.0              # optional extra factor on the ElastoDyn density
+//! damping_percent = 0.477465       # optional, every non-rotating mode [% of critical], 0 if absent
 //!
 //! [[polar]]                        # referenced by name from the sections
 //! name = "du21"
@@ -91,6 +92,7 @@ struct RawStructure {
     elastodyn: Option<Spanned<String>>,
     beamdyn: Option<Spanned<String>>,
     mass_factor: Option<Spanned<f64>>,
+    damping_percent: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -324,6 +326,20 @@ pub fn parse_blade(text: &str, file: &str, dir: &Path) -> Result<Blade, Error> {
             ));
         }
     };
+    let damping_percent = match &st.damping_percent {
+        Some(d) => {
+            let x = *d.get_ref();
+            if !(x.is_finite() && (0.0..100.0).contains(&x)) {
+                return Err(ctx.err(
+                    &d.span(),
+                    "structure.damping_percent",
+                    format!("must be finite, >= 0 and < 100 (% of critical), got {x}"),
+                ));
+            }
+            x
+        }
+        None => 0.0,
+    };
     // polars
     let mut b = RotorBuilder::new(
         RotorSpec {
@@ -522,5 +538,6 @@ pub fn parse_blade(text: &str, file: &str, dir: &Path) -> Result<Blade, Error> {
             ));
         }
     };
-    Blade::new(raw.name.get_ref().clone(), structure, aero, schedule)
+    Blade::new(raw.name.get_ref().clone(), structure, aero, schedule)?
+        .with_structural_damping(damping_percent / 100.0)
 }
