@@ -80,7 +80,7 @@ impl BladeLinArgs {
     }
 }
 
-fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParams {
+pub(crate) fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParams {
     let mut c = CouplingParams::reference(wake);
     c.induction = induction;
     c.aerodynamics = aero;
@@ -95,7 +95,7 @@ fn check_wind(wind: Option<f64>) -> Result<f64> {
     Ok(u)
 }
 
-fn rpm(rad_s: f64) -> f64 {
+pub(crate) fn rpm(rad_s: f64) -> f64 {
     rad_s * 30.0 / std::f64::consts::PI
 }
 
@@ -278,11 +278,14 @@ pub struct BladeLinearization {
     pub lin: rotorsid_aeroelastic::linear::Linearization,
 }
 
-/// The steady state and exact modes of `linearize --blade` (no printing).
-pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
-    let spec = args.common.blade.as_deref().context("--blade")?;
-    let blade = load_blade(spec)?;
-    let aero = args.aero == AeroArg::On;
+/// The operating point of `--wind`, `--rotor-speed` [rpm] and `--pitch`
+/// [deg], the blade's schedule where they are not given: wind [m/s] (None
+/// without aerodynamics and `--wind`), rotor speed [rad/s], pitch [rad].
+pub fn operating_point(
+    blade: &rotorsid_blade::Blade,
+    args: &BladeLinArgs,
+    aero: bool,
+) -> Result<(Option<f64>, f64, f64)> {
     let (u, mut omega, mut pitch) = if aero || args.common.wind.is_some() {
         let u = check_wind(args.common.wind)?;
         let sp = blade.schedule.at(&blade.aero, u)?;
@@ -302,6 +305,15 @@ pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
         }
         pitch = p.to_radians();
     }
+    Ok((u, omega, pitch))
+}
+
+/// The steady state and exact modes of `linearize --blade` (no printing).
+pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
+    let spec = args.common.blade.as_deref().context("--blade")?;
+    let blade = load_blade(spec)?;
+    let aero = args.aero == AeroArg::On;
+    let (u, omega, pitch) = operating_point(&blade, args, aero)?;
     let op = OperatingPoint::axial(u.unwrap_or(0.0), omega, pitch);
     let model = AeroelasticModel::new(
         &blade,

@@ -12,8 +12,21 @@ use serde::Serialize;
 #[derive(Debug, Args)]
 pub struct LinearizeArgs {
     /// The model file (TOML).
-    #[arg(long, required_unless_present = "blade", conflicts_with = "blade")]
+    #[arg(long, required_unless_present_any = ["blade", "rotor"], conflicts_with = "blade")]
     pub model: Option<PathBuf>,
+    /// The B-blade rotor of a blade (`nm80`, `nrel5mw` or a blade file;
+    /// `--wind`, `--rotor-speed`, `--pitch`, `--wake`, `--induction` as for
+    /// `--blade`): its fixed-frame modes, with `--mbc`.
+    #[arg(long, conflicts_with_all = ["model", "blade"], requires = "mbc")]
+    pub rotor: Option<String>,
+    /// Multi-blade coordinates (Coleman/MBC3): the rotor's fixed-frame modes
+    /// labelled collective/BW/FW ("1st flap BW").
+    #[arg(long, requires = "rotor")]
+    pub mbc: bool,
+    /// Azimuths of the MBC average, equally spaced (OpenFAST's way; for
+    /// this rotor without gravity, shear or tilt one is exact).
+    #[arg(long, default_value_t = 1)]
+    pub mbc_azimuths: usize,
     /// The aero-elastic blade instead of a model file (module cmd_blade).
     #[command(flatten)]
     pub blade: crate::cmd_blade::BladeLinArgs,
@@ -167,11 +180,15 @@ pub fn run(args: LinearizeArgs) -> Result<()> {
             args.model
                 .as_deref()
                 .into_iter()
-                .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+                .chain(args.blade.common.blade.as_deref().map(std::path::Path::new))
+                .chain(args.rotor.as_deref().map(std::path::Path::new)),
         )?;
     }
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::linearize_blade(&args.blade, args.json.as_ref());
+    }
+    if let Some(spec) = &args.rotor {
+        return crate::cmd_rotor::run(&args, spec, args.json.as_ref());
     }
     let model_path = args
         .model

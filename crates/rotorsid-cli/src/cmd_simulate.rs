@@ -328,6 +328,9 @@ position = [0.0, 0.0, -1.0]
         let json = dir.path().join("modes.json");
         crate::cmd_linearize::run(crate::cmd_linearize::LinearizeArgs {
             model: Some(model),
+            rotor: None,
+            mbc: false,
+            mbc_azimuths: 1,
             blade: crate::cmd_blade::BladeLinArgs::none(),
             json: Some(json.clone()),
             time: 0.0,

@@ -50,6 +50,7 @@ pub mod cmd_identify_oma;
 pub mod cmd_identify_periodic;
 pub mod cmd_info;
 pub mod cmd_linearize;
+pub mod cmd_rotor;
 pub mod cmd_simulate;
 pub mod cmd_sweep;
 pub mod json;

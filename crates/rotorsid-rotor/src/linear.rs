@@ -264,7 +264,7 @@ pub fn label_fixed_frame(
         real_tolerance: 1e-9,
     };
     let FixedFrameModes { modes, real_modes } = fixed_frame_modes(layout, a_nr, &labels)?;
-    let families: Vec<(&str, Vec<C64>)> = rotating
+    let families: Vec<(String, Vec<C64>)> = rotating
         .iter()
         .filter(|m| m.eigenvalue.1 > 0.0)
         .map(|m| {
@@ -281,7 +281,7 @@ pub fn label_fixed_frame(
             let (family, family_mac) = match &pattern {
                 Some(p) => families
                     .iter()
-                    .map(|(name, s)| (name.to_string(), mac(p, s)))
+                    .map(|(name, s)| (name.clone(), mac(p, s)))
                     .max_by(|a, b| a.1.total_cmp(&b.1))
                     .unwrap_or((fm.label.clone(), 0.0)),
                 None => (fm.label.clone(), 0.0),
@@ -310,12 +310,10 @@ pub fn label_fixed_frame(
 }
 
 /// "1st lag" is the blade's edgewise family: "1st edge", as Campbell diagrams say.
-fn family_name(label: &str) -> &str {
-    match label {
-        "1st lag" => "1st edge",
-        "2nd lag" => "2nd edge",
-        "3rd lag" => "3rd edge",
-        other => other,
+fn family_name(label: &str) -> String {
+    match label.strip_suffix(" lag") {
+        Some(k) => format!("{k} edge"),
+        None => label.to_string(),
     }
 }
 
