@@ -114,7 +114,7 @@ pub use modal::{
     mac_matrix, modal_analysis, modes_from_eigen, pair_modes,
 };
 pub use quality::{ModeQuality, QualityParams, ReferenceComparison, Verdict, assess_modes, judge};
-pub use tracking::{TrackParams, track_modes};
+pub use tracking::{Track, TrackParams, track_modes, track_sweep};
 pub use zoh::{
     C64, Continuous, ZohDiagnostics, ZohParams, continuous_to_discrete, discrete_to_continuous,
     matrix_exp,
