@@ -44,6 +44,7 @@ pub mod cmd_analyze;
 pub mod cmd_analyze_figures;
 pub mod cmd_bem;
 pub mod cmd_blade;
+pub mod cmd_campbell;
 pub mod cmd_floquet;
 pub mod cmd_identify;
 pub mod cmd_identify_oma;

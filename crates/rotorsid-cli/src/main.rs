@@ -9,8 +9,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use rotorsid_cli::{
-    cmd_analyze, cmd_bem, cmd_floquet, cmd_identify, cmd_info, cmd_linearize, cmd_simulate,
-    cmd_sweep,
+    cmd_analyze, cmd_bem, cmd_campbell, cmd_floquet, cmd_identify, cmd_info, cmd_linearize,
+    cmd_simulate, cmd_sweep,
 };
 
 /// Aero-elastic stability analysis of wind-turbine rotors by system identification.
@@ -38,6 +38,9 @@ enum Command {
     /// The reference study end to end: per wind speed steady state, free decay,
     /// identification, exact modes; tracked modes, table, summary.json, figures.
     Analyze(cmd_analyze::AnalyzeArgs),
+    /// Campbell diagram: exact modes at a sweep of wind or rotor speeds,
+    /// tracked by MAC; campbell.csv and the figure.
+    Campbell(cmd_campbell::CampbellArgs),
     /// Run shard K of N of a case list (CASES.toml), one result file per case.
     Sweep(cmd_sweep::SweepArgs),
     /// Merge shard directories into one summary.json and campbell.csv.
@@ -54,6 +57,7 @@ fn main() -> ExitCode {
         Command::Linearize(args) => cmd_linearize::run(args),
         Command::Floquet(args) => cmd_floquet::run(&args),
         Command::Analyze(args) => cmd_analyze::run(args),
+        Command::Campbell(args) => cmd_campbell::run(args),
         Command::Sweep(args) => cmd_sweep::run_sweep(&args),
         Command::Merge(args) => cmd_sweep::run_merge(&args),
     };

@@ -384,6 +384,7 @@ fn info_help_and_defaults_say_what_they_promise() {
         "bem",
         "floquet",
         "analyze",
+        "campbell",
         "sweep",
         "merge",
         "info",

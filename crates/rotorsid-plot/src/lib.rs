@@ -24,6 +24,9 @@
 //!   over the data. Dashed series are dashed in the legend too; tick labels
 //!   switch to scientific notation below 0.01 and from 1e5 on; an x axis of
 //!   whole numbers only (indices) is labelled with whole numbers only.
+//! - [`Campbell::figure`]: the Campbell diagram (tracked modes' frequencies
+//!   with the `nP` lines of the rotation frequency, and their damping;
+//!   flagged tracking as hollow markers).
 //! - [`thinned`]: at most n evenly strided points of a long time series (for
 //!   drawing only).
 //!
@@ -62,8 +65,11 @@
 //!   plotters' own non-atomic save.
 //! - `thiserror`: the typed [`Error`].
 
+mod campbell;
 mod chart;
 mod figure;
+
+pub use campbell::{Campbell, CampbellPoint, CampbellTrack, LIGHT_DAMPING_PERCENT};
 
 pub use chart::{Chart, Error, Legend, PALETTE, Series, Style, Theme, thinned};
 pub use figure::{Figure, Layout, Rect, overlaps};

@@ -1,0 +1,538 @@
+//! `rotorsid campbell`: the exact modes at a sweep of operating points (wind
+//! speeds on the blade's schedule, or rotor speeds at one wind), tracked
+//! across the points by MAC, written as `campbell.csv` and the Campbell
+//! figure.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use rotorsid_aero::{InductionLayout, OperatingPoint, Wake};
+use rotorsid_aeroelastic::linear::linearize;
+use rotorsid_aeroelastic::steady::steady_state;
+use rotorsid_aeroelastic::study::{StudyOptions, exact_as_mode};
+use rotorsid_aeroelastic::system::{AeroelasticModel, CouplingParams};
+use rotorsid_blade::Blade;
+use rotorsid_capture::write_atomic_with;
+use rotorsid_ident::{Mode, Track, TrackParams, track_sweep};
+use rotorsid_plot::{Campbell, CampbellPoint, CampbellTrack, Theme};
+
+use crate::args::{induction_parser, load_blade, wake_parser};
+use crate::staging::Staging;
+
+/// Arguments of `rotorsid campbell`.
+#[derive(Debug, Clone, Args)]
+pub struct CampbellArgs {
+    /// A blade: `nm80`, `nrel5mw` or a blade TOML file. Its modes are the
+    /// exact linearization in the rotating frame (one blade on a hub at
+    /// prescribed speed).
+    #[arg(long, default_value = "nm80")]
+    pub blade: String,
+    /// Wind speeds [m/s], comma separated; rotor speed and pitch from the
+    /// blade's schedule at each.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        required_unless_present = "rotor_speeds",
+        conflicts_with = "rotor_speeds"
+    )]
+    pub winds: Vec<f64>,
+    /// Rotor speeds [rpm], comma separated, at the one wind speed `--wind`.
+    #[arg(long, value_delimiter = ',', requires = "wind")]
+    pub rotor_speeds: Vec<f64>,
+    /// The wind speed [m/s] of a `--rotor-speeds` sweep.
+    #[arg(long, conflicts_with = "winds")]
+    pub wind: Option<f64>,
+    /// Pitch [deg] of a `--rotor-speeds` sweep (default: the schedule's at `--wind`).
+    #[arg(long, allow_negative_numbers = true, requires = "rotor_speeds")]
+    pub pitch: Option<f64>,
+    /// Wake model. `frozen` (the default, as `linearize --blade`): the
+    /// structure's modes with the aerodynamic stiffness and damping of a
+    /// fixed induction; `dynamic` adds the inflow state.
+    #[arg(long, value_parser = wake_parser(), default_value = "frozen")]
+    pub wake: Wake,
+    /// Induction layout.
+    #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
+    pub induction: InductionLayout,
+    /// A tracking step whose MAC is below this flags the track
+    /// (`uncertain`); below 0.5 a step opens a new track unless the labels agree.
+    #[arg(long, default_value_t = 0.8)]
+    pub flag_mac: f64,
+    /// Number of tracks in the figure and the table (every track goes to campbell.csv).
+    #[arg(long, default_value_t = 6)]
+    pub modes: usize,
+    /// Output directory (built beside it and moved into place whole).
+    #[arg(long, default_value = "campbell")]
+    pub out: PathBuf,
+    /// Worker threads (default: the available cores); the results are the
+    /// same bits for any number.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Do not draw the figure.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// No table on standard output.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// The multiples of the rotation frequency drawn on the diagram.
+pub const HARMONICS: [u32; 3] = [1, 3, 6];
+
+/// One operating point of the sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepPoint {
+    /// Wind speed [m/s].
+    pub wind_speed: f64,
+    /// Rotor speed [rad/s].
+    pub rotor_speed: f64,
+    /// Collective pitch [rad].
+    pub pitch: f64,
+}
+
+/// The exact, tracked modes of a sweep.
+#[derive(Debug, Clone)]
+pub struct CampbellResult {
+    /// What was linearized (`NREL 5-MW blade`, ...).
+    pub source: String,
+    /// The frame of the modes (`rotating` for one blade).
+    pub frame: &'static str,
+    /// Wake model.
+    pub wake: Wake,
+    /// Induction layout.
+    pub induction: InductionLayout,
+    /// The sweep is over rotor speed (`--rotor-speeds`), not wind speed.
+    pub over_rotor_speed: bool,
+    /// The operating points, in the order given.
+    pub points: Vec<SweepPoint>,
+    /// The oscillatory exact modes of each point, by frequency (labelled
+    /// by hinge energy, shapes over the hinge angles).
+    pub modes: Vec<Vec<Mode>>,
+    /// The tracks, by frequency at first appearance.
+    pub tracks: Vec<Track>,
+    /// A tracking step below this MAC flags its track [-].
+    pub flag_mac: f64,
+}
+
+fn rpm(rad_s: f64) -> f64 {
+    rad_s * 30.0 / std::f64::consts::PI
+}
+
+/// The operating points of the arguments (checked: finite, positive wind
+/// and rotor speeds, finite pitch).
+pub fn sweep_points(args: &CampbellArgs, blade: &Blade) -> Result<Vec<SweepPoint>> {
+    let positive = |flag: &str, v: &[f64]| -> Result<()> {
+        if let Some(x) = v.iter().find(|x| !(**x > 0.0 && x.is_finite())) {
+            bail!("{flag} {}: need values > 0", crate::args::number(*x));
+        }
+        Ok(())
+    };
+    if args.rotor_speeds.is_empty() {
+        positive("--winds", &args.winds)?;
+        return args
+            .winds
+            .iter()
+            .map(|&u| {
+                let s = blade
+                    .schedule
+                    .at(&blade.aero, u)
+                    .with_context(|| format!("--winds {u}: the schedule of {}", blade.name))?;
+                Ok(SweepPoint {
+                    wind_speed: u,
+                    rotor_speed: s.point.rotor_speed,
+                    pitch: s.point.pitch,
+                })
+            })
+            .collect();
+    }
+    positive("--rotor-speeds", &args.rotor_speeds)?;
+    let u = args.wind.context("--rotor-speeds needs --wind U [m/s]")?;
+    positive("--wind", &[u])?;
+    let pitch = match args.pitch {
+        Some(p) if !p.is_finite() => bail!("--pitch {}: must be finite", crate::args::number(p)),
+        Some(p) => p.to_radians(),
+        None => {
+            let s = blade
+                .schedule
+                .at(&blade.aero, u)
+                .with_context(|| format!("--wind {u}: the schedule of {}", blade.name))?;
+            s.point.pitch
+        }
+    };
+    Ok(args
+        .rotor_speeds
+        .iter()
+        .map(|&r| SweepPoint {
+            wind_speed: u,
+            rotor_speed: r * std::f64::consts::PI / 30.0,
+            pitch,
+        })
+        .collect())
+}
+
+/// The oscillatory exact modes of `blade` at one operating point, by frequency.
+pub fn blade_modes(
+    blade: &Blade,
+    p: &SweepPoint,
+    wake: Wake,
+    induction: InductionLayout,
+) -> Result<Vec<Mode>> {
+    let options = StudyOptions::reference(wake);
+    let mut coupling = CouplingParams::reference(wake);
+    coupling.induction = induction;
+    let op = OperatingPoint::axial(p.wind_speed, p.rotor_speed, p.pitch);
+    let model = AeroelasticModel::new(blade, op, coupling, options.structure)?;
+    let steady = steady_state(&model, &options.steady)?;
+    let lin = linearize(&model, &steady)?;
+    Ok(lin
+        .modes
+        .iter()
+        .filter(|m| m.eigenvalue.1 != 0.0)
+        .map(exact_as_mode)
+        .collect())
+}
+
+/// The sweep's exact modes, computed in parallel on `threads` threads (each
+/// point from its inputs alone, collected in order: the same bits for any
+/// `threads`), and tracked by MAC.
+pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
+    use rayon::prelude::*;
+    if !(args.flag_mac.is_finite() && (0.0..=1.0).contains(&args.flag_mac)) {
+        bail!(
+            "--flag-mac {}: must be in [0, 1]",
+            crate::args::number(args.flag_mac)
+        );
+    }
+    let blade = load_blade(&args.blade)?;
+    let points = sweep_points(args, &blade)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("rotorsid-campbell-{i}"))
+        .build()?;
+    let modes = pool.install(|| {
+        points
+            .par_iter()
+            .map(|p| {
+                blade_modes(&blade, p, args.wake, args.induction).with_context(|| {
+                    format!(
+                        "{} at {} m/s, {} rpm, pitch {}°",
+                        blade.name,
+                        crate::args::number(p.wind_speed),
+                        crate::args::number(rpm(p.rotor_speed)),
+                        crate::args::number(p.pitch.to_degrees())
+                    )
+                })
+            })
+            .collect::<Result<Vec<_>>>()
+    })?;
+    let options = StudyOptions::reference(args.wake);
+    let tracks = track_sweep(
+        &modes,
+        &TrackParams {
+            pair: options.pair,
+            min_mac: options.min_track_mac,
+        },
+        args.flag_mac,
+    );
+    Ok(CampbellResult {
+        source: format!("{} blade", blade.name),
+        frame: "rotating",
+        wake: args.wake,
+        induction: args.induction,
+        over_rotor_speed: !args.rotor_speeds.is_empty(),
+        points,
+        modes,
+        tracks,
+        flag_mac: args.flag_mac,
+    })
+}
+
+/// One row of the table and campbell.csv: a tracked mode at one point.
+struct Row<'a> {
+    /// Track number, 1-based.
+    number: usize,
+    track: &'a Track,
+    point: &'a SweepPoint,
+    /// The MAC of the tracking step into the point.
+    step_mac: Option<f64>,
+    mode: &'a Mode,
+}
+
+impl CampbellResult {
+    /// What was linearized, the frame, the wake and the induction, by name.
+    fn names(&self) -> [&str; 4] {
+        [
+            &self.source,
+            self.frame,
+            self.wake.name(),
+            self.induction.name(),
+        ]
+    }
+
+    /// The rows of the first `n_tracks` tracks, track by track, in point order.
+    fn rows(&self, n_tracks: usize) -> impl Iterator<Item = Row<'_>> {
+        self.tracks
+            .iter()
+            .take(n_tracks)
+            .enumerate()
+            .flat_map(move |(t, track)| {
+                self.points
+                    .iter()
+                    .enumerate()
+                    .filter_map(move |(s, point)| {
+                        Some(Row {
+                            number: t + 1,
+                            track,
+                            point,
+                            step_mac: track.step_mac[s],
+                            mode: &self.modes[s][track.members[s]?],
+                        })
+                    })
+            })
+    }
+
+    /// The abscissa of point `s` (wind speed [m/s] or rotor speed [rpm]).
+    fn x(&self, s: usize) -> f64 {
+        let p = &self.points[s];
+        if self.over_rotor_speed {
+            rpm(p.rotor_speed)
+        } else {
+            p.wind_speed
+        }
+    }
+
+    /// The Campbell figure of the first `n_tracks` tracks.
+    pub fn figure(&self, n_tracks: usize) -> Campbell {
+        let tracks = self
+            .tracks
+            .iter()
+            .take(n_tracks)
+            .enumerate()
+            .map(|(t, track)| CampbellTrack {
+                label: format!("{} {}", t + 1, track.label),
+                points: (0..self.points.len())
+                    .filter_map(|s| {
+                        let m = &self.modes[s][track.members[s]?];
+                        Some(CampbellPoint {
+                            x: self.x(s),
+                            frequency_hz: m.frequency_hz,
+                            damping_percent: 100.0 * m.damping_ratio,
+                            flagged: track.step_mac[s].is_some_and(|mac| mac < self.flag_mac),
+                        })
+                    })
+                    .collect(),
+            })
+            .collect();
+        Campbell {
+            title: format!(
+                "Campbell diagram: {}, {} frame, {} wake",
+                self.source,
+                self.frame,
+                self.wake.name()
+            ),
+            x_label: if self.over_rotor_speed {
+                "rotor speed [rpm]".into()
+            } else {
+                "wind speed [m/s]".into()
+            },
+            rotor_frequency_hz: (0..self.points.len())
+                .map(|s| {
+                    (
+                        self.x(s),
+                        self.points[s].rotor_speed / std::f64::consts::TAU,
+                    )
+                })
+                .collect(),
+            harmonics: HARMONICS.to_vec(),
+            tracks,
+        }
+    }
+}
+
+/// Write `campbell.csv`: one row per operating point and tracked mode, in
+/// track order; the operating point as in analyze's campbell.csv (wind
+/// speed [m/s], rotor speed [rpm], pitch [deg]), the exact frequency [Hz]
+/// and damping [%], the MAC of the tracking step into the point (empty at a
+/// track's first point) and the track's verdict.
+pub fn write_csv(path: &std::path::Path, c: &CampbellResult) -> Result<()> {
+    write_atomic_with(path, |w| {
+        writeln!(
+            w,
+            "source,frame,wake,induction,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,label,\
+             f_exact_hz,zeta_exact_percent,track_mac,track_verdict"
+        )?;
+        let [source, frame, wake, induction] = c.names();
+        for r in c.rows(usize::MAX) {
+            writeln!(
+                w,
+                "{source},{frame},{wake},{induction},{},{},{},{},{},{},{},{},{}",
+                r.point.wind_speed,
+                rpm(r.point.rotor_speed),
+                r.point.pitch.to_degrees(),
+                r.number,
+                r.track.label,
+                r.mode.frequency_hz,
+                100.0 * r.mode.damping_ratio,
+                r.step_mac.map_or(String::new(), |v| v.to_string()),
+                r.track.verdict.name()
+            )?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// Print the first `n_tracks` tracks: per point f, ζ and the step MAC.
+fn print_table(c: &CampbellResult, n_tracks: usize) {
+    let [source, frame, wake, induction] = c.names();
+    outln!(
+        "{source}, {frame} frame, {wake} wake, {induction} induction: {} operating points, {} tracks",
+        c.points.len(),
+        c.tracks.len()
+    );
+    outln!(
+        "{:>4}  {:<12} {:>6} {:>8} {:>7}  {:>9} {:>8}  {:>6}  verdict",
+        "mode",
+        "label",
+        "U[m/s]",
+        "Ω[rpm]",
+        "θ[deg]",
+        "f[Hz]",
+        "ζ[%]",
+        "MAC"
+    );
+    for r in c.rows(n_tracks) {
+        outln!(
+            "{:>4}  {:<12} {:>6.1} {:>8.3} {:>7.2}  {:>9.4} {:>8.3}  {:>6}  {}",
+            r.number,
+            r.track.label,
+            r.point.wind_speed,
+            rpm(r.point.rotor_speed),
+            r.point.pitch.to_degrees(),
+            r.mode.frequency_hz,
+            100.0 * r.mode.damping_ratio,
+            r.step_mac.map_or("-".into(), |v| format!("{v:.4}")),
+            r.track.verdict.name()
+        );
+    }
+}
+
+/// Run `rotorsid campbell`.
+pub fn run(args: CampbellArgs) -> Result<()> {
+    let threads = match args.threads {
+        Some(t) => crate::args::check_threads(t)?,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    if let Some(p) = std::path::Path::new(&args.blade)
+        .exists()
+        .then(|| std::path::Path::new(&args.blade))
+    {
+        crate::args::refuse_output_that_is_an_input("--out", &args.out, [p])?;
+    }
+    let staging = Staging::new(&args.out)?;
+    let c = compute(&args, threads)?;
+    write_csv(&staging.tmp.join("campbell.csv"), &c)?;
+    if !args.no_plots {
+        c.figure(args.modes)
+            .figure()
+            .write(&Theme::REPORT, &staging.tmp.join("campbell"))?;
+    }
+    staging.commit()?;
+    if !args.quiet {
+        print_table(&c, args.modes);
+        eprintln!("results in {}", args.out.display());
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        args: CampbellArgs,
+    }
+
+    fn args(extra: &[&str]) -> CampbellArgs {
+        let mut v = vec!["campbell", "--quiet"];
+        v.extend_from_slice(extra);
+        Cli::parse_from(v).args
+    }
+
+    /// campbell.csv is the same bytes for 1 and 2 threads; every point's
+    /// modes are those of `linearize --blade` at the same rotor speed and
+    /// pitch, to the bit.
+    #[test]
+    fn campbell_is_bit_identical_for_any_thread_count_and_equals_linearize() {
+        let dir = tempfile::tempdir().unwrap();
+        let (d1, d2) = (dir.path().join("t1"), dir.path().join("t2"));
+        let common = [
+            "--rotor-speeds",
+            "6,9,12",
+            "--wind",
+            "8",
+            "--blade",
+            "nrel5mw",
+        ];
+        let mut a1 = args(&common);
+        a1.threads = Some(1);
+        a1.out = d1.clone();
+        a1.no_plots = true;
+        run(a1).unwrap();
+        let mut a2 = args(&common);
+        a2.threads = Some(2);
+        a2.out = d2.clone();
+        run(a2).unwrap();
+        let c1 = std::fs::read(d1.join("campbell.csv")).unwrap();
+        assert_eq!(c1, std::fs::read(d2.join("campbell.csv")).unwrap());
+        assert!(d2.join("campbell.png").exists() && d2.join("campbell.svg").exists());
+        let c = compute(&args(&common), 2).unwrap();
+        for (s, rpm) in [6.0, 9.0, 12.0].into_iter().enumerate() {
+            let mut lin = crate::cmd_blade::BladeLinArgs::none();
+            lin.common.blade = Some("nrel5mw".into());
+            lin.common.wind = Some(8.0);
+            lin.rotor_speed = Some(rpm);
+            let x = crate::cmd_blade::exact(&lin).unwrap();
+            let exact: Vec<_> = x
+                .lin
+                .modes
+                .iter()
+                .filter(|m| m.eigenvalue.1 != 0.0)
+                .collect();
+            assert_eq!(exact.len(), c.modes[s].len());
+            for (e, m) in exact.iter().zip(&c.modes[s]) {
+                assert_eq!(e.frequency_hz.to_bits(), m.frequency_hz.to_bits());
+                assert_eq!(e.damping_ratio.to_bits(), m.damping_ratio.to_bits());
+            }
+        }
+        // the 1st flap is one track over the sweep, its label the first point's
+        let t = &c.tracks[0];
+        assert_eq!(t.label, "1st flap");
+        assert!(t.members.iter().all(Option::is_some));
+    }
+
+    #[test]
+    fn bad_arguments_are_located_one_line_errors() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o");
+        let o = out.to_str().unwrap();
+        for (extra, says) in [
+            (vec!["--winds", "8,-1"], "--winds -1: need values > 0"),
+            (
+                vec!["--rotor-speeds", "0", "--wind", "8"],
+                "--rotor-speeds 0",
+            ),
+            (vec!["--winds", "8", "--flag-mac", "2"], "--flag-mac 2"),
+            (vec!["--winds", "8", "--blade", "nope"], "--blade `nope`"),
+        ] {
+            let mut v = extra.clone();
+            v.extend_from_slice(&["--out", o]);
+            let e = format!("{:#}", run(args(&v)).unwrap_err());
+            assert!(e.contains(says) && !e.contains('\n'), "{e}");
+            assert!(!out.exists(), "nothing written on {extra:?}");
+        }
+    }
+}
