@@ -1,7 +1,8 @@
 //! `rotorsid campbell`: the exact modes at a sweep of operating points (wind
-//! speeds on the blade's schedule, or rotor speeds at one wind), tracked
-//! across the points by MAC, written as `campbell.csv` and the Campbell
-//! figure.
+//! speeds on the blade's schedule, or rotor speeds at one wind) of one blade
+//! (rotating frame) or of the three-bladed rotor (fixed frame, multi-blade
+//! coordinates), tracked across the points by MAC, written as
+//! `campbell.csv` and the Campbell figure.
 
 use std::path::PathBuf;
 
@@ -23,11 +24,17 @@ use crate::staging::Staging;
 /// Arguments of `rotorsid campbell`.
 #[derive(Debug, Clone, Args)]
 pub struct CampbellArgs {
-    /// A blade: `nm80`, `nrel5mw` or a blade TOML file. Its modes are the
-    /// exact linearization in the rotating frame (one blade on a hub at
-    /// prescribed speed).
-    #[arg(long, default_value = "nm80")]
-    pub blade: String,
+    /// A blade: `nm80` (the default), `nrel5mw` or a blade TOML file. Its
+    /// modes are the exact linearization in the rotating frame (one blade on
+    /// a hub at prescribed speed).
+    #[arg(long, conflicts_with = "rotor")]
+    pub blade: Option<String>,
+    /// The rotor of a blade (`nm80`, `nrel5mw` or a blade TOML file; its
+    /// blade count): the fixed-frame modes in multi-blade coordinates
+    /// (collective, BW, FW; `rotorsid-rotor`, the azimuth-averaged MBC model,
+    /// exact for this isotropic rotor).
+    #[arg(long)]
+    pub rotor: Option<String>,
     /// Wind speeds [m/s], comma separated; rotor speed and pitch from the
     /// blade's schedule at each.
     #[arg(
@@ -48,7 +55,8 @@ pub struct CampbellArgs {
     pub pitch: Option<f64>,
     /// Wake model. `frozen` (the default, as `linearize --blade`): the
     /// structure's modes with the aerodynamic stiffness and damping of a
-    /// fixed induction; `dynamic` adds the inflow state.
+    /// fixed induction; `dynamic` adds the inflow state (`quasi-steady`:
+    /// blade only).
     #[arg(long, value_parser = wake_parser(), default_value = "frozen")]
     pub wake: Wake,
     /// Induction layout.
@@ -170,17 +178,20 @@ pub fn sweep_points(args: &CampbellArgs, blade: &Blade) -> Result<Vec<SweepPoint
         .collect())
 }
 
-/// The oscillatory exact modes of `blade` at one operating point, by frequency.
-pub fn blade_modes(
-    blade: &Blade,
-    p: &SweepPoint,
-    wake: Wake,
-    induction: InductionLayout,
-) -> Result<Vec<Mode>> {
-    let options = StudyOptions::reference(wake);
-    let mut coupling = CouplingParams::reference(wake);
-    coupling.induction = induction;
+/// The operating point, the coupling and the study's structure and
+/// steady-state knobs (those of `analyze` and `linearize --blade`) of a
+/// sweep point.
+fn knobs(p: &SweepPoint, args: &CampbellArgs) -> (OperatingPoint, CouplingParams, StudyOptions) {
+    let mut coupling = CouplingParams::reference(args.wake);
+    coupling.induction = args.induction;
     let op = OperatingPoint::axial(p.wind_speed, p.rotor_speed, p.pitch);
+    (op, coupling, StudyOptions::reference(args.wake))
+}
+
+/// The oscillatory exact modes of `blade` at one operating point (wake and
+/// induction of `args`), by frequency.
+pub fn blade_modes(blade: &Blade, p: &SweepPoint, args: &CampbellArgs) -> Result<Vec<Mode>> {
+    let (op, coupling, options) = knobs(p, args);
     let model = AeroelasticModel::new(blade, op, coupling, options.structure)?;
     let steady = steady_state(&model, &options.steady)?;
     let lin = linearize(&model, &steady)?;
@@ -189,6 +200,36 @@ pub fn blade_modes(
         .iter()
         .filter(|m| m.eigenvalue.1 != 0.0)
         .map(exact_as_mode)
+        .collect())
+}
+
+/// The oscillatory fixed-frame modes of the rotor of `blade` at one
+/// operating point, by frequency (labelled "1st flap BW", ...; shapes over
+/// the multi-blade coordinates).
+pub fn rotor_modes(blade: &Blade, p: &SweepPoint, args: &CampbellArgs) -> Result<Vec<Mode>> {
+    let (op, coupling, options) = knobs(p, args);
+    let params = rotorsid_rotor::RotorParams {
+        coupling,
+        structure: options.structure,
+        steady: options.steady,
+        // no gravity, tilt, shear or yaw: the rotor is isotropic and one
+        // azimuth gives the MBC average exactly
+        n_azimuths: 1,
+    };
+    let r = rotorsid_rotor::rotor_modes(blade, op, &params)?;
+    Ok(r.modes
+        .iter()
+        .map(|m| Mode {
+            participation: Vec::new(),
+            ..exact_as_mode(&rotorsid_aeroelastic::linear::ExactMode {
+                label: m.label.clone(),
+                eigenvalue: m.eigenvalue,
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+                shape: m.shape.clone(),
+                participation: [0.0; 3],
+            })
+        })
         .collect())
 }
 
@@ -203,8 +244,20 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
             crate::args::number(args.flag_mac)
         );
     }
-    let blade = load_blade(&args.blade)?;
+    let rotor = args.rotor.is_some();
+    let spec = args
+        .rotor
+        .as_deref()
+        .or(args.blade.as_deref())
+        .unwrap_or("nm80");
+    let unknown = rotorsid_aeroelastic::catalogue::builtin_blade(spec).is_none()
+        && !std::path::Path::new(spec).exists();
+    if rotor && unknown {
+        bail!("--rotor `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
+    }
+    let blade = load_blade(spec)?;
     let points = sweep_points(args, &blade)?;
+    let modes_at = if rotor { rotor_modes } else { blade_modes };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .thread_name(|i| format!("rotorsid-campbell-{i}"))
@@ -213,7 +266,7 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
         points
             .par_iter()
             .map(|p| {
-                blade_modes(&blade, p, args.wake, args.induction).with_context(|| {
+                modes_at(&blade, p, args).with_context(|| {
                     format!(
                         "{} at {} m/s, {} rpm, pitch {}°",
                         blade.name,
@@ -235,8 +288,8 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
         args.flag_mac,
     );
     Ok(CampbellResult {
-        source: format!("{} blade", blade.name),
-        frame: "rotating",
+        source: format!("{} {}", blade.name, if rotor { "rotor" } else { "blade" }),
+        frame: if rotor { "fixed" } else { "rotating" },
         wake: args.wake,
         induction: args.induction,
         over_rotor_speed: !args.rotor_speeds.is_empty(),
@@ -423,12 +476,12 @@ pub fn run(args: CampbellArgs) -> Result<()> {
         Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
-    if let Some(p) = std::path::Path::new(&args.blade)
-        .exists()
-        .then(|| std::path::Path::new(&args.blade))
-    {
-        crate::args::refuse_output_that_is_an_input("--out", &args.out, [p])?;
-    }
+    let inputs = args
+        .blade
+        .iter()
+        .chain(&args.rotor)
+        .map(std::path::Path::new);
+    crate::args::refuse_output_that_is_an_input("--out", &args.out, inputs)?;
     let staging = Staging::new(&args.out)?;
     let c = compute(&args, threads)?;
     write_csv(&staging.tmp.join("campbell.csv"), &c)?;
@@ -527,6 +580,11 @@ mod tests {
             ),
             (vec!["--winds", "8", "--flag-mac", "2"], "--flag-mac 2"),
             (vec!["--winds", "8", "--blade", "nope"], "--blade `nope`"),
+            (vec!["--winds", "8", "--rotor", "nope"], "--rotor `nope`"),
+            (
+                vec!["--winds", "8", "--rotor", "nm80", "--wake", "quasi-steady"],
+                "nm80 at 8 m/s",
+            ),
         ] {
             let mut v = extra.clone();
             v.extend_from_slice(&["--out", o]);
@@ -534,5 +592,57 @@ mod tests {
             assert!(e.contains(says) && !e.contains('\n'), "{e}");
             assert!(!out.exists(), "nothing written on {extra:?}");
         }
+    }
+
+    /// The NREL 5-MW rotor over rotor speed at 8 m/s: the same bytes for 1
+    /// and 2 threads; the tracks found by MAC agree with the rotor's own
+    /// labels (family and whirl, from hinge energy and the MBC coordinates)
+    /// at every point, through the crossing of the 1st flap FW (f_flap + Ω)
+    /// and the 1st edge BW (f_edge − Ω); each cyclic pair's damped
+    /// frequencies differ by 2Ω, the isotropic rotor's identity.
+    #[test]
+    fn the_rotors_tracks_keep_their_whirl_labels_across_rotor_speed() {
+        let dir = tempfile::tempdir().unwrap();
+        let common = [
+            "--rotor",
+            "nrel5mw",
+            "--rotor-speeds",
+            "4,8,12,16",
+            "--wind",
+            "8",
+        ];
+        let mut bytes = Vec::new();
+        for t in [1, 2] {
+            let mut a = args(&common);
+            a.threads = Some(t);
+            a.out = dir.path().join(format!("t{t}"));
+            a.no_plots = t == 1;
+            run(a).unwrap();
+            bytes.push(std::fs::read(dir.path().join(format!("t{t}/campbell.csv"))).unwrap());
+        }
+        assert_eq!(bytes[0], bytes[1]);
+        let c = compute(&args(&common), 2).unwrap();
+        assert_eq!(c.frame, "fixed");
+        for t in c.tracks.iter().take(9) {
+            for (s, m) in t.members.iter().enumerate() {
+                let m = &c.modes[s][m.expect("a member at every rotor speed")];
+                assert_eq!(m.label, t.label, "at {} rpm", rpm(c.points[s].rotor_speed));
+            }
+        }
+        let track = |label: &str| c.tracks.iter().find(|t| t.label == label).unwrap();
+        let (bw, fw) = (track("1st edge BW"), track("1st edge FW"));
+        for (s, p) in c.points.iter().enumerate() {
+            let f = |t: &Track| c.modes[s][t.members[s].unwrap()].damped_frequency_hz;
+            let two_omega = 2.0 * p.rotor_speed / std::f64::consts::TAU;
+            assert!(
+                (f(fw) - f(bw) - two_omega).abs() < 1e-6,
+                "{} rpm",
+                rpm(p.rotor_speed)
+            );
+        }
+        // the crossing: below it the flap FW is under the edge BW, above it over
+        let f = |label: &str, s: usize| c.modes[s][track(label).members[s].unwrap()].frequency_hz;
+        assert!(f("1st flap FW", 0) < f("1st edge BW", 0));
+        assert!(f("1st flap FW", 3) > f("1st edge BW", 3));
     }
 }
