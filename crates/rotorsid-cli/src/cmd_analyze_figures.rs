@@ -8,17 +8,12 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use rotorsid_aeroelastic::study::{ModeDeflection, Study};
 use rotorsid_plot::{
-    Chart, Deflection, Figure, Legend, Response, Series, Style, Theme, mode_shape_chart,
-    singular_values_chart, thinned,
+    Chart, Deflection, Figure, LIGHT_DAMPING_PERCENT, Legend, Response, Series, Style, Theme,
+    mode_shape_chart, singular_values_chart, thinned,
 };
 
 /// The zoomed window of Fig. 4 [s].
 const FIG4_ZOOM_S: f64 = 2.0;
-
-/// Fig. 9's threshold [%]: modes whose damping stays below it (the lag
-/// modes, 0.01–0.8 %) get a panel of their own, where a 0–55 % axis would
-/// flatten them to zero.
-const LIGHT_DAMPING_PERCENT: f64 = 2.0;
 
 /// Draw the figures of a study into `out`.
 pub fn draw_figures(study: &Study, out: &Path, n_modes: usize) -> Result<Vec<PathBuf>> {

@@ -29,6 +29,9 @@
 //!   [`singular_values_chart`] (Fig. 3), [`Response`] (a record against a
 //!   model's response: Figs. 4, 5, 14–15), [`mode_shape_chart`] with
 //!   [`Deflection`] (Figs. 6–7).
+//! - [`Campbell::figure`]: the Campbell diagram (tracked modes' frequencies
+//!   with the `nP` lines of the rotation frequency, and their damping;
+//!   flagged tracking as hollow markers).
 //! - [`thinned`]: at most n evenly strided points of a long time series (for
 //!   drawing only).
 //!
@@ -67,9 +70,12 @@
 //!   plotters' own non-atomic save.
 //! - `thiserror`: the typed [`Error`].
 
+mod campbell;
 mod chart;
 mod charts;
 mod figure;
+
+pub use campbell::{Campbell, CampbellPoint, CampbellTrack, LIGHT_DAMPING_PERCENT};
 
 pub use chart::{Chart, Error, Legend, PALETTE, Series, Style, Theme, thinned};
 pub use charts::{Deflection, Response, mode_shape_chart, singular_values_chart};
