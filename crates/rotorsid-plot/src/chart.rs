@@ -446,6 +446,19 @@ impl Chart {
         // a tick at zero computed as 1e-20: zero
         let tiny = 1e-9 * (y1 - y0).abs();
         let sci_labels = |v: &f64| scientific(if v.abs() < tiny { 0.0 } else { *v });
+        // plotters' own labels (RangedCoordf64's formatter), but a tick at
+        // zero computed as -1e-17 is `0.0`, not `-0.0`
+        let plain = |v: f64, tiny: f64| {
+            plotters::data::float::FloatPrettyPrinter {
+                allow_scientific: false,
+                min_decimal: 1,
+                max_decimal: 5,
+            }
+            .print(if v.abs() < tiny { 0.0 } else { v })
+        };
+        let plain_y = |v: &f64| plain(*v, tiny);
+        let tiny_x = 1e-9 * (x1 - x0).abs();
+        let plain_x = |v: &f64| plain(*v, tiny_x);
         let integer_x = self
             .series
             .iter()
@@ -468,12 +481,16 @@ impl Chart {
             mesh.y_label_formatter(&log_labels);
         } else if sci_y {
             mesh.y_label_formatter(&sci_labels);
+        } else {
+            mesh.y_label_formatter(&plain_y);
         }
         if integer_x {
             // indices and whole numbers: a label on whole numbers only
             let span = (x1.floor() - x0.ceil()).max(0.0) as usize + 1;
             mesh.x_labels(span.clamp(2, 11))
                 .x_label_formatter(&int_labels);
+        } else {
+            mesh.x_label_formatter(&plain_x);
         }
         mesh.draw().map_err(|e| self.draw_error(e))?;
         self.draw_series(&mut chart, theme)?;
@@ -813,6 +830,32 @@ mod tests {
     }
 
     /// The text of every `<text>` element of an SVG document.
+    /// A tick at zero computed as a tiny negative number (the key points
+    /// are accumulated steps) is labelled `0.0`, never `-0.0` (Fig. 14's
+    /// axis before), on either axis of any range around zero.
+    #[test]
+    fn no_tick_is_labelled_minus_zero() {
+        for k in 1..40 {
+            let lo = -0.1 * f64::from(k) / 3.0;
+            let hi = 0.07 * f64::from(k);
+            let chart = Chart {
+                series: vec![Series {
+                    name: "s".into(),
+                    points: vec![(lo, lo), (hi, hi)],
+                    style: Style::Line,
+                    color: 0,
+                }],
+                ..campbell()
+            };
+            let texts = svg_texts(&chart.to_svg(&Theme::DOCS).unwrap());
+            assert!(texts.contains(&"0.0".to_string()), "{lo}..{hi}: {texts:?}");
+            assert!(
+                !texts.iter().any(|t| t == "-0.0" || t == "-0"),
+                "{lo}..{hi}: {texts:?}"
+            );
+        }
+    }
+
     fn svg_texts(svg: &str) -> Vec<String> {
         svg.split("<text")
             .skip(1)
