@@ -61,9 +61,10 @@ pub struct DecayParams {
     /// Perturbation fractions.
     pub perturbation: Perturbation,
     /// Whether the record also carries the hub-frame x, y, z [m] of every
-    /// hinge point and the tip (`<hinge point>_x|_y|_z`, 38 of the 64
-    /// channels of the NM80 blade's record: a deterministic function of
-    /// `q`, for output-only identification from positions).
+    /// hinge point and the tip (`<hinge point>_x|_y|_z`, three channels per
+    /// point after the 34 of q, q̇, a, a′, thrust and power on the NM80
+    /// blade: a deterministic function of `q`, for output-only
+    /// identification from positions).
     pub hinge_points: bool,
 }
 

@@ -66,7 +66,7 @@ pub struct AnalyzeArgs {
     #[arg(long)]
     pub no_records: bool,
     /// Also record the hub-frame x, y, z [m] of every hinge point and the
-    /// tip (38 more channels on the NM80 blade, about 2.5 times the record
+    /// tip (three channels per point, about 1.7 times the Parquet records'
     /// size; a function of q, for output-only identification from positions).
     #[arg(long)]
     pub hinge_points: bool,
