@@ -248,6 +248,44 @@ fn no_null_number_a_constant_channel_is_refused_and_a_truncation_is_said() {
     );
 }
 
+/// The output-only methods as the least-squares path: a constant or an
+/// all-zero channel among `--channels` is an error naming it (its variance
+/// is zero: no shape component, no MPC), with no JSON written and no
+/// null in a table.
+#[test]
+fn oma_refuses_a_constant_or_all_zero_channel_naming_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    decay_with_channel(d, "c.csv", "c [rad]", |_| "1.5".into());
+    decay_with_channel(d, "z.csv", "z [rad]", |_| "0".into());
+    for method in ["era", "ssi-cov"] {
+        for (file, ch) in [("c.csv", "c"), ("z.csv", "z")] {
+            let channels = format!("q1,q2,{ch}");
+            let o = run(
+                d,
+                &[
+                    "identify",
+                    file,
+                    "--method",
+                    method,
+                    "--channels",
+                    &channels,
+                    "--json",
+                    "o.json",
+                ],
+            );
+            let err = String::from_utf8_lossy(&o.stderr);
+            assert_eq!(o.status.code(), Some(1), "{method} {ch}: {err}");
+            assert!(
+                err.contains(&format!("channel `{ch}` is constant")),
+                "{method}: {err}"
+            );
+            assert!(!d.join("o.json").exists());
+            assert!(!String::from_utf8_lossy(&o.stdout).contains("null"));
+        }
+    }
+}
+
 /// `linearize --model` prints its modes without `--json` (the reference
 /// values of the README: 0.4194 Hz, 1.1579 Hz); `--tolerance` outside its
 /// range, `--time nan` and `--tolerance` with `--blade` (ignored before)
