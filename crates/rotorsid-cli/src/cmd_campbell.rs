@@ -76,6 +76,14 @@ pub struct CampbellArgs {
     /// same bits for any number.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Also identify each point's modes from free decays, as `analyze` does
+    /// (one record along each of the first five exact modes, fitted
+    /// together, with the verdict): `--blade` with `--winds` only.
+    #[arg(long, conflicts_with_all = ["rotor", "rotor_speeds"])]
+    pub identify: bool,
+    /// Free-decay duration [s] of `--identify`.
+    #[arg(long, default_value_t = 40.0, requires = "identify")]
+    pub duration: f64,
     /// Do not draw the figure.
     #[arg(long)]
     pub no_plots: bool,
@@ -120,6 +128,46 @@ pub struct CampbellResult {
     pub tracks: Vec<Track>,
     /// A tracking step below this MAC flags its track [-].
     pub flag_mac: f64,
+    /// With `--identify`: per point and exact mode, its identified partner
+    /// (`None`: no partner, which is `poor`).
+    pub identified: Option<Vec<Vec<Option<Identified>>>>,
+}
+
+/// The identified partner of an exact mode (`--identify`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Identified {
+    /// Natural frequency [Hz].
+    pub frequency_hz: f64,
+    /// Damping ratio [-].
+    pub damping_ratio: f64,
+    /// MAC of the identified and exact shapes over the hinge angles [-].
+    pub mac: f64,
+    /// The verdict on the identified mode.
+    pub verdict: rotorsid_ident::Verdict,
+}
+
+/// The exact modes of `blade` at wind speed `u` on its schedule with their
+/// identified partners: `analyze`'s pipeline at one point.
+fn identified_point(
+    blade: &Blade,
+    u: f64,
+    options: &StudyOptions,
+) -> Result<(Vec<Mode>, Vec<Option<Identified>>)> {
+    let r = rotorsid_aeroelastic::study::run_operating_point(blade, u, options, |_, _, _| {})?;
+    let partners = (0..r.exact_modes.len())
+        .map(|e| {
+            let (m, mac) = r.identified_for_exact(e)?;
+            Some(Identified {
+                frequency_hz: m.frequency_hz,
+                damping_ratio: m.damping_ratio,
+                mac,
+                verdict: r
+                    .quality_for_exact(e)
+                    .map_or(rotorsid_ident::Verdict::Poor, |q| q.verdict),
+            })
+        })
+        .collect();
+    Ok((r.exact_modes, partners))
 }
 
 fn rpm(rad_s: f64) -> f64 {
@@ -262,11 +310,25 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
         .num_threads(threads)
         .thread_name(|i| format!("rotorsid-campbell-{i}"))
         .build()?;
-    let modes = pool.install(|| {
+    let study = match args.identify {
+        true => Some(crate::args::study_options(
+            args.wake,
+            args.induction,
+            args.duration,
+            1.0,
+            crate::args::ExcitationArg::Modes,
+        )?),
+        false => None,
+    };
+    let results = pool.install(|| {
         points
             .par_iter()
             .map(|p| {
-                modes_at(&blade, p, args).with_context(|| {
+                match &study {
+                    Some(o) => identified_point(&blade, p.wind_speed, o).map(|(m, i)| (m, Some(i))),
+                    None => modes_at(&blade, p, args).map(|m| (m, None)),
+                }
+                .with_context(|| {
                     format!(
                         "{} at {} m/s, {} rpm, pitch {}°",
                         blade.name,
@@ -278,6 +340,10 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
             })
             .collect::<Result<Vec<_>>>()
     })?;
+    let (modes, identified): (Vec<Vec<Mode>>, Vec<_>) = results.into_iter().unzip();
+    let identified = args
+        .identify
+        .then(|| identified.into_iter().flatten().collect());
     let options = StudyOptions::reference(args.wake);
     let tracks = track_sweep(
         &modes,
@@ -297,6 +363,7 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
         modes,
         tracks,
         flag_mac: args.flag_mac,
+        identified,
     })
 }
 
@@ -309,6 +376,8 @@ struct Row<'a> {
     /// The MAC of the tracking step into the point.
     step_mac: Option<f64>,
     mode: &'a Mode,
+    /// `--identify`: the identified partner (`Some(None)`: none).
+    identified: Option<Option<&'a Identified>>,
 }
 
 impl CampbellResult {
@@ -333,12 +402,14 @@ impl CampbellResult {
                     .iter()
                     .enumerate()
                     .filter_map(move |(s, point)| {
+                        let i = track.members[s]?;
                         Some(Row {
                             number: t + 1,
                             track,
                             point,
                             step_mac: track.step_mac[s],
-                            mode: &self.modes[s][track.members[s]?],
+                            mode: &self.modes[s][i],
+                            identified: self.identified.as_ref().map(|id| id[s][i].as_ref()),
                         })
                     })
             })
@@ -404,28 +475,38 @@ impl CampbellResult {
 
 /// Write `campbell.csv`: one row per operating point and tracked mode, in
 /// track order; the operating point as in analyze's campbell.csv (wind
-/// speed [m/s], rotor speed [rpm], pitch [deg]), the exact frequency [Hz]
-/// and damping [%], the MAC of the tracking step into the point (empty at a
+/// speed [m/s], rotor speed [rpm], pitch [deg]), with `--identify` the
+/// identified frequency [Hz] and damping [%] (empty without), the exact
+/// frequency [Hz] and damping [%], with `--identify` the MAC of identified
+/// and exact and the verdict (analyze's columns; `poor` without a
+/// partner), the MAC of the tracking step into the point (empty at a
 /// track's first point) and the track's verdict.
 pub fn write_csv(path: &std::path::Path, c: &CampbellResult) -> Result<()> {
     write_atomic_with(path, |w| {
         writeln!(
             w,
             "source,frame,wake,induction,wind_speed_m_s,rotor_speed_rpm,pitch_deg,mode,label,\
-             f_exact_hz,zeta_exact_percent,track_mac,track_verdict"
+             f_identified_hz,zeta_identified_percent,f_exact_hz,zeta_exact_percent,mac,verdict,\
+             track_mac,track_verdict"
         )?;
         let [source, frame, wake, induction] = c.names();
         for r in c.rows(usize::MAX) {
+            let id = r.identified.flatten();
             writeln!(
                 w,
-                "{source},{frame},{wake},{induction},{},{},{},{},{},{},{},{},{}",
+                "{source},{frame},{wake},{induction},{},{},{},{},{},{},{},{},{},{},{},{},{}",
                 r.point.wind_speed,
                 rpm(r.point.rotor_speed),
                 r.point.pitch.to_degrees(),
                 r.number,
                 r.track.label,
+                id.map_or(String::new(), |i| i.frequency_hz.to_string()),
+                id.map_or(String::new(), |i| (100.0 * i.damping_ratio).to_string()),
                 r.mode.frequency_hz,
                 100.0 * r.mode.damping_ratio,
+                id.map_or(String::new(), |i| i.mac.to_string()),
+                r.identified
+                    .map_or("", |i| i.map_or("poor", |i| i.verdict.name())),
                 r.step_mac.map_or(String::new(), |v| v.to_string()),
                 r.track.verdict.name()
             )?;
@@ -644,5 +725,53 @@ mod tests {
         let f = |label: &str, s: usize| c.modes[s][track(label).members[s].unwrap()].frequency_hz;
         assert!(f("1st flap FW", 0) < f("1st edge BW", 0));
         assert!(f("1st flap FW", 3) > f("1st edge BW", 3));
+    }
+
+    /// `--identify` runs `analyze`'s pipeline at each point: the identified
+    /// frequency and damping of every exact mode are analyze's to the bit
+    /// (2 s decays, frozen wake, 13 m/s), and the lightly damped 1st lag is
+    /// identified within 0.5 % of its exact frequency.
+    #[test]
+    fn identify_gives_analyzes_identified_modes() {
+        let winds = ["--winds", "13", "--wake", "frozen"];
+        let mut v = winds.to_vec();
+        v.extend(["--identify", "--duration", "2"]);
+        let c = compute(&args(&v), 2).unwrap();
+        let mut a = vec!["analyze", "--quiet", "--duration", "2"];
+        a.extend(winds);
+        #[derive(Parser)]
+        struct A {
+            #[command(flatten)]
+            args: crate::cmd_analyze::AnalyzeArgs,
+        }
+        let (_, summary) = crate::cmd_analyze::compute(&A::parse_from(a).args).unwrap();
+        let identified = c.identified.as_ref().unwrap();
+        let mut compared = 0;
+        for (s, p) in summary.operating_points.iter().enumerate() {
+            for m in &p.modes {
+                let e = c.modes[s]
+                    .iter()
+                    .position(|x| x.frequency_hz.to_bits() == m.exact.frequency_hz.to_bits())
+                    .unwrap();
+                let ours = identified[s][e].as_ref();
+                assert_eq!(
+                    ours.map(|i| i.frequency_hz),
+                    m.identified.map(|i| i.frequency_hz)
+                );
+                assert_eq!(
+                    ours.map(|i| i.damping_ratio),
+                    m.identified.map(|i| i.damping_ratio)
+                );
+                compared += 1;
+            }
+            let lag = c.modes[s]
+                .iter()
+                .position(|x| x.label == "1st lag")
+                .unwrap();
+            let id = identified[s][lag].as_ref().unwrap();
+            let rel = (id.frequency_hz - c.modes[s][lag].frequency_hz).abs() / id.frequency_hz;
+            assert!(rel < 5e-3, "{rel}");
+        }
+        assert!(compared >= 5);
     }
 }
