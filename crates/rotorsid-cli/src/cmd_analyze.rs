@@ -14,7 +14,7 @@ use rotorsid_aeroelastic::study::{Progress, Stage, Study, run_study};
 
 use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{
-    ExcitationArg, RecordsArg, induction_parser, load_blade, study_options, wake_parser,
+    ExcitationArg, RecordsArg, induction_parser, load_blade_damped, study_options, wake_parser,
 };
 use crate::json::write_json;
 use crate::staging::Staging;
@@ -37,6 +37,10 @@ pub struct AnalyzeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Structural damping of the blade: `on` (the blade's own), `off`, or a
+    /// ratio of critical on every non-rotating mode (as `simulate --blade`).
+    #[arg(long, value_parser = crate::args::parse_structural_damping, default_value = "on")]
+    pub structural_damping: crate::args::StructuralDamping,
     /// Free-decay duration [s].
     #[arg(long, default_value_t = 40.0)]
     pub duration: f64,
@@ -61,6 +65,11 @@ pub struct AnalyzeArgs {
     /// Do not write the decay records.
     #[arg(long)]
     pub no_records: bool,
+    /// Also record the hub-frame x, y, z [m] of every hinge point and the
+    /// tip (38 more channels on the NM80 blade, about 2.5 times the record
+    /// size; a function of q, for output-only identification from positions).
+    #[arg(long)]
+    pub hinge_points: bool,
     /// File format of the decay records: `parquet` (lossless, about 4 times
     /// smaller than CSV and faster to write) or `csv`.
     #[arg(long, value_enum, default_value = "parquet")]
@@ -172,14 +181,15 @@ fn draws_flaplag(args: &AnalyzeArgs) -> bool {
 /// error unless `--quiet`): what `run` writes and prints.
 pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
     check_winds(args)?;
-    let blade = load_blade(&args.blade)?;
-    let options = study_options(
+    let blade = load_blade_damped(&args.blade, args.structural_damping)?;
+    let mut options = study_options(
         args.wake,
         args.induction,
         args.duration,
         args.amplitude_scale,
         args.excitation,
     )?;
+    options.decay.hinge_points = args.hinge_points;
     let threads = match args.threads {
         Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
