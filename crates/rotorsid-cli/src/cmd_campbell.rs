@@ -18,7 +18,7 @@ use rotorsid_capture::write_atomic_with;
 use rotorsid_ident::{Mode, Track, TrackParams, track_sweep};
 use rotorsid_plot::{Campbell, CampbellPoint, CampbellTrack, Theme};
 
-use crate::args::{induction_parser, load_blade, wake_parser};
+use crate::args::{induction_parser, wake_parser};
 use crate::staging::Staging;
 
 /// Arguments of `rotorsid campbell`.
@@ -62,6 +62,10 @@ pub struct CampbellArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Structural damping of the blade: `on` (the blade's own), `off`, or a
+    /// ratio of critical on every non-rotating mode (as `analyze`).
+    #[arg(long, value_parser = crate::args::parse_structural_damping, default_value = "on")]
+    pub structural_damping: crate::args::StructuralDamping,
     /// A tracking step whose MAC is below this flags the track
     /// (`uncertain`); below 0.5 a step opens a new track unless the labels agree.
     #[arg(long, default_value_t = 0.8)]
@@ -303,7 +307,7 @@ pub fn compute(args: &CampbellArgs, threads: usize) -> Result<CampbellResult> {
     if rotor && unknown {
         bail!("--rotor `{spec}`: neither a built-in blade (nm80, nrel5mw) nor a file");
     }
-    let blade = load_blade(spec)?;
+    let blade = crate::args::load_blade_damped(spec, args.structural_damping)?;
     let points = sweep_points(args, &blade)?;
     let modes_at = if rotor { rotor_modes } else { blade_modes };
     let pool = rayon::ThreadPoolBuilder::new()
