@@ -37,6 +37,21 @@
 //! and equals the Floquet analysis (tested). No rotor-speed DOF, drivetrain
 //! or tower.
 //!
+//! # Validation and speed
+//! `tests/rotor.rs`: the assembled Jacobian against central differences of
+//! the whole [`RotorSystem`] (shared inflow included); the symmetric steady
+//! state is an equilibrium; the isotropic rotor's fixed-frame eigenvalues
+//! are the blade's λ and λ ∓ iΩ to 1e-8; with a dynamic wake the collective
+//! modes are the single blade's with the same inflow and the cyclic ones the
+//! frozen-wake blade's ± iΩ; the Floquet multipliers of `A_NR(ψ)` are
+//! `e^{λT}` of the MBC eigenvalues (each family's collective, BW and FW share
+//! one, as `e^{±iΩT} = 1`). A published OpenFAST MBC3 table of the NREL 5-MW
+//! at 8 m/s, 9 rpm, frozen wake, rigid tower was not found (only figures and
+//! the linearization operating points), so that comparison is not made here.
+//! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
+//! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms (criterion medians,
+//! release, two shared cores).
+//!
 //! # Example: the NM80-class rotor at 7 m/s
 //!
 //! ```
