@@ -47,7 +47,9 @@
 //! `e^{λT}` of the MBC eigenvalues (each family's collective, BW and FW share
 //! one, as `e^{±iΩT} = 1`). A published OpenFAST MBC3 table of the NREL 5-MW
 //! at 8 m/s, 9 rpm, frozen wake, rigid tower was not found (only figures and
-//! the linearization operating points), so that comparison is not made here.
+//! the linearization operating points), so that comparison is not made here;
+//! the parked rotor's asymmetric flap, edge and 2nd flap modes agree with
+//! FAST's full-system Table 9-1 (Jonkman et al. 2009) within 0.2–2.3 %.
 //! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
 //! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms (criterion medians,
 //! release, two shared cores).

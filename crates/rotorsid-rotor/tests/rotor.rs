@@ -297,3 +297,51 @@ fn mbc_equals_floquet_for_the_isotropic_rotor() {
         "A_NR differs from the Floquet side's average by {d:e}"
     );
 }
+
+/// The parked NREL 5-MW rotor (structure alone, 0 rpm, rigid tower) against
+/// the FAST column of Jonkman et al. 2009, Table 9-1
+/// (data/nrel5mw/turbine_facts.md): the asymmetric blade modes couple only
+/// weakly to the tower's yaw and pitch, so they are the blade's and must
+/// agree within 3 % (the frequency tolerance; measured 0.2–2.3 %);
+/// the collective flap modes push the
+/// tower and drivetrain, which this rotor does not have: coupled with those
+/// lower modes (0.32 Hz tower, 0.62 Hz drivetrain) they sit higher in FAST,
+/// so ours must be below the published ones.
+#[test]
+fn parked_nrel5mw_rotor_against_the_published_full_system_frequencies() {
+    let b = catalogue::nrel5mw().unwrap();
+    let mut p = params(Wake::Frozen, 3);
+    p.coupling.aerodynamics = false;
+    let r = rotor_modes(&b, OperatingPoint::axial(0.0, 0.0, 0.0), &p).unwrap();
+    let nearest = |f: f64| {
+        r.modes
+            .iter()
+            .map(|m| m.frequency_hz)
+            .min_by(|a, c| (a - f).abs().total_cmp(&(c - f).abs()))
+            .unwrap()
+    };
+    // (mode, FAST [Hz]) of Table 9-1
+    for (mode, fast) in [
+        ("1st asymmetric flap, yaw", 0.6664),
+        ("1st asymmetric flap, pitch", 0.6675),
+        ("1st asymmetric edge, pitch", 1.0793),
+        ("1st asymmetric edge, yaw", 1.0898),
+        ("2nd asymmetric flap, yaw", 1.9337),
+        ("2nd asymmetric flap, pitch", 1.9223),
+    ] {
+        let ours = nearest(fast);
+        assert!(
+            (ours / fast - 1.0).abs() < 0.03,
+            "{mode}: {ours} Hz against FAST {fast} Hz"
+        );
+    }
+    let coll = |family: &str| {
+        r.modes
+            .iter()
+            .filter(|m| m.family == family)
+            .map(|m| m.frequency_hz)
+            .fold(f64::INFINITY, f64::min)
+    };
+    assert!(coll("1st flap") < 0.6993, "1st flap {}", coll("1st flap"));
+    assert!(coll("2nd flap") < 2.0205, "2nd flap {}", coll("2nd flap"));
+}
