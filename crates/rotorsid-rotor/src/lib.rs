@@ -51,8 +51,10 @@
 //! the parked rotor's asymmetric flap, edge and 2nd flap modes agree with
 //! FAST's full-system Table 9-1 (Jonkman et al. 2009) within 0.2–2.3 %.
 //! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
-//! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms (criterion medians,
-//! release, two shared cores).
+//! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms; the 40 s free
+//! decay ([`decay`]: RK4 at 0.5 ms, 2 kHz record) 9.6 s, above the issue's
+//! 3 s target (criterion medians, release, two shared cores; the decay at a
+//! load average of 12).
 //!
 //! # Example: the NM80-class rotor at 7 m/s
 //!
@@ -85,9 +87,13 @@
 //! # External crates
 //! `thiserror` for [`Error`]; matrices are `rotorsid-mbc`'s re-exported faer.
 
+pub mod decay;
 pub mod linear;
 pub mod model;
 
+pub use decay::{
+    RotorDecay, mbc_groups, mbc_record_states, perturb_blade, record_azimuth, rotor_free_decay,
+};
 pub use linear::{
     RotorLinearization, RotorMode, RotorModes, RotorParams, fixed_frame_matrix, label_fixed_frame,
     linearize_rotor, rotor_modes,
@@ -127,4 +133,10 @@ pub enum Error {
     /// The multi-blade transformation or its modal analysis.
     #[error(transparent)]
     Mbc(#[from] rotorsid_mbc::Error),
+    /// The time simulation of a free decay failed (blow-up; `rotorsid-integrate`).
+    #[error(transparent)]
+    Simulation(#[from] rotorsid_integrate::Error),
+    /// A decay record could not be made (`rotorsid-capture`).
+    #[error(transparent)]
+    Capture(#[from] rotorsid_capture::Error),
 }
