@@ -50,6 +50,11 @@
 //! the linearization operating points), so that comparison is not made here;
 //! the parked rotor's asymmetric flap, edge and 2nd flap modes agree with
 //! FAST's full-system Table 9-1 (Jonkman et al. 2009) within 0.2–2.3 %.
+//! `tests/decay.rs`: the NREL 5-MW rotor's free decay (8 m/s, 9 rpm,
+//! frozen wake), transformed to multi-blade coordinates and identified by
+//! least squares, gives the exact 1st flap BW/collective/FW and 1st edge
+//! BW/FW modes with an error linear in the amplitude (1e-4 of the
+//! reference perturbation: Δf/f ≤ 1.5e-5, Δζ ≤ 3.9e-5).
 //! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
 //! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms; the 40 s free
 //! decay ([`decay`]: RK4 at 0.5 ms, 2 kHz record) 9.6 s, above the issue's
