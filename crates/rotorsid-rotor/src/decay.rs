@@ -12,6 +12,7 @@
 //! fields are used only by [`perturb_blade`].
 
 use rotorsid_aeroelastic::experiment::{DecayParams, Perturbation, perturbed_state};
+use rotorsid_aeroelastic::linear::isolated;
 use rotorsid_capture::{Channel, Record, Recorder};
 use rotorsid_integrate::{Rk4Work, rk4_integrate};
 use rotorsid_mbc::{BladeChannels, RecordAzimuth};
@@ -143,17 +144,25 @@ pub fn rotor_free_decay(
         })
         .collect();
     let n_samples = rk4.n_steps / every + 1;
-    let mut recorder = Recorder::new(channels, params.dt * every as f64, 0.0, n_samples)?;
-    let mut sys = RotorSystem::new(model, steady);
-    let mut work = Rk4Work::new(nx);
-    let mut x = x_initial.clone();
-    let summary = rk4_integrate(&mut sys, &mut work, &rk4, 0.0, &mut x, |_, _, t, x| {
-        recorder.push_with(t, |row| {
-            for ((v, xi), s) in row.iter_mut().zip(x).zip(&steady.x) {
-                *v = xi - s;
-            }
+    let recorder = Recorder::new(channels, params.dt * every as f64, 0.0, n_samples)?;
+    // on a thread of its own: after a faer eigen-solve on the calling
+    // thread (e.g. `rotor_modes`) the RK4 loop runs several times slower
+    // (`rotorsid_aeroelastic::linear::isolated`)
+    let (summary, recorder) = isolated(|| {
+        let mut recorder = recorder;
+        let mut sys = RotorSystem::new(model, steady);
+        let mut work = Rk4Work::new(nx);
+        let mut x = x_initial.clone();
+        let summary = rk4_integrate(&mut sys, &mut work, &rk4, 0.0, &mut x, |_, _, t, x| {
+            recorder.push_with(t, |row| {
+                for ((v, xi), s) in row.iter_mut().zip(x).zip(&steady.x) {
+                    *v = xi - s;
+                }
+            });
         });
-    })?;
+        (summary, recorder)
+    });
+    let summary = summary?;
     let mut record = recorder.finish()?;
     let b = &model.blades[0];
     let md = &mut record.metadata;

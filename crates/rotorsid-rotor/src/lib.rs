@@ -57,9 +57,9 @@
 //! reference perturbation: Δf/f ≤ 1.5e-5, Δζ ≤ 3.9e-5).
 //! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
 //! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms; the 40 s free
-//! decay ([`decay`]: RK4 at 0.5 ms, 2 kHz record) 9.6 s, above the issue's
-//! 3 s target (criterion medians, release, two shared cores; the decay at a
-//! load average of 12).
+//! decay ([`decay`]: RK4 at 0.5 ms, 2 kHz record) 6.5 s at a load average
+//! of 7–9 (9.6 s at 12), above the 3 s target (criterion medians,
+//! release, two shared cores).
 //!
 //! # Example: the NM80-class rotor at 7 m/s
 //!

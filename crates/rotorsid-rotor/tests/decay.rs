@@ -133,3 +133,48 @@ fn identified_rotor_decay_converges_to_the_exact_fixed_frame_modes_nrel5mw_8_m_s
         );
     }
 }
+
+/// The record starts at the initial state minus the steady state, and the
+/// unperturbed rotor stays in its steady state (an equilibrium: every
+/// recorded deviation is RK4 rounding, below 1e-12 rad after 0.2 s);
+/// knobs whose sample rate does not divide the step give the typed error.
+#[test]
+fn decay_record_starts_at_the_perturbation_and_the_steady_rotor_stays_put() {
+    let (b, op) = {
+        let b = catalogue::nm80().unwrap();
+        let s = b.schedule.at(&b.aero, 7.0).unwrap();
+        let op = OperatingPoint::axial(7.0, s.point.rotor_speed, s.point.pitch);
+        (b, op)
+    };
+    let structure = StructureParams {
+        n_elements: 2,
+        ..StructureParams::REFERENCE
+    };
+    let coupling = CouplingParams::reference(Wake::Frozen);
+    let model = RotorModel::new(&b, op, coupling, structure).unwrap();
+    let steady = model.steady_state(&SteadyParams::TIGHT).unwrap();
+    let mut p = DecayParams::reference(1.0);
+    p.duration = 0.2;
+    p.sample_rate = 100.0;
+    let x0 = perturb_blade(&model, &steady, 1, &p.perturbation, 1.0);
+    let run = rotor_free_decay(&model, &steady, x0.clone(), &p).unwrap();
+    assert_eq!(run.record.n_samples(), 21);
+    assert_eq!(run.record.channel_names(), model.state_names());
+    let n = model.n_blade_dof();
+    for (j, (x, s)) in x0.iter().zip(&steady.x).enumerate() {
+        let v = run.record.sample(0)[j];
+        assert_eq!(v, x - s, "channel {j}");
+        // only blade 2's angles are perturbed
+        if !(n..2 * n).contains(&j) {
+            assert_eq!(v, 0.0, "channel {j}");
+        }
+    }
+    let still = rotor_free_decay(&model, &steady, steady.x.clone(), &p).unwrap();
+    let worst = (0..still.record.n_samples())
+        .flat_map(|k| still.record.sample(k)[..model.n_dof()].to_vec())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 1e-12, "steady rotor drifts by {worst:e} rad");
+    p.sample_rate = 300.0;
+    let e = rotor_free_decay(&model, &steady, x0, &p).unwrap_err();
+    assert!(e.to_string().contains("300"), "{e}");
+}
