@@ -13,9 +13,11 @@
 
 use rotorsid_aeroelastic::experiment::{DecayParams, Perturbation, perturbed_state};
 use rotorsid_aeroelastic::linear::isolated;
+use rotorsid_aeroelastic::study::identify_decay;
 use rotorsid_capture::{Channel, Record, Recorder};
+use rotorsid_ident::{IdentParams, TimeInvariantModel};
 use rotorsid_integrate::{Rk4Work, rk4_integrate};
-use rotorsid_mbc::{BladeChannels, RecordAzimuth};
+use rotorsid_mbc::{BladeChannels, RecordAzimuth, mbc_record};
 
 use crate::Error;
 use crate::model::{RotorModel, RotorSteady, RotorSystem};
@@ -184,4 +186,26 @@ pub fn rotor_free_decay(
         x_initial,
         steps: summary.n_steps,
     })
+}
+
+/// Identify a decay record of `model` (a [`RotorDecay::record`]) in the
+/// fixed frame: the record in multi-blade coordinates ([`mbc_groups`],
+/// [`record_azimuth`]), then the least squares on [`mbc_record_states`]
+/// (`rotorsid_aeroelastic::study::identify_decay`: standard knobs failing
+/// above `max_condition`, the multi-blade angles as displacements).
+///
+/// Errors: a record without the rotor's channels ([`Error::Mbc`]), and the
+/// identification's ([`Error::Aeroelastic`], e.g. a near-singular data
+/// matrix with the channels involved).
+pub fn identify_rotor_decay(
+    model: &RotorModel,
+    record: &Record,
+    max_condition: f64,
+) -> Result<TimeInvariantModel, Error> {
+    let mbc = mbc_record(record, &mbc_groups(model), &record_azimuth(model))?;
+    let states = mbc_record_states(model);
+    let mut ip = IdentParams::standard(max_condition);
+    ip.displacements = Some(states[..model.n_dof()].to_vec());
+    let wind = model.blades[0].op.wind_speed;
+    Ok(identify_decay(mbc, &states, &ip, wind)?.0)
 }

@@ -97,7 +97,8 @@ pub mod linear;
 pub mod model;
 
 pub use decay::{
-    RotorDecay, mbc_groups, mbc_record_states, perturb_blade, record_azimuth, rotor_free_decay,
+    RotorDecay, identify_rotor_decay, mbc_groups, mbc_record_states, perturb_blade, record_azimuth,
+    rotor_free_decay,
 };
 pub use linear::{
     RotorLinearization, RotorMode, RotorModes, RotorParams, fixed_frame_matrix, label_fixed_frame,

@@ -31,13 +31,11 @@ use rotorsid_aero::{OperatingPoint, Wake};
 use rotorsid_aeroelastic::catalogue;
 use rotorsid_aeroelastic::experiment::DecayParams;
 use rotorsid_aeroelastic::steady::SteadyParams;
-use rotorsid_aeroelastic::study::identify_decay;
 use rotorsid_aeroelastic::system::{CouplingParams, StructureParams};
-use rotorsid_ident::{IdentParams, Mode};
-use rotorsid_mbc::mbc_record;
+use rotorsid_ident::Mode;
 use rotorsid_rotor::{
-    RotorModel, RotorModes, RotorParams, RotorSteady, mbc_groups, mbc_record_states, perturb_blade,
-    record_azimuth, rotor_free_decay, rotor_modes,
+    RotorModel, RotorModes, RotorParams, RotorSteady, identify_rotor_decay, perturb_blade,
+    rotor_free_decay, rotor_modes,
 };
 
 /// Record length [s]: the 1st flap modes (ζ ≈ 0.4–0.6) are gone after 2 s,
@@ -69,11 +67,7 @@ fn errors(
     decay.sample_rate = SAMPLE_RATE;
     let x0 = perturb_blade(model, steady, 0, &decay.perturbation, decay.amplitude_scale);
     let run = rotor_free_decay(model, steady, x0, &decay).unwrap();
-    let mbc = mbc_record(&run.record, &mbc_groups(model), &record_azimuth(model)).unwrap();
-    let states = mbc_record_states(model);
-    let mut ip = IdentParams::standard(1e14);
-    ip.displacements = Some(states[..model.n_dof()].to_vec());
-    let (id, _) = identify_decay(mbc, &states, &ip, 8.0).unwrap();
+    let id = identify_rotor_decay(model, &run.record, 1e14).unwrap();
     println!(
         "s = {scale:e}: condition number {:.2e}",
         id.lsq.condition_number
