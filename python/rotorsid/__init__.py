@@ -292,13 +292,16 @@ def bem(
     induction: Optional[str] = None,
     *,
     no_losses: bool = False,
+    drag_in_induction: Optional[str] = None,
 ) -> Dict[str, Any]:
     """Steady BEM of a rigid rotor: ``rotorsid bem``.
 
     ``blade``: ``"nrel5mw"``, ``"nm80"`` or a rotor TOML file; ``wind`` [m/s],
     ``rpm`` [rpm], ``pitch`` [deg, positive towards feather]; ``induction``:
     ``"annular"`` (the CLI default) or ``"uniform"``; ``no_losses`` switches
-    the Prandtl tip and hub losses off.
+    the Prandtl tip and hub losses off; ``drag_in_induction``: ``"on"`` (the
+    CLI default) or ``"off"`` (lift alone in the momentum balance, AeroDyn's
+    default).
 
     Returns the dict of ``rotorsid bem --json`` (power, thrust, C_P, C_T and
     the sections).
@@ -311,6 +314,7 @@ def bem(
             "pitch": float(pitch),
             "induction": induction,
             "no_losses": no_losses,
+            "drag_in_induction": drag_in_induction,
         }
     )
     return _load(_rotorsid.bem_json(argv))
