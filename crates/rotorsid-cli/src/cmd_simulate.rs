@@ -105,10 +105,10 @@ pub fn run(args: SimulateArgs) -> Result<()> {
     crate::args::refuse_output_that_is_an_input(
         "--out",
         &args.out,
-        args.model
-            .as_deref()
-            .into_iter()
-            .chain(args.blade.common.blade.as_deref().map(std::path::Path::new)),
+        crate::args::model_and_blade_inputs(
+            args.model.as_deref(),
+            args.blade.common.blade.as_deref(),
+        ),
     )?;
     if args.blade.common.blade.is_some() {
         return crate::cmd_blade::simulate(
@@ -328,6 +328,9 @@ position = [0.0, 0.0, -1.0]
         let json = dir.path().join("modes.json");
         crate::cmd_linearize::run(crate::cmd_linearize::LinearizeArgs {
             model: Some(model),
+            rotor: None,
+            mbc: false,
+            mbc_azimuths: 1,
             blade: crate::cmd_blade::BladeLinArgs::none(),
             json: Some(json.clone()),
             time: 0.0,
