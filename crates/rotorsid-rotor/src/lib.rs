@@ -37,6 +37,30 @@
 //! and equals the Floquet analysis (tested). No rotor-speed DOF, drivetrain
 //! or tower.
 //!
+//! # Validation and speed
+//! `tests/rotor.rs`: the assembled Jacobian against central differences of
+//! the whole [`RotorSystem`] (shared inflow included); the symmetric steady
+//! state is an equilibrium; the isotropic rotor's fixed-frame eigenvalues
+//! are the blade's λ and λ ∓ iΩ to 1e-8; with a dynamic wake the collective
+//! modes are the single blade's with the same inflow and the cyclic ones the
+//! frozen-wake blade's ± iΩ; the Floquet multipliers of `A_NR(ψ)` are
+//! `e^{λT}` of the MBC eigenvalues (each family's collective, BW and FW share
+//! one, as `e^{±iΩT} = 1`). A published OpenFAST MBC3 table of the NREL 5-MW
+//! at 8 m/s, 9 rpm, frozen wake, rigid tower was not found (only figures and
+//! the linearization operating points), so that comparison is not made here;
+//! the parked rotor's asymmetric flap, edge and 2nd flap modes agree with
+//! FAST's full-system Table 9-1 (Jonkman et al. 2009) within 0.2–2.3 %.
+//! `tests/decay.rs`: the NREL 5-MW rotor's free decay (8 m/s, 9 rpm,
+//! frozen wake), transformed to multi-blade coordinates and identified by
+//! least squares, gives the exact 1st flap BW/collective/FW and 1st edge
+//! BW/FW modes with an error linear in the amplitude (1e-4 of the
+//! reference perturbation: Δf/f ≤ 1.5e-5, Δζ ≤ 3.9e-5).
+//! `benches/rotor.rs`: linearizing the 45-DOF NREL 5-MW rotor 5.7 ms
+//! (frozen) and 6.2 ms (Øye inflow), `rotor_modes` 30 ms; the 40 s free
+//! decay ([`decay`]: RK4 at 0.5 ms, 2 kHz record) 6.5 s at a load average
+//! of 7–9 (9.6 s at 12), above the issue's 3 s target (criterion medians,
+//! release, two shared cores).
+//!
 //! # Example: the NM80-class rotor at 7 m/s
 //!
 //! ```
@@ -68,9 +92,14 @@
 //! # External crates
 //! `thiserror` for [`Error`]; matrices are `rotorsid-mbc`'s re-exported faer.
 
+pub mod decay;
 pub mod linear;
 pub mod model;
 
+pub use decay::{
+    RotorDecay, identify_rotor_decay, mbc_groups, mbc_record_states, perturb_blade, record_azimuth,
+    rotor_free_decay,
+};
 pub use linear::{
     RotorLinearization, RotorMode, RotorModes, RotorParams, fixed_frame_matrix, label_fixed_frame,
     linearize_rotor, rotor_modes,
@@ -110,4 +139,10 @@ pub enum Error {
     /// The multi-blade transformation or its modal analysis.
     #[error(transparent)]
     Mbc(#[from] rotorsid_mbc::Error),
+    /// The time simulation of a free decay failed (blow-up; `rotorsid-integrate`).
+    #[error(transparent)]
+    Simulation(#[from] rotorsid_integrate::Error),
+    /// A decay record could not be made (`rotorsid-capture`).
+    #[error(transparent)]
+    Capture(#[from] rotorsid_capture::Error),
 }
