@@ -5,6 +5,10 @@
 //! frame, 3–25 m/s on the blade's schedule, frozen wake; issue 17's target
 //! is under 2 s), `campbell/nrel5mw_blade/12_winds` (one blade, rotating
 //! frame) and `campbell/nm80_blade/12_winds` (4–26 m/s).
+//!
+//! Measured (criterion medians, release, two threads on two cores shared
+//! with other builds, load 6–9): rotor 233 ms, NREL 5-MW blade 91 ms, NM80
+//! blade 107 ms.
 
 use clap::Parser;
 use criterion::{Criterion, criterion_group, criterion_main};
