@@ -18,8 +18,8 @@ const PHI_EPS: f64 = 1e-6;
 
 mod coupling;
 pub use coupling::{
-    AxialInduction, BladeInput, BladeTotals, LoadParams, SectionInduction, blade_loads,
-    blade_loads_selected, uniform_quasi_steady_induction,
+    AxialInduction, BladeInput, BladeTotals, LoadParams, SectionCorrection, SectionInduction,
+    blade_loads, blade_loads_corrected, blade_loads_selected, uniform_quasi_steady_induction,
 };
 
 /// How the induction of a steady solve is found.

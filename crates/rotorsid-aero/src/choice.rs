@@ -1,5 +1,6 @@
 //! The modelling choices of the aerodynamics, one type each: the induction
-//! layout ([`InductionLayout`]) and the wake model ([`Wake`]), with the names
+//! layout ([`InductionLayout`]), the wake model ([`Wake`]) and what drives
+//! the induction of a single-blade model ([`InductionFeedback`]), with the names
 //! files, JSON documents and command lines spell them by.
 //!
 //! Every crate above `rotorsid-aero` uses these types; a front end maps its
@@ -34,6 +35,46 @@ impl InductionLayout {
             InductionLayout::Uniform => "uniform",
             InductionLayout::Annular => "annular",
         }
+    }
+}
+
+/// Which blades' loads drive the induction of a coupled model of one blade
+/// (dynamic inflow and the quasi-steady wake; the steady state is the same).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InductionFeedback {
+    /// The rotor as B copies of the modelled blade: B × its thrust (per
+    /// annulus with annular induction), as if every blade moved with it.
+    Collective,
+    /// Only the modelled blade moves: (B − 1) × its steady thrust plus its
+    /// current thrust, so its load change drives the induction 1/B as much.
+    Single,
+}
+
+impl InductionFeedback {
+    /// Every choice, in the order of the docs.
+    pub const ALL: [InductionFeedback; 2] =
+        [InductionFeedback::Collective, InductionFeedback::Single];
+
+    /// The name files, JSON and the command line use (`collective`, `single`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            InductionFeedback::Collective => "collective",
+            InductionFeedback::Single => "single",
+        }
+    }
+}
+
+impl FromStr for InductionFeedback {
+    type Err = UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        parse_named(s, &Self::ALL, Self::name, "induction feedback")
+    }
+}
+
+impl fmt::Display for InductionFeedback {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 
@@ -145,6 +186,13 @@ mod tests {
     fn names_round_trip_and_are_distinct() {
         for w in Wake::NAMED {
             assert_eq!(w.name().parse::<Wake>().unwrap(), w);
+        }
+        for f in InductionFeedback::ALL {
+            assert_eq!(f.name().parse::<InductionFeedback>().unwrap(), f);
+            assert_eq!(
+                serde_json::to_string(&f).unwrap(),
+                format!("\"{}\"", f.name())
+            );
         }
         for l in InductionLayout::ALL {
             assert_eq!(l.name().parse::<InductionLayout>().unwrap(), l);

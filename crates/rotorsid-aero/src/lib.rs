@@ -89,10 +89,11 @@ pub use inflow as dynamic_inflow;
 
 pub use bem::{
     AxialInduction, BladeInput, BladeTotals, Data, InductionModel, LoadFrame, LoadParams,
-    RotorSummary, SectionInduction, SectionState, SolveParams, area_weighted_induction, bem_solve,
-    blade_loads, blade_loads_selected, uniform_quasi_steady_induction,
+    RotorSummary, SectionCorrection, SectionInduction, SectionState, SolveParams,
+    area_weighted_induction, bem_solve, blade_loads, blade_loads_corrected, blade_loads_selected,
+    uniform_quasi_steady_induction,
 };
-pub use choice::{InductionLayout, UnknownName, Wake};
+pub use choice::{InductionFeedback, InductionLayout, UnknownName, Wake};
 pub use error::Error;
 pub use polar::{Coefficients, Interpolation, Polar, ViternaParams, blend, viterna_extend};
 pub use rotor::{

@@ -149,7 +149,8 @@ impl Params {
 pub struct SectionConstants {
     /// Chord c [m].
     pub chord: f64,
-    /// Lift slope c_lα of the section's polar in attached flow [1/rad].
+    /// Lift slope c_lα of the section's polar in attached flow [1/rad] (0:
+    /// no circulatory lag, e.g. a cylinder).
     pub lift_slope: f64,
     /// Zero-lift angle of attack α₀ [rad].
     pub zero_lift_angle: f64,
@@ -220,7 +221,8 @@ pub struct Model {
 }
 
 impl Model {
-    /// Validate and build: every chord and lift slope positive and finite,
+    /// Validate and build: every chord positive and finite, every lift slope
+    /// non-negative and finite (0 for a section without attached flow),
     /// |α₀| < π/2, and [`Params::validate`].
     ///
     /// # Errors
@@ -238,11 +240,11 @@ impl Model {
             if !(s.chord.is_finite() && s.chord > 0.0) {
                 return Err(bad("chord", s.chord, "must be positive and finite [m]"));
             }
-            if !(s.lift_slope.is_finite() && s.lift_slope > 0.0) {
+            if !(s.lift_slope.is_finite() && s.lift_slope >= 0.0) {
                 return Err(bad(
                     "lift_slope",
                     s.lift_slope,
-                    "must be positive and finite [1/rad]",
+                    "must be non-negative and finite [1/rad] (0: no circulation, e.g. a cylinder)",
                 ));
             }
             if !(s.zero_lift_angle.is_finite()
@@ -401,7 +403,8 @@ pub fn section_evaluate(
     let output = SectionOutput {
         alpha_34: a34,
         alpha_eff,
-        cl_lag: c.lift_slope * (alpha_eff - a34),
+        // α_E − α₃/₄ as Σ (xᵢ − Aᵢ α₃/₄): exactly 0 at [`steady_state`]
+        cl_lag: c.lift_slope * ((x[0] - p.a1 * a34) + (x[1] - p.a2 * a34)),
         cl_added_mass,
         cm_added_mass,
         cl_attached: c.lift_slope * (alpha_eff - c.zero_lift_angle) + cl_added_mass,

@@ -1,5 +1,6 @@
 //! Benchmarks: one coupled derivative of the NM80-class blade, and the whole
-//! reference experiment (40 s, 80,000 RK4 steps, 2 kHz capture).
+//! reference experiment (40 s, 80,000 RK4 steps, 2 kHz capture), with
+//! quasi-steady and with unsteady section aerodynamics (`,unsteady`).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use rotorsid_aero::OperatingPoint;
@@ -35,6 +36,13 @@ fn benches(c: &mut Criterion) {
     let p = DecayParams::reference(1.0);
     g.bench_function("simulate/nm80,40s", |bch| {
         bch.iter(|| free_decay(&m, &st, &p).unwrap().record.n_samples())
+    });
+    let mut cu = CouplingParams::reference(Wake::Frozen);
+    cu.unsteady = Some(rotorsid_aero::unsteady::Params::jones());
+    let mu = AeroelasticModel::new(&b, op, cu, StructureParams::REFERENCE).unwrap();
+    let su = steady_state(&mu, &SteadyParams::TIGHT).unwrap();
+    g.bench_function("simulate/nm80,40s,unsteady", |bch| {
+        bch.iter(|| free_decay(&mu, &su, &p).unwrap().record.n_samples())
     });
     g.finish();
 }

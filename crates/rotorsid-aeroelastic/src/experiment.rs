@@ -295,7 +295,7 @@ pub fn free_decay_from(
     let channels = decay_channels(model);
     let nc = channels.len();
     let i75 = model.section_near(0.75);
-    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut sys = AeroelasticSystem::from_steady(model, steady);
     let mut dxdt = vec![0.0; model.state_dim()];
     let mut steady_values = vec![0.0; nc];
     sample(&mut sys, 0.0, &steady.x, &mut dxdt, i75, &mut steady_values);

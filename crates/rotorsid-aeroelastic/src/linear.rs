@@ -122,7 +122,7 @@ pub fn stiffnesses(model: &rotorsid_multibody::Model) -> Vec<f64> {
 pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linearization, Error> {
     let n = model.n_dof();
     let ns = model.state_dim();
-    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut sys = AeroelasticSystem::from_steady(model, steady);
     let x0 = &steady.x;
     assert_eq!(
         x0.len(),

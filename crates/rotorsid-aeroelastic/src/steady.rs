@@ -11,6 +11,7 @@
 //! balances for annular induction). The start is the rigid rotor's steady
 //! BEM (`bem_solve`, same induction model, on the strip-centre sections).
 
+use rotorsid_aero::unsteady::{self, SectionInput};
 use rotorsid_aero::{InductionLayout, SolveParams, Wake, bem_solve};
 
 use crate::Error;
@@ -45,8 +46,9 @@ pub struct SteadyState {
     pub induction: Vec<f64>,
     /// Tangential induction per section [-].
     pub a_prime: Vec<f64>,
-    /// The coupled state x = [q, q̇ = 0, w] for the model's wake (w: the
-    /// dynamic-inflow steady state when that is on).
+    /// The coupled state x = [q, q̇ = 0, w, u] for the model's wake and
+    /// section aerodynamics (w: the dynamic-inflow steady state when that is
+    /// on; u: the unsteady lag states at rest, xᵢ = Aᵢ α, when those are on).
     pub x: Vec<f64>,
     /// Max norm of the generalized-force residual [N m].
     pub force_residual: f64,
@@ -199,6 +201,19 @@ pub fn steady_state(model: &AeroelasticModel, params: &SteadyParams) -> Result<S
         let mut w = vec![0.0; model.n_inflow_state()];
         rotorsid_aero::dynamic_inflow::steady_state(&m, &induction, &mut w);
         x.extend_from_slice(&w);
+    }
+    if let Some(um) = &model.unsteady {
+        // the lag states at rest at the final evaluation's quarter-chord α
+        // (q = 0 there, so α₃/₄ = α and the loads are the polar's)
+        let inputs: Vec<SectionInput> = sys
+            .aero
+            .sections
+            .iter()
+            .map(|s| SectionInput::steady(s.relative_speed, s.alpha))
+            .collect();
+        let mut u = vec![0.0; um.state_dim()];
+        unsteady::steady_state(um, &inputs, &mut u);
+        x.extend_from_slice(&u);
     }
     let (bt, bp) = if aero {
         (sys.totals.thrust, sys.totals.power)

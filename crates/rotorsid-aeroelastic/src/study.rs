@@ -39,6 +39,11 @@ pub struct StudyOptions {
     pub wake: Wake,
     /// InductionLayout layout.
     pub induction: InductionLayout,
+    /// Section aerodynamics ([`CouplingParams::unsteady`]: `None`
+    /// quasi-steady, the reference study's).
+    pub unsteady: Option<rotorsid_aero::unsteady::Params>,
+    /// What drives the induction ([`CouplingParams::feedback`]).
+    pub feedback: rotorsid_aero::InductionFeedback,
     /// The free-decay experiment (duration, step, sampling, amplitude scale).
     pub decay: DecayParams,
     /// Which free decays are recorded and fitted together.
@@ -70,6 +75,8 @@ impl StudyOptions {
         Self {
             wake,
             induction: InductionLayout::Uniform,
+            unsteady: None,
+            feedback: rotorsid_aero::InductionFeedback::Collective,
             decay: DecayParams::reference(1.0),
             excitation: Excitation::Reference,
             quality: QualityParams::standard(),
@@ -327,6 +334,8 @@ pub fn operating_model(
     let op = OperatingPoint::axial(wind, s.point.rotor_speed, s.point.pitch);
     let mut coupling = CouplingParams::reference(options.wake);
     coupling.induction = options.induction;
+    coupling.unsteady = options.unsteady;
+    coupling.feedback = options.feedback;
     AeroelasticModel::new(blade, op, coupling, options.structure)
 }
 
@@ -581,7 +590,7 @@ fn hinge_point_positions(
 pub fn hinge_point_jacobian(model: &AeroelasticModel, steady: &SteadyState) -> Vec<Vec<f64>> {
     let n = model.n_dof();
     let np = model.hinge_points.len();
-    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut sys = AeroelasticSystem::from_steady(model, steady);
     let mut dx = vec![0.0; model.state_dim()];
     let mut jac = vec![vec![0.0; n]; 3 * np];
     let h = 1e-6;
@@ -618,7 +627,7 @@ pub fn mode_deflection(
     );
     let np = model.hinge_points.len();
     let jac = hinge_point_jacobian(model, steady);
-    let mut sys = AeroelasticSystem::new(model, &steady.induction, &steady.a_prime);
+    let mut sys = AeroelasticSystem::from_steady(model, steady);
     let mut dx = vec![0.0; model.state_dim()];
     let p0 = hinge_point_positions(&mut sys, &steady.x, &mut dx);
     let mut d = vec![[C64::new(0.0, 0.0); 3]; np];

@@ -11,6 +11,24 @@
 //! [`Wake::DynamicInflow`](rotorsid_aero::Wake::DynamicInflow), the dynamic-inflow state of
 //! `rotorsid_aero::dynamic_inflow` (`w[..n_el]` is the axial induction: one
 //! value with uniform induction, one per section with annular induction).
+//! Only with unsteady section aerodynamics ([`CouplingParams::unsteady`])
+//! follow `u (2 n_s)`, the two lag states of `rotorsid_aero::unsteady` per
+//! aerodynamic section, section-major `[x₁,₀, x₂,₀, x₁,₁, …]` [rad]:
+//! `x = [q, q̇, w, u]`, so the quasi-steady layout is a prefix.
+//!
+//! # Unsteady attached flow
+//! With [`CouplingParams::unsteady`] each section's polar is evaluated at
+//! the 3/4-chord angle α₃/₄ = α + q c/(2W) (q = −θ̇ the chord's nose-up
+//! rate from the carrying body's angular velocity relative to the hub,
+//! exact: [`AeroelasticSystem::pitch_rates`]), the circulatory lift lags by
+//! the two Jones poles (c_lα (α_E − α₃/₄)) and the non-circulatory lift and
+//! moment of the pitch rate are added (ẇ₁/₄ = q W cos α, the chord frame's
+//! turning). The structural accelerations in the added-mass terms (ż̈, ÿ̈
+//! and q̇ of the apparent mass πρc²/4 and inertia) are dropped, so the ODE
+//! stays explicit; their size against the blade's mass is in
+//! `docs/theory.md`. α, W are the load point's (pitch axis), as
+//! quasi-steadily. At the steady state the lag states sit at xᵢ = Aᵢ α and
+//! the loads are the polar's to the bit.
 //!
 //! # Frames
 //! Multibody hub frame (rotating): x downwind along the shaft, the blade at
@@ -22,9 +40,11 @@
 //! blade axis, so every hinge axis turns with the blade.
 
 use nalgebra::Vector3;
+use rotorsid_aero::unsteady::{self, SectionConstants, SectionInput};
 use rotorsid_aero::{
-    AxialInduction, BladeInput, BladeTotals, InductionLayout, LoadFrame as AeroFrame, LoadParams,
-    Model as AeroModel, OperatingPoint, SectionInduction, Wake, dynamic_inflow,
+    AxialInduction, BladeInput, BladeTotals, InductionFeedback, InductionLayout,
+    LoadFrame as AeroFrame, LoadParams, Model as AeroModel, OperatingPoint, SectionCorrection,
+    SectionInduction, Wake, dynamic_inflow, uniform_quasi_steady_induction,
 };
 use rotorsid_integrate::System;
 use rotorsid_multibody::superelement::{
@@ -36,6 +56,7 @@ use rotorsid_multibody::{
 };
 
 use crate::Error;
+use crate::steady::SteadyState;
 use rotorsid_blade::{Blade, StructuralTable, strip_centre_model};
 
 /// Knobs of the coupling.
@@ -51,11 +72,21 @@ pub struct CouplingParams {
     pub hub_loss: bool,
     /// Aerodynamic loads on (false: the structure alone).
     pub aerodynamics: bool,
+    /// Section aerodynamics: `None` quasi-steady (the polar at the
+    /// quarter-chord α), `Some(p)` unsteady attached flow with the indicial
+    /// constants `p` (module docs, "Unsteady attached flow").
+    pub unsteady: Option<unsteady::Params>,
+    /// What drives the induction (dynamic inflow, quasi-steady wake):
+    /// [`InductionFeedback::Collective`] B × this blade's loads (the
+    /// reference's code), [`InductionFeedback::Single`] only this blade's
+    /// load change (the others at the steady state; needs
+    /// [`AeroelasticSystem::from_steady`]).
+    pub feedback: InductionFeedback,
 }
 
 impl CouplingParams {
     /// The reference study's case: uniform induction, tip and hub loss,
-    /// aerodynamics on, with the given wake.
+    /// aerodynamics on and quasi-steady, with the given wake.
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
@@ -63,6 +94,8 @@ impl CouplingParams {
             tip_loss: true,
             hub_loss: true,
             aerodynamics: true,
+            unsteady: None,
+            feedback: InductionFeedback::Collective,
         }
     }
 }
@@ -145,6 +178,9 @@ pub struct AeroelasticModel {
     pub op: OperatingPoint,
     /// Coupling knobs.
     pub coupling: CouplingParams,
+    /// The unsteady section model (with [`CouplingParams::unsteady`]): one
+    /// section per aerodynamic section, constants from [`attached_line`].
+    pub unsteady: Option<unsteady::Model>,
     /// Structural knobs.
     pub structure_params: StructureParams,
     /// Point index of each aerodynamic section.
@@ -219,6 +255,15 @@ impl AeroelasticModel {
             .iter()
             .map(|n| model.point_index(n).expect("hinge point exists"))
             .collect();
+        let unsteady = match coupling.unsteady {
+            Some(p) => {
+                let sections = (0..aero.n_sections())
+                    .map(|i| attached_line(&aero, i))
+                    .collect();
+                Some(unsteady::Model::new(sections, p)?)
+            }
+            None => None,
+        };
         let (sb, cb) = cone.sin_cos();
         Ok(Self {
             blade: blade.name.clone(),
@@ -227,6 +272,7 @@ impl AeroelasticModel {
             aero,
             op,
             coupling,
+            unsteady,
             structure_params: structure,
             section_points,
             section_bodies,
@@ -259,9 +305,14 @@ impl AeroelasticModel {
         }
     }
 
-    /// State dimension 2n + n_w.
+    /// Length of the unsteady part of the state (0 unless unsteady).
+    pub fn n_unsteady_state(&self) -> usize {
+        self.unsteady.as_ref().map_or(0, unsteady::Model::state_dim)
+    }
+
+    /// State dimension 2n + n_w + n_u.
     pub fn state_dim(&self) -> usize {
-        2 * self.n_dof() + self.n_inflow_state()
+        2 * self.n_dof() + self.n_inflow_state() + self.n_unsteady_state()
     }
 
     /// Index of the aerodynamic section nearest to `fraction`·R.
@@ -275,6 +326,20 @@ impl AeroelasticModel {
         }
         best
     }
+}
+
+/// The attached-flow line of section `i`'s polar for the unsteady model:
+/// [`SectionConstants::from_polar`] over −5°…5°; a polar without a positive
+/// slope there (a cylinder at the root) gets slope 0 (no circulatory lag).
+pub fn attached_line(aero: &AeroModel, i: usize) -> SectionConstants {
+    let chord = aero.sections()[i].chord;
+    let (lo, hi) = (-5.0_f64.to_radians(), 5.0_f64.to_radians());
+    SectionConstants::from_polar(chord, aero.section_polar(i), aero.interpolation(), lo, hi)
+        .unwrap_or(SectionConstants {
+            chord,
+            lift_slope: 0.0,
+            zero_lift_angle: 0.0,
+        })
 }
 
 /// Where the induction of an evaluation comes from.
@@ -308,6 +373,15 @@ pub struct AeroelasticSystem<'m> {
     axes_inertial: [Vector3<f64>; 3],
     /// Totals of the last evaluation (one blade).
     pub totals: BladeTotals,
+    /// Nose-up pitch rate q = −θ̇ of each section's chord [rad/s] (filled
+    /// only with unsteady aerodynamics).
+    pitch_rate: Vec<f64>,
+    /// d/dt of the unsteady lag states of the last evaluation.
+    du: Vec<f64>,
+    /// With [`InductionFeedback::Single`], what the B − 1 other blades keep:
+    /// the steady blade thrust [N] (uniform, `[T₀, 1]`) or each annulus's
+    /// steady local thrust coefficient and loss factor `[C_T,0, F₀]` (annular).
+    steady_thrust: Option<Vec<[f64; 2]>>,
 }
 
 impl<'m> AeroelasticSystem<'m> {
@@ -337,7 +411,41 @@ impl<'m> AeroelasticSystem<'m> {
                 power: 0.0,
                 a_qs_uniform: 0.0,
             },
+            pitch_rate: vec![0.0; model.aero.n_sections()],
+            du: vec![0.0; model.n_unsteady_state()],
+            steady_thrust: None,
         }
+    }
+
+    /// A system at `steady` (its induction and a′), with the steady loads
+    /// that [`InductionFeedback::Single`] keeps on the other blades.
+    pub fn from_steady(model: &'m AeroelasticModel, steady: &SteadyState) -> Self {
+        let mut sys = Self::new(model, &steady.induction, &steady.a_prime);
+        if model.coupling.feedback == InductionFeedback::Single && model.coupling.aerodynamics {
+            let n = model.n_dof();
+            let mut qp = vec![0.0; 2 * n];
+            let mut dqp = vec![0.0; 2 * n];
+            qp[..n].copy_from_slice(&steady.q);
+            sys.structure_rates(0.0, &qp, Source::Fixed, None, &mut dqp);
+            sys.steady_thrust = Some(match model.coupling.induction {
+                InductionLayout::Uniform => vec![[sys.totals.thrust, 1.0]],
+                InductionLayout::Annular => (0..model.aero.n_sections())
+                    .map(|i| {
+                        [
+                            sys.annulus_thrust_coefficient(i),
+                            sys.aero.sections[i].loss_factor,
+                        ]
+                    })
+                    .collect(),
+            });
+        }
+        sys
+    }
+
+    /// Nose-up pitch rate q = −θ̇ [rad/s] of each section's chord at the
+    /// last evaluation (unsteady aerodynamics only; zeros otherwise).
+    pub fn pitch_rates(&self) -> &[f64] {
+        &self.pitch_rate
     }
 
     /// The model.
@@ -372,14 +480,16 @@ impl<'m> AeroelasticSystem<'m> {
         let (xi, yi, zi) = (h * xb, h * yb, h * zb);
         self.axes_inertial = [xi, yi, zi];
         let w0 = self.mb.hub_angular_velocity();
+        let rates = m.unsteady.is_some();
         // Sections on the same body share its torsion: computed once per body.
-        let mut last: Option<(usize, f64)> = None;
+        let mut last: Option<(usize, f64, f64)> = None;
         // per-section slices re-sliced to ns: the loop runs unchecked
         let ns = m.section_points.len();
         let (points, bodies) = (&m.section_points[..ns], &m.section_bodies[..ns]);
         let radius = &mut self.input.radius[..ns];
         let velocity = &mut self.input.velocity[..ns];
         let torsion = &mut self.input.torsion[..ns];
+        let pitch_rate = &mut self.pitch_rate[..ns];
         for i in 0..ns {
             let k = points[i];
             let pos = *self.mb.point_position(k);
@@ -389,34 +499,49 @@ impl<'m> AeroelasticSystem<'m> {
                     // velocity relative to the rotating hub frame (hub centre fixed)
                     let v = self.mb.point_velocity(k) - w0.cross(&pos);
                     velocity[i] = [v.dot(&xi), v.dot(&yi), v.dot(&zi)];
-                    let tor = match last {
-                        Some((lb, tor)) if lb == b => tor,
+                    let (tor, rate) = match last {
+                        Some((lb, tor, rate)) if lb == b => (tor, rate),
                         _ => {
                             // the body's −y axis (chord line towards the
                             // leading edge): θ = atan2(−e·z_B, e·y_B)
                             let c1 = self.mb.body_rotation(b).column(1);
-                            let theta = rotorsid_aero::polar::fast_atan2(c1.dot(&zi), -c1.dot(&yi));
+                            let (u, v) = (c1.dot(&zi), -c1.dot(&yi));
+                            let theta = rotorsid_aero::polar::fast_atan2(u, v);
+                            // θ̇ exactly: ċ₁ = ω_b × c₁ while y_B, z_B turn with
+                            // the hub, so d(c₁·e)/dt = ((ω_b − ω_h) × c₁)·e
+                            let rate = if rates {
+                                let dc = (self.mb.body_angular_velocity(b) - w0).cross(&c1);
+                                let (du, dv) = (dc.dot(&zi), -dc.dot(&yi));
+                                -(v * du - u * dv) / (u * u + v * v)
+                            } else {
+                                0.0
+                            };
                             let mut tor = theta - m.op.pitch;
                             if tor > std::f64::consts::PI {
                                 tor -= 2.0 * std::f64::consts::PI;
                             } else if tor < -std::f64::consts::PI {
                                 tor += 2.0 * std::f64::consts::PI;
                             }
-                            last = Some((b, tor));
-                            tor
+                            last = Some((b, tor, rate));
+                            (tor, rate)
                         }
                     };
                     torsion[i] = tor;
+                    pitch_rate[i] = rate;
                 }
                 None => {
                     velocity[i] = [0.0; 3];
                     torsion[i] = 0.0;
+                    pitch_rate[i] = 0.0;
                 }
             }
         }
     }
 
-    fn loads_with(&mut self, a: &[f64]) -> BladeTotals {
+    /// Loads with induction `a`; with `lag` (the unsteady states) the
+    /// unsteady section model corrects the polar and writes its state
+    /// derivative into `self.du`.
+    fn loads_with(&mut self, a: &[f64], lag: Option<&[f64]>) -> BladeTotals {
         let m = self.model;
         let ind = AxialInduction::of(m.coupling.induction, a);
         let params = LoadParams {
@@ -424,7 +549,11 @@ impl<'m> AeroelasticSystem<'m> {
             hub_loss: m.coupling.hub_loss,
             frame: AeroFrame::Blade,
         };
-        let totals = rotorsid_aero::blade_loads_selected(
+        // the unsteady section model when on (None: the polar at α, bit for
+        // bit blade_loads_selected)
+        let lagged = m.unsteady.as_ref().zip(lag);
+        let (du, rates) = (&mut self.du, &self.pitch_rate);
+        let totals = rotorsid_aero::blade_loads_corrected(
             &m.aero,
             &mut self.aero,
             &m.op,
@@ -433,32 +562,94 @@ impl<'m> AeroelasticSystem<'m> {
             &self.a_prime,
             &params,
             self.section_induction,
+            |i, w, alpha| {
+                let (um, xu) = lagged?;
+                let q = rates[i];
+                let input = SectionInput {
+                    speed: w,
+                    alpha,
+                    normal_velocity_rate: q * w * alpha.cos(),
+                    pitch_rate: q,
+                    pitch_acceleration: 0.0,
+                };
+                let j = unsteady::STATES_PER_SECTION * i;
+                let (o, d) = unsteady::section_evaluate(
+                    &um.sections()[i],
+                    um.params(),
+                    &input,
+                    [xu[j], xu[j + 1]],
+                );
+                du[j] = d[0];
+                du[j + 1] = d[1];
+                Some(SectionCorrection {
+                    alpha: o.alpha_34,
+                    cl: o.cl_lag + o.cl_added_mass,
+                    cm: o.cm_added_mass,
+                })
+            },
         );
-        match m.coupling.induction {
-            InductionLayout::Uniform => self.a_qs[0] = totals.a_qs_uniform,
-            InductionLayout::Annular => {
+        let b = m.aero.n_blades() as f64;
+        match (m.coupling.induction, &self.steady_thrust) {
+            (InductionLayout::Uniform, None) => self.a_qs[0] = totals.a_qs_uniform,
+            (InductionLayout::Annular, None) => {
                 for (q, s) in self.a_qs.iter_mut().zip(&self.aero.sections) {
                     *q = s.a_qs;
+                }
+            }
+            (InductionLayout::Uniform, Some(t0)) => {
+                let rotor = (b - 1.0) * t0[0][0] + totals.thrust;
+                self.a_qs[0] = uniform_quasi_steady_induction(&m.aero, &m.op, rotor);
+            }
+            (InductionLayout::Annular, Some(_)) => {
+                // the annulus balance of blade_loads, its thrust coefficient
+                // and loss factor the mean over B − 1 steady blades and this one
+                for i in 0..self.a_qs.len() {
+                    let [ct0, f0] = self.steady_thrust.as_ref().map_or([0.0; 2], |t| t[i]);
+                    let ct = ((b - 1.0) * ct0 + self.annulus_thrust_coefficient(i)) / b;
+                    let f = ((b - 1.0) * f0 + self.aero.sections[i].loss_factor) / b;
+                    self.a_qs[i] = if self.aero.sections[i].v_normal.abs()
+                        < rotorsid_aero::bem::SMALL_SPEED
+                        || self.input.radius[i] <= 0.0
+                    {
+                        0.0
+                    } else {
+                        rotorsid_aero::momentum::induction_from_thrust_coefficient(ct, f)
+                    };
                 }
             }
         }
         totals
     }
 
+    /// Section i's local thrust coefficient B f_z/(ρπ r V_n²) at the last
+    /// evaluation (the annulus momentum balance of `blade_loads`), 0 where
+    /// that balance has no induction (V_n ≈ 0 or r ≤ 0).
+    fn annulus_thrust_coefficient(&self, i: usize) -> f64 {
+        let m = self.model;
+        let s = &self.aero.sections[i];
+        let r = self.input.radius[i];
+        let vn = s.v_normal;
+        if vn.abs() < rotorsid_aero::bem::SMALL_SPEED || r <= 0.0 {
+            return 0.0;
+        }
+        let b = m.aero.n_blades() as f64;
+        b * s.force[2] / (m.aero.spec().air_density * std::f64::consts::PI * r * vn * vn)
+    }
+
     /// Secant iteration per element on a = a_qs(a), from the stored warm start.
-    fn solve_quasi_steady(&mut self) -> BladeTotals {
+    fn solve_quasi_steady(&mut self, lag: Option<&[f64]>) -> BladeTotals {
         let ne = self.induction.len();
         let [a0, g0, a1, g1] = std::mem::take(&mut self.qs);
         let (mut a0, mut g0, mut a1, mut g1) = (a0, g0, a1, g1);
         a0.copy_from_slice(&self.induction);
-        let t = self.loads_with(&a0);
+        let t = self.loads_with(&a0, lag);
         let mut totals = t;
         for i in 0..ne {
             g0[i] = self.a_qs[i] - a0[i];
             a1[i] = self.a_qs[i];
         }
         for _ in 0..40 {
-            totals = self.loads_with(&a1);
+            totals = self.loads_with(&a1, lag);
             let mut worst = 0.0_f64;
             for i in 0..ne {
                 g1[i] = self.a_qs[i] - a1[i];
@@ -484,9 +675,17 @@ impl<'m> AeroelasticSystem<'m> {
         totals
     }
 
-    /// Kinematics at `(t, [q, q̇])`, loads from the induction `source`,
+    /// Kinematics at `(t, [q, q̇])`, loads from the induction `source` (and
+    /// the unsteady lag states `lag`, whose rates go to `self.du`),
     /// structural rates `[q̇, q̈]` into `dqp` (2n entries).
-    fn structure_rates(&mut self, t: f64, qp: &[f64], source: Source<'_>, dqp: &mut [f64]) {
+    fn structure_rates(
+        &mut self,
+        t: f64,
+        qp: &[f64],
+        source: Source<'_>,
+        lag: Option<&[f64]>,
+        dqp: &mut [f64],
+    ) {
         let m = self.model;
         kinematics_second_order(&m.structure, &mut self.mb, t, qp);
         if m.coupling.aerodynamics {
@@ -494,12 +693,12 @@ impl<'m> AeroelasticSystem<'m> {
             let totals = match source {
                 Source::Fixed => {
                     let a = std::mem::take(&mut self.induction);
-                    let t = self.loads_with(&a);
+                    let t = self.loads_with(&a, lag);
                     self.induction = a;
                     t
                 }
-                Source::State(a) => self.loads_with(a),
-                Source::QuasiSteady => self.solve_quasi_steady(),
+                Source::State(a) => self.loads_with(a, lag),
+                Source::QuasiSteady => self.solve_quasi_steady(lag),
             };
             self.totals = totals;
             // section loads in inertial components, on the carrying bodies
@@ -542,7 +741,8 @@ impl<'m> AeroelasticSystem<'m> {
         qp[n..].iter_mut().for_each(|v| *v = 0.0);
         // every section's a′_qs is wanted here
         let selection = std::mem::replace(&mut self.section_induction, SectionInduction::All);
-        self.structure_rates(0.0, qp, Source::Fixed, dqp);
+        // quasi-steady sections: the unsteady states' steady values give the polar
+        self.structure_rates(0.0, qp, Source::Fixed, None, dqp);
         self.section_induction = selection;
         update_mass_matrix(&m.structure, &mut self.mb);
         let mm = self.mb.mass_matrix();
@@ -565,15 +765,26 @@ impl System for AeroelasticSystem<'_> {
 
     fn derivative(&mut self, t: f64, x: &[f64], dxdt: &mut [f64]) {
         let m = self.model;
+        assert!(
+            m.coupling.feedback == InductionFeedback::Collective
+                || !m.coupling.aerodynamics
+                || self.steady_thrust.is_some(),
+            "single induction feedback needs AeroelasticSystem::from_steady"
+        );
         let n2 = 2 * m.n_dof();
+        let nu = m.n_unsteady_state();
+        let nx = x.len() - nu;
+        let (x, lag) = x.split_at(nx);
+        let lag = (nu > 0 && m.coupling.aerodynamics).then_some(lag);
+        let (dxdt, du) = dxdt.split_at_mut(nx);
         let (dqp, dw) = dxdt.split_at_mut(n2);
         match m.coupling.wake {
-            Wake::Frozen => self.structure_rates(t, &x[..n2], Source::Fixed, dqp),
-            Wake::QuasiSteady => self.structure_rates(t, &x[..n2], Source::QuasiSteady, dqp),
+            Wake::Frozen => self.structure_rates(t, &x[..n2], Source::Fixed, lag, dqp),
+            Wake::QuasiSteady => self.structure_rates(t, &x[..n2], Source::QuasiSteady, lag, dqp),
             Wake::DynamicInflow(model) => {
                 let ne = m.n_induction();
                 let w = &x[n2..];
-                self.structure_rates(t, &x[..n2], Source::State(&w[..ne]), dqp);
+                self.structure_rates(t, &x[..n2], Source::State(&w[..ne]), lag, dqp);
                 if m.coupling.aerodynamics {
                     dynamic_inflow::derivative(
                         &m.aero,
@@ -588,6 +799,11 @@ impl System for AeroelasticSystem<'_> {
                     dw.iter_mut().for_each(|v| *v = 0.0);
                 }
             }
+        }
+        if lag.is_some() {
+            du.copy_from_slice(&self.du);
+        } else {
+            du.iter_mut().for_each(|v| *v = 0.0);
         }
     }
 }

@@ -12,7 +12,7 @@ use anyhow::{Result, bail};
 use clap::Args;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use rotorsid_aero::dynamic_inflow::DynamicInflowModel;
-use rotorsid_aero::{InductionLayout, Wake};
+use rotorsid_aero::{InductionFeedback, InductionLayout, Wake, unsteady};
 use rotorsid_aeroelastic::catalogue::builtin_blade;
 use rotorsid_aeroelastic::study::StudyOptions;
 use rotorsid_blade::Blade;
@@ -60,6 +60,23 @@ where
             .map(|&(v, _)| v)
             .ok_or_else(|| format!("`{s}` is not offered"))
     })
+}
+
+/// The feedback choices, with their help.
+const FEEDBACKS: [(InductionFeedback, &str); 2] = [
+    (
+        InductionFeedback::Collective,
+        "B × this blade's thrust drives the induction",
+    ),
+    (
+        InductionFeedback::Single,
+        "only this blade's load change; the others stay steady",
+    ),
+];
+
+/// The parser of `--induction-feedback` (`collective`, `single`).
+pub fn feedback_parser() -> impl TypedValueParser<Value = InductionFeedback> {
+    choice_parser(&FEEDBACKS, InductionFeedback::name)
 }
 
 /// The parser of `--wake` (`frozen`, `dynamic`, `quasi-steady`).
@@ -115,6 +132,58 @@ pub struct BladeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Section aerodynamics and induction feedback.
+    #[command(flatten)]
+    pub choices: AeroChoices,
+}
+
+/// The section-aerodynamics and induction-feedback flags of `simulate
+/// --blade`, `linearize --blade` and `analyze`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Args)]
+pub struct AeroChoices {
+    /// Section aerodynamics: `off` quasi-steady (the polar at the
+    /// quarter-chord angle of attack, the reference study's model, the
+    /// default, so earlier results stay bit-identical); `on` unsteady
+    /// attached flow (Jones' two-pole Wagner lag, the 3/4-chord pitch-rate
+    /// downwash and the non-circulatory pitch-rate terms; two states per
+    /// section). The steady state is the same either way.
+    #[arg(long, value_enum, default_value = "off")]
+    pub unsteady: OnOff,
+    /// What drives the induction with `--wake dynamic` or `quasi-steady`:
+    /// `collective` B × this blade's thrust (per annulus with annular
+    /// induction), as if all blades moved together, the reference study's
+    /// code and the default (earlier results stay bit-identical); `single`
+    /// only this blade's load change, the other B − 1 blades at their steady
+    /// thrust, as in the reference's isolated-blade decay (1/B of the
+    /// feedback; docs/theory.md).
+    #[arg(long, value_parser = feedback_parser(), default_value = "collective")]
+    pub induction_feedback: InductionFeedback,
+}
+
+impl AeroChoices {
+    /// The reference study's choices (quasi-steady sections).
+    pub const REFERENCE: AeroChoices = AeroChoices {
+        unsteady: OnOff::Off,
+        induction_feedback: InductionFeedback::Collective,
+    };
+
+    /// The library's choice (`CouplingParams::unsteady`,
+    /// `StudyOptions::unsteady`): Jones' constants when on.
+    pub fn unsteady_params(&self) -> Option<unsteady::Params> {
+        match self.unsteady {
+            OnOff::On => Some(unsteady::Params::jones()),
+            OnOff::Off => None,
+        }
+    }
+}
+
+/// A switch.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OnOff {
+    /// On.
+    On,
+    /// Off.
+    Off,
 }
 
 #[cfg(test)]
@@ -126,6 +195,7 @@ impl BladeArgs {
             wind: None,
             wake: Wake::Frozen,
             induction: InductionLayout::Uniform,
+            choices: AeroChoices::REFERENCE,
         }
     }
 }
@@ -332,6 +402,22 @@ mod tests {
     struct Cli {
         #[command(flatten)]
         blade: BladeArgs,
+    }
+
+    /// `--unsteady` and `--induction-feedback` default to the reference
+    /// study's quasi-steady sections and collective feedback.
+    #[test]
+    fn aerodynamic_choices_default_to_the_reference_and_parse() {
+        let d = Cli::try_parse_from(["x"]).unwrap().blade.choices;
+        assert_eq!(d, AeroChoices::REFERENCE);
+        assert_eq!(d.unsteady_params(), None);
+        let c = Cli::try_parse_from(["x", "--unsteady", "on", "--induction-feedback", "single"])
+            .unwrap()
+            .blade
+            .choices;
+        assert_eq!(c.unsteady_params(), Some(unsteady::Params::jones()));
+        assert_eq!(c.induction_feedback, InductionFeedback::Single);
+        assert!(Cli::try_parse_from(["x", "--induction-feedback", "all"]).is_err());
     }
 
     #[test]

@@ -14,7 +14,8 @@ use rotorsid_aeroelastic::study::{Progress, Stage, Study, run_study};
 
 use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{
-    ExcitationArg, RecordsArg, induction_parser, load_blade, study_options, wake_parser,
+    AeroChoices, ExcitationArg, RecordsArg, induction_parser, load_blade, study_options,
+    wake_parser,
 };
 use crate::json::write_json;
 use crate::staging::Staging;
@@ -37,6 +38,9 @@ pub struct AnalyzeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Section aerodynamics.
+    #[command(flatten)]
+    pub choices: AeroChoices,
     /// Free-decay duration [s].
     #[arg(long, default_value_t = 40.0)]
     pub duration: f64,
@@ -173,13 +177,15 @@ fn draws_flaplag(args: &AnalyzeArgs) -> bool {
 pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
     check_winds(args)?;
     let blade = load_blade(&args.blade)?;
-    let options = study_options(
+    let mut options = study_options(
         args.wake,
         args.induction,
         args.duration,
         args.amplitude_scale,
         args.excitation,
     )?;
+    options.unsteady = args.choices.unsteady_params();
+    options.feedback = args.choices.induction_feedback;
     let threads = match args.threads {
         Some(t) => crate::args::check_threads(t)?,
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),

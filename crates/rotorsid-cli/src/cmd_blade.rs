@@ -80,10 +80,12 @@ impl BladeLinArgs {
     }
 }
 
-fn coupling(wake: Wake, induction: InductionLayout, aero: bool) -> CouplingParams {
-    let mut c = CouplingParams::reference(wake);
-    c.induction = induction;
+fn coupling(args: &BladeArgs, aero: bool) -> CouplingParams {
+    let mut c = CouplingParams::reference(args.wake);
+    c.induction = args.induction;
     c.aerodynamics = aero;
+    c.unsteady = args.choices.unsteady_params();
+    c.feedback = args.choices.induction_feedback;
     c
 }
 
@@ -134,7 +136,7 @@ pub fn decay(
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.common.wake, args.common.induction, true),
+        coupling(&args.common, true),
         StructureParams::REFERENCE,
     )?;
     let steady = steady_state(&model, &SteadyParams::TIGHT)?;
@@ -306,7 +308,7 @@ pub fn exact(args: &BladeLinArgs) -> Result<BladeLinearization> {
     let model = AeroelasticModel::new(
         &blade,
         op,
-        coupling(args.common.wake, args.common.induction, aero),
+        coupling(&args.common, aero),
         StructureParams::REFERENCE,
     )?;
     let steady: SteadyState = steady_state(&model, &SteadyParams::TIGHT)?;

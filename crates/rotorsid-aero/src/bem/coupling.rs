@@ -144,6 +144,53 @@ pub fn blade_loads_selected(
     params: &LoadParams,
     which: SectionInduction,
 ) -> BladeTotals {
+    blade_loads_corrected(
+        model,
+        data,
+        op,
+        input,
+        a,
+        a_prime,
+        params,
+        which,
+        |_, _, _| None,
+    )
+}
+
+/// A change of one section's polar look-up, from a section model the caller
+/// runs (e.g. [`crate::unsteady`]): see [`blade_loads_corrected`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SectionCorrection {
+    /// Angle of attack at which the polar is evaluated instead of the
+    /// quarter-chord α (e.g. the 3/4-chord angle α₃/₄) [rad].
+    pub alpha: f64,
+    /// Added to the polar's lift coefficient (lift ⟂ W) [-].
+    pub cl: f64,
+    /// Added to the polar's moment coefficient about the aerodynamic
+    /// centre, nose up [-].
+    pub cm: f64,
+}
+
+/// [`blade_loads_selected`] with a per-section correction: before the polar
+/// look-up `correct(i, W, α)` is called with section i's relative speed W
+/// [m/s] and quarter-chord angle of attack α [rad]; `Some(c)` evaluates the
+/// polar at `c.alpha` and adds `c.cl`, `c.cm`, `None` leaves the section
+/// quasi-steady (bit for bit [`blade_loads_selected`]). The recorded
+/// [`SectionState::alpha`] stays the quarter-chord α; `cl`, `cd`, `cm` are
+/// the corrected coefficients, and the quasi-steady induction follows the
+/// corrected loads. Allocation-free if `correct` is.
+#[allow(clippy::too_many_arguments)]
+pub fn blade_loads_corrected<C: FnMut(usize, f64, f64) -> Option<SectionCorrection>>(
+    model: &Model,
+    data: &mut Data,
+    op: &OperatingPoint,
+    input: &BladeInput,
+    a: AxialInduction<'_>,
+    a_prime: &[f64],
+    params: &LoadParams,
+    which: SectionInduction,
+    mut correct: C,
+) -> BladeTotals {
     let n = model.n_sections();
     assert!(
         data.sections.len() == n
@@ -204,10 +251,23 @@ pub fn blade_loads_selected(
         let theta = sec.twist + op.pitch + torsion[i];
         // α wrapped once: for the look-up and the recorded state
         let alpha = crate::polar::wrap_angle(phi - theta);
-        let coef =
-            model
-                .section_polar(i)
-                .eval_hinted_wrapped(alpha, model.interpolation(), &mut hints[i]);
+        let coef = match correct(i, w, alpha) {
+            None => model.section_polar(i).eval_hinted_wrapped(
+                alpha,
+                model.interpolation(),
+                &mut hints[i],
+            ),
+            Some(c) => {
+                let mut coef = model.section_polar(i).eval_hinted_wrapped(
+                    crate::polar::wrap_angle(c.alpha),
+                    model.interpolation(),
+                    &mut hints[i],
+                );
+                coef.cl += c.cl;
+                coef.cm += c.cm;
+                coef
+            }
+        };
         let (fy, fz, mx) = section_forces(rho, sec, w, u_n, u_t, theta, &coef);
         let ws = sec.span_weight;
         thrust += ws * fz * cb;
