@@ -22,6 +22,7 @@ use serde::Serialize;
 use rotorsid_integrate::{Rk4Params, Rk4Work, System, rk4_integrate};
 
 mod aero_checks;
+mod attribution;
 pub mod figures;
 mod identified;
 mod sensitivity;

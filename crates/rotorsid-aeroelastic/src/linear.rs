@@ -11,6 +11,14 @@ use crate::steady::SteadyState;
 use crate::system::{AeroelasticModel, AeroelasticSystem, StructureParams, structure_model};
 use rotorsid_blade::StructuralTable;
 
+/// Below this share of the eigenvector's |φ|² in the hinge angles (over the
+/// angles, the inflow and the unsteady lag states) an oscillatory mode of a
+/// model with unsteady sections is labelled "aerodynamic". Measured on the
+/// NM80 at 7, 13, 19 m/s over every wake and induction: the blade's modes
+/// have shares ≥ 0.059, the near-critically damped pairs of the lag and
+/// inflow states (ζ ≥ 0.96) ≤ 0.0059; 0.02 lies a factor 3 from both.
+pub const AERO_SHARE: f64 = 0.02;
+
 /// One mode of the linearized system.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct ExactMode {
@@ -159,7 +167,17 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
             }
         }
     }
-    let raw = isolated(|| mb_modes(&a, ns, n))?;
+    let (raw, full) = isolated(|| {
+        let raw = mb_modes(&a, ns, n)?;
+        // with unsteady sections, the whole eigenvectors too (same matrix,
+        // same order): which modes live in the aerodynamic states
+        let full = if model.n_unsteady_state() > 0 {
+            Some(mb_modes(&a, ns, ns)?)
+        } else {
+            None
+        };
+        Ok::<_, rotorsid_multibody::EigenError>((raw, full))
+    })?;
     let real = if matches!(model.coupling.wake, Wake::DynamicInflow(_)) {
         "inflow"
     } else {
@@ -167,7 +185,45 @@ pub fn linearize(model: &AeroelasticModel, steady: &SteadyState) -> Result<Linea
     };
     let l = &model.layout;
     let k = stiffnesses(&model.structure);
-    let modes = label_modes(&raw, [&l.lag, &l.flap, &l.torsion], &k, real);
+    let modes = match full {
+        None => label_modes(&raw, [&l.lag, &l.flap, &l.torsion], &k, real),
+        Some(full) => {
+            // an oscillatory mode whose hinge angles carry less than
+            // AERO_SHARE of |φ|² over [q, w, u] (rates left out: they are
+            // λ q) is an aerodynamic mode, labelled apart from the blade's
+            let structural: Vec<bool> = full
+                .iter()
+                .map(|m| {
+                    let sq = |r: std::ops::Range<usize>| -> f64 {
+                        m.shape[r].iter().map(|z| z.0 * z.0 + z.1 * z.1).sum()
+                    };
+                    let share = sq(0..n) / (sq(0..n) + sq(2 * n..ns));
+                    m.eigenvalue.1 == 0.0 || share >= AERO_SHARE
+                })
+                .collect();
+            let kept: Vec<rotorsid_multibody::Mode> = raw
+                .iter()
+                .zip(&structural)
+                .filter(|(_, s)| **s)
+                .map(|(m, _)| m.clone())
+                .collect();
+            let mut labelled =
+                label_modes(&kept, [&l.lag, &l.flap, &l.torsion], &k, real).into_iter();
+            let aero = label_modes(&raw, [&l.lag, &l.flap, &l.torsion], &k, "aerodynamic");
+            raw.iter()
+                .zip(&structural)
+                .zip(aero)
+                .map(|((_, &s), mut a)| {
+                    if s {
+                        labelled.next().expect("one label per kept mode")
+                    } else {
+                        a.label = "aerodynamic".into();
+                        a
+                    }
+                })
+                .collect()
+        }
+    };
     Ok(Linearization {
         n_state: ns,
         a,

@@ -182,6 +182,7 @@ pub fn study_checks(
     checks.extend(sensitivity::sensitivity_checks(&setup, &base, tables));
     checks.extend(identified::identified_checks(&setup));
     checks.extend(annular_checks(&setup));
+    checks.extend(super::attribution::attribution_checks(&setup, tables));
     checks
 }
 
@@ -296,7 +297,10 @@ fn trend_checks(s: &Study) -> Vec<Check> {
              steady flap deflection couples edgewise inertia into torsion) and the heavily damped \
              flap content outweighs it; with torsion made rigid (GJ × 100) the lag damping \
              halves and stays positive (docs/nm80-blade.md). The reference's sign is a small \
-             balance of such terms; we do not tune an input to reproduce it.",
+             balance of such terms; we do not tune an input to reproduce it. With unsteady \
+             sections (the 3/4-chord pitch-rate damping that puts the torsion modes at 6–9 %) \
+             the 1st lag damping stays positive at every wind speed (table \"Lag and torsion \
+             damping with unsteady sections\").",
         ),
     );
     out
