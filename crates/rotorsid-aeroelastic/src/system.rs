@@ -82,11 +82,14 @@ pub struct CouplingParams {
     /// load change (the others at the steady state; needs
     /// [`AeroelasticSystem::from_steady`]).
     pub feedback: InductionFeedback,
+    /// Drag in the quasi-steady induction
+    /// ([`rotorsid_aero::LoadParams::drag_in_induction`]).
+    pub drag_in_induction: bool,
 }
 
 impl CouplingParams {
     /// The reference study's case: uniform induction, tip and hub loss,
-    /// aerodynamics on and quasi-steady, with the given wake.
+    /// aerodynamics on and quasi-steady, drag in the induction, with the given wake.
     pub fn reference(wake: Wake) -> Self {
         Self {
             wake,
@@ -96,6 +99,7 @@ impl CouplingParams {
             aerodynamics: true,
             unsteady: None,
             feedback: InductionFeedback::Collective,
+            drag_in_induction: true,
         }
     }
 }
@@ -191,6 +195,13 @@ pub struct AeroelasticModel {
     pub hinge_points: Vec<usize>,
     /// Aerodynamic blade frame B in multibody hub components: x, y, z.
     pub(crate) frame: [Vector3<f64>; 3],
+    /// Structural damping ratio of every non-rotating mode (the blade's
+    /// [`Blade::structural_damping`]) [-].
+    pub structural_damping_ratio: f64,
+    /// Structural damping matrix C of the hinge rates (n × n, row-major)
+    /// [N m s/rad] ([`crate::damping::structural_damping_matrix`]); empty
+    /// when the ratio is 0.
+    pub structural_damping: Vec<f64>,
 }
 
 impl AeroelasticModel {
@@ -265,8 +276,12 @@ impl AeroelasticModel {
             None => None,
         };
         let (sb, cb) = cone.sin_cos();
+        let structural_damping =
+            crate::damping::structural_damping_matrix(&model, blade.structural_damping)?;
         Ok(Self {
             blade: blade.name.clone(),
+            structural_damping_ratio: blade.structural_damping,
+            structural_damping,
             structure: model,
             layout,
             aero,
@@ -547,6 +562,7 @@ impl<'m> AeroelasticSystem<'m> {
         let params = LoadParams {
             tip_loss: m.coupling.tip_loss,
             hub_loss: m.coupling.hub_loss,
+            drag_in_induction: m.coupling.drag_in_induction,
             frame: AeroFrame::Blade,
         };
         // the unsteady section model when on (None: the polar at α, bit for
@@ -688,6 +704,12 @@ impl<'m> AeroelasticSystem<'m> {
     ) {
         let m = self.model;
         kinematics_second_order(&m.structure, &mut self.mb, t, qp);
+        let n = m.n_dof();
+        crate::damping::add_damping_forces(
+            &m.structural_damping,
+            &qp[n..2 * n],
+            self.mb.generalized_force_mut(),
+        );
         if m.coupling.aerodynamics {
             self.fill_input(t);
             let totals = match source {
