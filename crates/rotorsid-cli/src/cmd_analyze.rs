@@ -14,7 +14,8 @@ use rotorsid_aeroelastic::study::{Progress, Stage, Study, run_study};
 
 use crate::analyze_flaplag::draw_flaplag;
 use crate::args::{
-    ExcitationArg, RecordsArg, induction_parser, load_blade_damped, study_options, wake_parser,
+    AeroChoices, ExcitationArg, RecordsArg, induction_parser, load_blade_damped, study_options,
+    wake_parser,
 };
 use crate::json::write_json;
 use crate::staging::Staging;
@@ -37,6 +38,9 @@ pub struct AnalyzeArgs {
     /// Induction layout.
     #[arg(long, value_parser = induction_parser(), default_value = "uniform")]
     pub induction: InductionLayout,
+    /// Section aerodynamics.
+    #[command(flatten)]
+    pub choices: AeroChoices,
     /// Structural damping of the blade: `on` (the blade's own), `off`, or a
     /// ratio of critical on every non-rotating mode (as `simulate --blade`).
     #[arg(long, value_parser = crate::args::parse_structural_damping, default_value = "on")]
@@ -189,6 +193,8 @@ pub fn compute(args: &AnalyzeArgs) -> Result<(Study, Summary)> {
         args.amplitude_scale,
         args.excitation,
     )?;
+    options.unsteady = args.choices.unsteady_params();
+    options.feedback = args.choices.induction_feedback;
     options.decay.hinge_points = args.hinge_points;
     let threads = match args.threads {
         Some(t) => crate::args::check_threads(t)?,

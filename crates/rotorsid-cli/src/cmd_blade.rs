@@ -85,6 +85,8 @@ pub(crate) fn coupling(args: &BladeArgs, aero: bool) -> CouplingParams {
     c.induction = args.induction;
     c.aerodynamics = aero;
     c.drag_in_induction = args.drag_in_induction.is_on();
+    c.unsteady = args.choices.unsteady_params();
+    c.feedback = args.choices.induction_feedback;
     c
 }
 
