@@ -113,3 +113,30 @@ fn linearize_rotor_refuses_without_mbc_and_unknown_rotors() {
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("no-such-rotor"), "{e}");
 }
+
+/// The single blade's unsteady sections and single-blade induction
+/// feedback are not in the rotor's state layout: `--rotor` refuses them
+/// with a one-line error naming the flag (before, a longer blade state or a
+/// panic in the derivative).
+#[test]
+fn rotor_refuses_unsteady_sections_and_single_feedback() {
+    for (flag, value) in [("--unsteady", "on"), ("--induction-feedback", "single")] {
+        let o = Command::new(BIN)
+            .args([
+                "linearize",
+                "--rotor",
+                "nm80",
+                flag,
+                value,
+                "--wind",
+                "10",
+                "--mbc",
+            ])
+            .output()
+            .unwrap();
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{flag} {value}: {e}");
+        assert!(e.contains(&format!("{flag} {value}")), "{e}");
+        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
+    }
+}

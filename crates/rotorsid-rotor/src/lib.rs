@@ -127,6 +127,17 @@ pub enum Error {
         "the quasi-steady wake is per blade: use the frozen wake or dynamic inflow for a rotor"
     )]
     QuasiSteadyWake,
+    /// A coupling option of the single blade that the rotor does not model
+    /// yet (unsteady section states, single-blade induction feedback): the
+    /// rotor's state layout and its shared induction are the quasi-steady,
+    /// collective ones.
+    #[error("the rotor does not support {option} yet: {why}")]
+    Unsupported {
+        /// The option, as the command line spells it.
+        option: &'static str,
+        /// Why it cannot be used.
+        why: &'static str,
+    },
     /// No azimuth to linearize at.
     #[error("n_azimuths = 0: the MBC average needs at least one azimuth")]
     NoAzimuths,

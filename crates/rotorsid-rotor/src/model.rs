@@ -31,7 +31,7 @@
 //! `a_qs`. The quasi-steady wake (induction solved inside every evaluation)
 //! is per blade by construction and is refused.
 
-use rotorsid_aero::{OperatingPoint, Wake};
+use rotorsid_aero::{InductionFeedback, OperatingPoint, Wake};
 use rotorsid_aeroelastic::steady::{SteadyParams, SteadyState, steady_state};
 use rotorsid_aeroelastic::system::{
     AeroelasticModel, AeroelasticSystem, CouplingParams, StructureParams,
@@ -57,7 +57,8 @@ impl RotorModel {
     /// 1 at azimuth 0.
     ///
     /// Errors: fewer than 3 blades ([`Error::TooFewBlades`]), the
-    /// quasi-steady wake ([`Error::QuasiSteadyWake`]), and every error of
+    /// quasi-steady wake ([`Error::QuasiSteadyWake`]), unsteady sections or
+    /// single-blade feedback ([`Error::Unsupported`]), and every error of
     /// `AeroelasticModel::new` (operating point, shear, yaw, tilt, blade).
     pub fn new(
         blade: &Blade,
@@ -74,6 +75,18 @@ impl RotorModel {
         }
         if coupling.wake == Wake::QuasiSteady {
             return Err(Error::QuasiSteadyWake);
+        }
+        if coupling.unsteady.is_some() {
+            return Err(Error::Unsupported {
+                option: "--unsteady on",
+                why: "the rotor's state layout has no unsteady section states",
+            });
+        }
+        if coupling.feedback != InductionFeedback::Collective {
+            return Err(Error::Unsupported {
+                option: "--induction-feedback single",
+                why: "the rotor's blades all drive the shared induction (collective by construction)",
+            });
         }
         let one = AeroelasticModel::new(blade, op, coupling, structure)?;
         let mut rotor = RotorModel {
