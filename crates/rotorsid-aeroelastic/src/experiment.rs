@@ -374,7 +374,6 @@ fn describe(record: &mut Record, model: &AeroelasticModel, params: &DecayParams,
 mod tests {
     use super::*;
     use crate::steady::{SteadyParams, steady_state};
-    use crate::system::{CouplingParams, StructureParams};
     use rotorsid_aero::OperatingPoint;
     use rotorsid_integrate::rk4_step;
 
@@ -389,13 +388,7 @@ mod tests {
         let dynamic =
             Wake::DynamicInflow(rotorsid_aero::dynamic_inflow::DynamicInflowModel::PittPeters);
         for wake in [Wake::Frozen, dynamic] {
-            let m = AeroelasticModel::new(
-                &b,
-                op,
-                CouplingParams::reference(wake),
-                StructureParams::REFERENCE,
-            )
-            .unwrap();
+            let m = AeroelasticModel::reference(&b, op, wake).unwrap();
             let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
             let mut p = DecayParams::reference(1.0);
             p.duration = 0.02;

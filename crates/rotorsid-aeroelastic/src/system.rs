@@ -343,6 +343,19 @@ impl AeroelasticModel {
     }
 }
 
+impl AeroelasticModel {
+    /// The reference study's model of `blade` at `op` with `wake`:
+    /// [`CouplingParams::reference`] and [`StructureParams::REFERENCE`].
+    pub fn reference(blade: &Blade, op: OperatingPoint, wake: Wake) -> Result<Self, Error> {
+        Self::new(
+            blade,
+            op,
+            CouplingParams::reference(wake),
+            StructureParams::REFERENCE,
+        )
+    }
+}
+
 /// The attached-flow line of section `i`'s polar for the unsteady model:
 /// [`SectionConstants::from_polar`] over −5°…5°; a polar without a positive
 /// slope there (a cylinder at the root) gets slope 0 (no circulatory lag).

@@ -21,13 +21,7 @@ fn nm80_op(b: &Blade, u: f64) -> OperatingPoint {
 }
 
 fn model(b: &Blade, u: f64, wake: Wake) -> AeroelasticModel {
-    AeroelasticModel::new(
-        b,
-        nm80_op(b, u),
-        CouplingParams::reference(wake),
-        StructureParams::REFERENCE,
-    )
-    .unwrap()
+    AeroelasticModel::reference(b, nm80_op(b, u), wake).unwrap()
 }
 
 #[test]

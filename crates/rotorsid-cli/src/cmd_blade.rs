@@ -242,16 +242,45 @@ struct JsonSteady<'a> {
     rotor_power_w: f64,
 }
 
-#[derive(Serialize)]
-struct JsonExact<'a> {
-    kind: &'static str,
-    blade: &'a str,
+/// The operating point and the modelling choices as the `linearize` JSON
+/// documents spell them (`--blade` and `--rotor`; flattened into each).
+#[derive(Debug, Serialize)]
+pub(crate) struct JsonOperatingPoint {
     wind_speed_m_s: Option<f64>,
     rotor_speed_rpm: f64,
     pitch_deg: f64,
     wake: Wake,
     induction: InductionLayout,
     aerodynamics: bool,
+}
+
+impl JsonOperatingPoint {
+    /// Wind [m/s] (None without one), rotor speed [rad/s], pitch [rad].
+    pub(crate) fn new(
+        wind: Option<f64>,
+        rotor_speed: f64,
+        pitch: f64,
+        wake: Wake,
+        induction: InductionLayout,
+        aerodynamics: bool,
+    ) -> Self {
+        Self {
+            wind_speed_m_s: wind,
+            rotor_speed_rpm: rpm(rotor_speed),
+            pitch_deg: pitch.to_degrees(),
+            wake,
+            induction,
+            aerodynamics,
+        }
+    }
+}
+
+#[derive(Serialize)]
+struct JsonExact<'a> {
+    kind: &'static str,
+    blade: &'a str,
+    #[serde(flatten)]
+    point: JsonOperatingPoint,
     states: Vec<String>,
     steady_state: JsonSteady<'a>,
     modes: Vec<JsonExactMode>,
@@ -352,12 +381,7 @@ pub fn exact_document(x: &BladeLinearization) -> impl Serialize + '_ {
     JsonExact {
         kind: "exact-linearization",
         blade: &x.blade,
-        wind_speed_m_s: x.wind,
-        rotor_speed_rpm: rpm(x.rotor_speed),
-        pitch_deg: x.pitch.to_degrees(),
-        wake: x.wake,
-        induction: x.induction,
-        aerodynamics: x.aero,
+        point: JsonOperatingPoint::new(x.wind, x.rotor_speed, x.pitch, x.wake, x.induction, x.aero),
         states: x.states.clone(),
         steady_state: JsonSteady {
             q: &steady.q,

@@ -5,14 +5,14 @@
 use std::path::PathBuf;
 
 use anyhow::{Context, Result, bail};
-use rotorsid_aero::{InductionLayout, OperatingPoint, Wake};
+use rotorsid_aero::{OperatingPoint, Wake};
 use rotorsid_aeroelastic::steady::SteadyParams;
 use rotorsid_aeroelastic::system::StructureParams;
 use rotorsid_rotor::{RotorModes, RotorParams, rotor_modes};
 use serde::Serialize;
 
 use crate::args::load_blade_damped;
-use crate::cmd_blade::{AeroArg, coupling, operating_point, rpm};
+use crate::cmd_blade::{AeroArg, JsonOperatingPoint, coupling, operating_point, rpm};
 use crate::cmd_linearize::LinearizeArgs;
 
 /// The most azimuths `--mbc-azimuths` takes (OpenFAST's MBC3 examples use 36).
@@ -58,12 +58,8 @@ struct JsonRotor {
     kind: &'static str,
     blade: String,
     n_blades: usize,
-    wind_speed_m_s: Option<f64>,
-    rotor_speed_rpm: f64,
-    pitch_deg: f64,
-    wake: Wake,
-    induction: InductionLayout,
-    aerodynamics: bool,
+    #[serde(flatten)]
+    point: JsonOperatingPoint,
     /// Azimuths of the MBC average and max |A_NR(ψ_k) − Ā| / max |Ā|.
     n_azimuths: usize,
     periodicity: f64,
@@ -124,12 +120,14 @@ fn document(args: &LinearizeArgs, r: &RotorRun) -> JsonRotor {
         kind: "rotor-mbc-linearization",
         blade: r.blade.clone(),
         n_blades: r.n_blades,
-        wind_speed_m_s: r.wind,
-        rotor_speed_rpm: rpm(r.op.rotor_speed),
-        pitch_deg: r.op.pitch.to_degrees(),
-        wake: args.blade.common.wake,
-        induction: args.blade.common.induction,
-        aerodynamics: r.aero,
+        point: JsonOperatingPoint::new(
+            r.wind,
+            r.op.rotor_speed,
+            r.op.pitch,
+            args.blade.common.wake,
+            args.blade.common.induction,
+            r.aero,
+        ),
         n_azimuths: m.n_azimuths,
         periodicity: m.periodicity,
         states: m.state_names.clone(),

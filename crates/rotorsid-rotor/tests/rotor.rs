@@ -155,13 +155,7 @@ fn collective_modes_feel_the_shared_inflow_and_cyclic_modes_do_not() {
     let p = params(OYE, 3);
     let r = rotor_modes(&b, op, &p).unwrap();
     let single = |wake| {
-        let m = AeroelasticModel::new(
-            &b,
-            op,
-            CouplingParams::reference(wake),
-            StructureParams::REFERENCE,
-        )
-        .unwrap();
+        let m = AeroelasticModel::reference(&b, op, wake).unwrap();
         let st = steady_state(&m, &SteadyParams::TIGHT).unwrap();
         linearize(&m, &st).unwrap().modes
     };
